@@ -1,0 +1,15 @@
+// The subcommands of sleigh-analyze. Each returns the complete output text (printed only when
+// the command succeeds) and throws cli::UsageError / models::ParameterError for bad input or
+// std::runtime_error when a computation fails.
+#pragma once
+
+#include <string>
+
+#include "../cli/args.h"
+
+namespace sleigh::analyze {
+
+std::string ModelsCommand(cli::ArgScanner& args);
+std::string SimulateCommand(cli::ArgScanner& args);
+
+}  // namespace sleigh::analyze

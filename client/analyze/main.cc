@@ -1,0 +1,57 @@
+// sleigh-analyze: offline analysis of the sleigh models (no DDS). See --help.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "../cli/args.h"
+#include "commands.h"
+#include "sleigh/models/params.h"
+
+namespace {
+
+const char* kUsage = R"(usage: sleigh-analyze COMMAND [options]
+
+commands:
+  models                      the model catalogue as JSON: ids, parameters (defaults, units), states
+  simulate MODEL [options]    integrate one model and print its trajectory
+      --param k=v[,k=v]       model parameter (repeatable; names from 'models')
+      --init k=v[,k=v]        initial state entry (x, y, theta, shape, velocities)
+      --torque SPEC           periodic:A=2,Omega=1[,tau0=0][,phi=0][,phase=sin|cos] | constant:tau=V | none
+      --t-end T               end time [s] (default 100)
+      --dt DT                 output interval [s] (default 0.1)
+      --rtol R --atol A       CVODE tolerances (default 1e-8, 1e-10)
+      --engine                evaluate with the generic engine instead of the closed form
+      --bdf                   BDF instead of Adams
+      --format csv|jsonl|table  (default csv)
+
+exit status: 0 success, 2 bad arguments, 1 computation failed; errors are one line on stderr.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace sleigh;
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  cli::ArgScanner args(argc, argv, 2);
+  try {
+    std::string out;
+    if (command == "models") out = analyze::ModelsCommand(args);
+    else if (command == "simulate") out = analyze::SimulateCommand(args);
+    else throw cli::UsageError("unknown command '" + command + "' (try --help)");
+    std::fwrite(out.data(), 1, out.size(), stdout);
+    return 0;
+  } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "sleigh-analyze: error: %s\n", e.what());
+    return 2;
+  } catch (const models::ParameterError& e) {
+    std::fprintf(stderr, "sleigh-analyze: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sleigh-analyze: error: %s\n", e.what());
+    return 1;
+  }
+}

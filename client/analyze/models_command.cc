@@ -1,0 +1,41 @@
+// sleigh-analyze models: the catalogue as JSON (ids, parameters with defaults and units, states).
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "sleigh/models/model.h"
+
+namespace sleigh::analyze {
+namespace {
+
+nlohmann::json CoordinatesJson(const std::vector<models::Coordinate>& coords, const char* kind) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : coords)
+    out.push_back({{"name", c.name}, {"unit", c.unit}, {"kind", kind}, {"periodic", c.periodic},
+                   {"description", c.description}});
+  return out;
+}
+
+}  // namespace
+
+std::string ModelsCommand(cli::ArgScanner& args) {
+  if (!args.done()) throw cli::UsageError("models takes no arguments, got '" + args.Next() + "'");
+  nlohmann::json models = nlohmann::json::array();
+  for (const models::ModelInfo& info : models::Catalogue()) {
+    nlohmann::json params = nlohmann::json::array();
+    for (const auto& p : info.params)
+      params.push_back({{"name", p.name}, {"unit", p.unit}, {"default", p.default_value},
+                        {"description", p.description}});
+    nlohmann::json state = CoordinatesJson(info.q, "coordinate");
+    for (auto& v : CoordinatesJson(info.v, "velocity")) state.push_back(v);
+    models.push_back({{"id", info.id},
+                      {"summary", info.summary},
+                      {"reference", info.reference},
+                      {"closed_form", info.has_closed_form},
+                      {"input", info.input.empty() ? nlohmann::json(nullptr) : nlohmann::json(info.input)},
+                      {"params", params},
+                      {"state", state}});
+  }
+  return nlohmann::json{{"models", models}}.dump(2) + "\n";
+}
+
+}  // namespace sleigh::analyze

@@ -1,0 +1,87 @@
+// sleigh-analyze simulate MODEL [...]: integrates one model with CVODE and prints the trajectory
+// t, x, y, theta, the model's named state, tau, lambda, energy.
+#include <cmath>
+#include <stdexcept>
+
+#include "../cli/table_writer.h"
+#include "commands.h"
+#include "sleigh/models/model.h"
+#include "sleigh/sim/integrator.h"
+
+namespace sleigh::analyze {
+
+std::string SimulateCommand(cli::ArgScanner& args) {
+  if (args.done()) throw cli::UsageError("simulate needs a MODEL (see 'sleigh-analyze models')");
+  const std::string id = args.Next();
+  models::ParamMap params, init;
+  control::PeriodicTorque torque;
+  bool torque_given = false;
+  double t_end = 100.0, dt = 0.1;
+  sim::IntegratorOptions options;
+  cli::Format format = cli::Format::kCsv;
+  models::EvalPath path = models::EvalPath::kClosedForm;
+  while (!args.done()) {
+    const std::string arg = args.Next();
+    if (arg == "--param") cli::ParseAssignments("--param", args.Value(arg), &params);
+    else if (arg == "--init") cli::ParseAssignments("--init", args.Value(arg), &init);
+    else if (arg == "--torque") { torque = cli::ParseTorque(args.Value(arg)); torque_given = true; }
+    else if (arg == "--t-end") t_end = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--dt") dt = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--rtol") options.rtol = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--atol") options.atol = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--format") format = cli::ParseFormat(args.Value(arg));
+    else if (arg == "--engine") path = models::EvalPath::kEngine;
+    else if (arg == "--bdf") options.method = sim::Method::kBdf;
+    else throw cli::UsageError("simulate: unknown option '" + arg + "'");
+  }
+  if (!(t_end > 0.0)) throw cli::UsageError("--t-end must be > 0");
+  if (!(dt > 0.0)) throw cli::UsageError("--dt must be > 0");
+  if (t_end / dt > 5e6) throw cli::UsageError("--t-end / --dt gives more than 5e6 rows");
+  sim::Validate(options);
+
+  const auto model = models::MakeModel(id, params, path);
+  const bool has_torque = torque.A != 0.0 || torque.tau0 != 0.0;
+  if (torque_given && has_torque && !model->actuated())
+    throw cli::UsageError("--torque: model '" + id + "' has no actuator");
+  const std::vector<double> x0 = models::InitialState(*model, init);
+
+  std::vector<std::string> columns{"t"};
+  for (const auto& name : model->StateNames()) columns.push_back(name);
+  for (const char* extra : {"tau", "lambda", "energy"}) columns.push_back(extra);
+  cli::TableWriter writer(format, columns);
+
+  const auto& info = model->info();
+  const int nx = model->nx();
+  std::vector<double> row(columns.size()), xdot(nx);
+  auto record = [&](double t, const double* x) {
+    row[0] = t;
+    for (int i = 0; i < nx; ++i) {
+      const bool periodic = i < model->nq() ? info.q[i].periodic : info.v[i - model->nq()].periodic;
+      row[1 + i] = periodic ? models::WrapAngle(x[i]) : x[i];
+    }
+    const double tau = torque(t);
+    double lambda = 0.0;
+    model->Derivatives(x, tau, xdot.data(), &lambda);
+    row[1 + nx] = tau;
+    row[2 + nx] = lambda;
+    row[3 + nx] = model->Energy(x);
+    writer.Row(row);
+  };
+
+  sim::Integrator integrator(*model, options);
+  integrator.Reset(0.0, x0);
+  auto tau_of_t = [&torque](double t, const double*) { return torque(t); };
+  record(0.0, integrator.state());
+  const long steps = static_cast<long>(std::ceil(t_end / dt - 1e-9));
+  for (long k = 1; k <= steps; ++k) {
+    const double t = std::min(t_end, k * dt);
+    const sim::AdvanceResult r = integrator.AdvanceTo(t, tau_of_t);
+    if (!r.ok())
+      throw std::runtime_error("integration failed at t = " + std::to_string(integrator.time()) +
+                               ": " + r.reason);
+    record(t, integrator.state());
+  }
+  return writer.text();
+}
+
+}  // namespace sleigh::analyze

@@ -1,0 +1,14 @@
+# sleigh::models — pure computation: dynamics, integration, control, analysis.
+# Depends on Eigen and SUNDIALS only: no DDS, no JSON, no logging, no clocks, no threads.
+add_library(sleigh_models
+  src/catalogue.cc
+  src/chaplygin.cc
+  src/viscous.cc
+  src/integrator.cc
+)
+add_library(sleigh::models ALIAS sleigh_models)
+target_include_directories(sleigh_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sleigh_models
+  PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
+          SUNDIALS::sunnonlinsolfixedpoint sleigh::warnings)

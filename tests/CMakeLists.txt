@@ -1,0 +1,29 @@
+# Tests: unit/ (server core, helpers), models/ (physics against the dissertation),
+# cli/ (the programs as a user runs them), bench/ (benchmarks: built, not run by ctest).
+include(GoogleTest)
+
+# sleigh_add_test(NAME SOURCES... [LIBS ...] [LABELS ...])
+function(sleigh_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main sleigh::warnings)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+sleigh_add_test(models_test
+  SOURCES
+    models/chaplygin_test.cc
+    models/viscous_test.cc
+    models/engine_vs_closed_form_test.cc
+    models/validation_test.cc
+    unit/integrator_test.cc
+  LIBS sleigh::models
+  LABELS models)
+
+# The CLI as a user runs it (exit codes, one-line errors, nothing printed half).
+add_test(NAME cli.analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_test.sh
+         $<TARGET_FILE:sleigh-analyze>)
+set_tests_properties(cli.analyze PROPERTIES LABELS cli)
+
+add_subdirectory(bench)

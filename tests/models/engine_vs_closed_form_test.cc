@@ -1,0 +1,43 @@
+// The generic engine (M, V, W, R, S with AutoDiff) and the printed closed forms agree on random
+// states: the closed forms are fast paths, the engine is the derivation from the Lagrangian.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "sleigh/models/model.h"
+
+namespace sleigh {
+namespace {
+
+class EngineVsClosedForm : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EngineVsClosedForm, AgreeOnRandomStates) {
+  const auto fast = models::MakeModel(GetParam(), {}, models::EvalPath::kClosedForm);
+  const auto engine = models::MakeModel(GetParam(), {}, models::EvalPath::kEngine);
+  const int n = fast->nx();
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> coordinate(-3.0, 3.0), velocity(-2.0, 2.0),
+      torque(-5.0, 5.0);
+  std::vector<double> x(n), a(n), b(n);
+  for (int trial = 0; trial < 200; ++trial) {
+    for (int i = 0; i < n; ++i) x[i] = i < fast->nq() ? coordinate(rng) : velocity(rng);
+    const double tau = fast->actuated() ? torque(rng) : 0.0;
+    double la = 0.0, lb = 0.0;
+    ASSERT_TRUE(fast->Derivatives(x.data(), tau, a.data(), &la));
+    ASSERT_TRUE(engine->Derivatives(x.data(), tau, b.data(), &lb));
+    // Relative 1e-9 of the vector's scale: both are a few dozen flops from the same inputs, the
+    // engine solving a small LDL^T system, so agreement is near machine precision.
+    double scale = 1.0;
+    for (int i = 0; i < n; ++i) scale = std::max(scale, std::abs(a[i]));
+    for (int i = 0; i < n; ++i)
+      EXPECT_NEAR(a[i], b[i], 1e-9 * scale) << fast->StateNames()[i] << " trial " << trial;
+    EXPECT_NEAR(la, lb, 1e-9 * std::max(1.0, std::abs(la))) << "lambda, trial " << trial;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(PrintedModels, EngineVsClosedForm,
+                         ::testing::Values("chaplygin", "viscous"));
+
+}  // namespace
+}  // namespace sleigh
