@@ -1,7 +1,7 @@
 # Programs for people and the code they share.
 
 # Command-line helpers shared by sleigh-analyze and sleighctl (no DDS).
-add_library(sleigh_cli STATIC cli/args.cc cli/table_writer.cc)
+add_library(sleigh_cli STATIC cli/args.cc cli/table_writer.cc cli/goal_grammar.cc)
 add_library(sleigh::cli ALIAS sleigh_cli)
 target_include_directories(sleigh_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sleigh_cli PUBLIC sleigh::models PRIVATE sleigh::warnings)

@@ -5,6 +5,7 @@ add_library(sleigh_models
   src/chaplygin.cc
   src/viscous.cc
   src/integrator.cc
+  src/controller.cc
 )
 add_library(sleigh::models ALIAS sleigh_models)
 target_include_directories(sleigh_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -21,6 +21,11 @@ sleigh_add_test(models_test
   LIBS sleigh::models
   LABELS models)
 
+sleigh_add_test(cli_unit_test
+  SOURCES unit/goal_grammar_test.cc
+  LIBS sleigh::cli
+  LABELS unit)
+
 # The CLI as a user runs it (exit codes, one-line errors, nothing printed half).
 add_test(NAME cli.analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_test.sh
          $<TARGET_FILE:sleigh-analyze>)

@@ -1,0 +1,58 @@
+// Controllers map (t, state, explicit controller state) to the one torque of a sleigh.
+//
+// Contract (the server and the offline tools rely on it):
+//  * Torque(t, x) is evaluated inside the integrator's right-hand side: it is const, pure in
+//    (t, x) and the controller's state, does not allocate and does not throw.
+//  * Update(t, x) is called by the owner of time between integration intervals (every server
+//    tick, every output sample offline). It may change the controller's state (period averages,
+//    integral terms, pursuit goal point, switching). It returns true when the torque law changed
+//    discontinuously, so the owner restarts the integrator's history (MarkDiscontinuity).
+//  * Status() says what the controller computed and how tracking goes.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sleigh/control/goal.h"
+#include "sleigh/models/model.h"
+
+namespace sleigh::control {
+
+struct ControllerStatus {
+  std::string kind;        // GoalKind
+  std::string method;      // "open_loop", "harmonic_balance", "shooting", "pd_then_periodic", ...
+  bool solved = false;     // the plan (harmonic balance, shooting) converged
+  bool converged = false;  // tracking errors are within the controller's tolerance
+  bool finished = false;   // end of a waypoint path reached
+  std::string message;     // why not solved / what happened last
+  // The input the plan uses: tau = tau0 + A sin|cos(Omega t) + feedback.
+  double A = 0.0, Omega = 0.0, tau0 = 0.0;
+  // Predicted limit cycle and other solution values, by name (e.g. u_c, A_u, ...).
+  std::vector<std::pair<std::string, double>> plan;
+  // Tracking, refreshed once per forcing period (NaN until measured):
+  double measured_speed = kUnset;  // [m/s] period-averaged planar speed
+  double speed_error = kUnset;     // e_v = (v_bar - v_d) / v_d
+  double heading_error = kUnset;   // [rad] mean heading minus reference, wrapped
+  double cross_track = kUnset;     // [m] signed distance of the period-mean position to the path
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual double Torque(double t, const double* x) const = 0;
+  virtual bool Update(double t, const double* x) = 0;
+  virtual ControllerStatus Status() const = 0;
+};
+
+// Builds the controller for a goal on a model. Throws models::ParameterError naming the bad
+// goal field (negative speed, empty or non-finite path, radius <= 0, a goal the model cannot
+// follow, a plan that does not converge). `t0` is the time the goal starts.
+std::unique_ptr<Controller> MakeController(const models::Model& model, const Goal& goal,
+                                           double t0 = 0.0);
+
+// Validates the goal's own fields, independent of a model (also throws ParameterError).
+void Validate(const Goal& goal);
+
+}  // namespace sleigh::control

@@ -1,0 +1,85 @@
+// Goals: what a user asks of one sleigh. Plain data, validated by MakeController (controller.h).
+// The same structs back `sleigh-analyze track`, `sleighctl goal` and the DDS Goal union.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "sleigh/control/periodic.h"
+
+namespace sleigh::control {
+
+inline constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+inline bool IsSet(double v) { return !std::isnan(v); }
+
+// tau = tau0 + A sin/cos(Omega t + phi): open loop.
+struct PeriodicGoal {
+  PeriodicTorque torque;
+};
+
+enum class HeadingLaw {
+  kProportional,  // (4.4): tau = tau0 + A cos(Omega t) + K sin(theta - theta_r)
+  kIntegral,      // (3.11)-(3.12): tau = A sin(Omega t) - K_I int_{t-T}^{t} (theta - theta_r) dt
+};
+
+// Average planar speed v_bar [m/s] along a mean heading [rad]. heading unset = speed only
+// (the only form for models without a heading law).
+struct SpeedHeadingGoal {
+  double speed = 0.2;
+  double heading = kUnset;
+  double Omega = 1.0;      // [rad/s] forcing frequency
+  HeadingLaw law = HeadingLaw::kProportional;
+  double gain = kUnset;    // K of (4.4) (default -1) or K_I of (3.11) (default 0.1)
+};
+
+// Paths in the world frame.
+struct LinePath {    // the line through (x0, y0) with direction angle `direction`
+  double x0 = 0.0, y0 = 0.0, direction = 0.0;
+};
+struct CirclePath {  // centre, radius > 0, travelled counter-clockwise unless clockwise
+  double cx = 0.0, cy = 0.0, radius = 1.0;
+  bool clockwise = false;
+};
+struct WaypointPath {  // polyline through >= 2 distinct points, arc-length parametrised
+  std::vector<std::array<double, 2>> points;
+};
+using Path = std::variant<LinePath, CirclePath, WaypointPath>;
+
+// What happens at the end of a waypoint path (lines and circles have no end).
+enum class PathEnd {
+  kStop,         // propulsion off: the periodic amplitude and offset go to zero, the sleigh coasts
+  kHoldHeading,  // keep the speed and the last segment's heading
+};
+
+// Vector pursuit along a path (4.1.1) at an average speed.
+struct PathGoal {
+  Path path;
+  double speed = 0.2;       // [m/s]
+  double lookahead = 2.0;   // [m] L
+  double Omega = 1.0;       // [rad/s]
+  double gain = -1.0;       // K of (4.4)
+  PathEnd end = PathEnd::kStop;
+};
+
+// Switch potential wells of a bistable model (8.2.4): PD on the shape angle until it is within
+// `tolerance` of the target well, then resume the periodic input `resume`.
+struct WellGoal {
+  int well = 1;            // 0: the well at the smaller shape angle, 1: the larger
+  double Kp = 400.0;       // [N m/rad]
+  double Kd = 400.0;       // [N m s/rad]
+  double tolerance = 0.01; // [rad] e
+  PeriodicTorque resume;   // input after the switch (A = 0: none)
+};
+
+struct NoGoal {};
+
+using Goal = std::variant<NoGoal, PeriodicGoal, SpeedHeadingGoal, PathGoal, WellGoal>;
+
+// "none", "periodic", "speed_heading", "path", "well".
+std::string GoalKind(const Goal& goal);
+
+}  // namespace sleigh::control

@@ -1,0 +1,106 @@
+// Goal validation and the controller factory.
+#include "sleigh/control/controller.h"
+
+#include <cmath>
+
+namespace sleigh::control {
+namespace {
+
+using models::ParameterError;
+using models::RequireFinite;
+using models::RequirePositive;
+
+struct KindVisitor {
+  std::string operator()(const NoGoal&) const { return "none"; }
+  std::string operator()(const PeriodicGoal&) const { return "periodic"; }
+  std::string operator()(const SpeedHeadingGoal&) const { return "speed_heading"; }
+  std::string operator()(const PathGoal&) const { return "path"; }
+  std::string operator()(const WellGoal&) const { return "well"; }
+};
+
+void ValidatePath(const Path& path) {
+  if (const auto* line = std::get_if<LinePath>(&path)) {
+    RequireFinite("path.x0", line->x0);
+    RequireFinite("path.y0", line->y0);
+    RequireFinite("path.direction", line->direction);
+  } else if (const auto* circle = std::get_if<CirclePath>(&path)) {
+    RequireFinite("path.cx", circle->cx);
+    RequireFinite("path.cy", circle->cy);
+    RequirePositive("path.radius", circle->radius);
+  } else {
+    const auto& points = std::get<WaypointPath>(path).points;
+    if (points.size() < 2) throw ParameterError("path.points", "a waypoint path needs at least 2 points");
+    for (size_t i = 0; i < points.size(); ++i) {
+      const std::string name = "path.points[" + std::to_string(i) + "]";
+      RequireFinite(name.c_str(), points[i][0]);
+      RequireFinite(name.c_str(), points[i][1]);
+      if (i > 0 && points[i] == points[i - 1])
+        throw ParameterError(name, "repeats the previous point (zero-length segment)");
+    }
+  }
+}
+
+// The open-loop controller: tau = tau0 + A sin|cos(Omega t + phi), or zero.
+class OpenLoopController final : public Controller {
+ public:
+  OpenLoopController(std::string kind, PeriodicTorque torque)
+      : kind_(std::move(kind)), torque_(torque) {}
+  double Torque(double t, const double*) const override { return torque_(t); }
+  bool Update(double, const double*) override { return false; }
+  ControllerStatus Status() const override {
+    ControllerStatus s;
+    s.kind = kind_;
+    s.method = "open_loop";
+    s.solved = true;
+    s.converged = true;
+    s.A = torque_.A;
+    s.Omega = torque_.Omega;
+    s.tau0 = torque_.tau0;
+    return s;
+  }
+
+ private:
+  std::string kind_;
+  PeriodicTorque torque_;
+};
+
+}  // namespace
+
+std::string GoalKind(const Goal& goal) { return std::visit(KindVisitor{}, goal); }
+
+void Validate(const Goal& goal) {
+  if (const auto* g = std::get_if<PeriodicGoal>(&goal)) {
+    control::Validate(g->torque);
+  } else if (const auto* g = std::get_if<SpeedHeadingGoal>(&goal)) {
+    RequirePositive("speed", g->speed);
+    if (IsSet(g->heading)) RequireFinite("heading", g->heading);
+    RequirePositive("Omega", g->Omega);
+    if (IsSet(g->gain)) RequireFinite("gain", g->gain);
+  } else if (const auto* g = std::get_if<PathGoal>(&goal)) {
+    ValidatePath(g->path);
+    RequirePositive("speed", g->speed);
+    RequirePositive("lookahead", g->lookahead);
+    RequirePositive("Omega", g->Omega);
+    RequireFinite("gain", g->gain);
+  } else if (const auto* g = std::get_if<WellGoal>(&goal)) {
+    if (g->well != 0 && g->well != 1) throw ParameterError("well", "must be 0 or 1");
+    RequirePositive("Kp", g->Kp);
+    models::RequireNonNegative("Kd", g->Kd);
+    RequirePositive("tolerance", g->tolerance);
+    control::Validate(g->resume);
+  }
+}
+
+std::unique_ptr<Controller> MakeController(const models::Model& model, const Goal& goal,
+                                           double /*t0*/) {
+  Validate(goal);
+  const std::string kind = GoalKind(goal);
+  if (std::holds_alternative<NoGoal>(goal)) return std::make_unique<OpenLoopController>(kind, PeriodicTorque{});
+  if (!model.actuated())
+    throw ParameterError("goal", "model '" + model.info().id + "' has no actuator");
+  if (const auto* g = std::get_if<PeriodicGoal>(&goal))
+    return std::make_unique<OpenLoopController>(kind, g->torque);
+  throw ParameterError("goal", kind + " goals are not available for model '" + model.info().id + "' yet");
+}
+
+}  // namespace sleigh::control
