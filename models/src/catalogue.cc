@@ -45,6 +45,12 @@ std::unique_ptr<Model> MakeModel(const std::string& id, const ParamMap& params, 
   throw ParameterError("model", "unknown model '" + id + "'; known models are " + known);
 }
 
+std::optional<Wells> ShapeWells(const Model& model) {
+  for (const auto& e : internal::Entries())
+    if (e.info().id == model.info().id) return e.wells != nullptr ? e.wells(model) : std::nullopt;
+  return std::nullopt;
+}
+
 int Model::IndexOf(const std::string& name) const {
   const ModelInfo& i = info();
   for (size_t k = 0; k < i.q.size(); ++k)

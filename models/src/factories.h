@@ -13,6 +13,8 @@ using Factory = std::unique_ptr<Model> (*)(const ParamMap&, EvalPath);
 struct CatalogueEntry {
   const ModelInfo& (*info)();
   Factory make;
+  // Bistable models only: the two wells for the model's current parameters.
+  std::optional<Wells> (*wells)(const Model&) = nullptr;
 };
 
 // Default factory: parameters by field name, validated by the model.

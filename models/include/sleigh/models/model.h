@@ -9,6 +9,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -88,6 +89,16 @@ std::unique_ptr<Model> MakeModel(const std::string& id, const ParamMap& params =
 
 // The whole catalogue, in a fixed order.
 const std::vector<ModelInfo>& Catalogue();
+
+// Bistable models (compliant, kresling): the shape coordinate, its rate, and the shape values of
+// the two potential minima (lower < upper). Empty for every other model.
+struct Wells {
+  int shape_index = -1;  // index of the shape angle in x = [q; v]
+  int rate_index = -1;   // index of its rate in x
+  double lower = 0.0;    // well 0
+  double upper = 0.0;    // well 1
+};
+std::optional<Wells> ShapeWells(const Model& model);
 
 // Fills x0 (size nx) from the model's default state, overridden by named entries.
 // Unknown names throw ParameterError; non-finite values too.
