@@ -33,6 +33,8 @@ find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(models)
+add_subdirectory(idl)
+add_subdirectory(server)
 add_subdirectory(client)
 
 if(SLEIGH_BUILD_TESTS)

@@ -1,6 +1,34 @@
-# Tests: unit/ (server core, helpers), models/ (physics against the dissertation),
-# cli/ (the programs as a user runs them), bench/ (benchmarks: built, not run by ctest).
+# Tests: unit/ (helpers), models/ (physics against the dissertation), server/ (the server core
+# against an in-process fake transport), wire/ (the IDL and QoS on real DDS), e2e/ (several
+# processes on real DDS over loopback), cli/ (the programs as a user runs them), bench/
+# (benchmarks: built, not run by ctest).
 include(GoogleTest)
+
+# Every DDS test gets its own DDS domain (ctest -j runs them in parallel; at most
+# MaxAutoParticipantIndex processes per domain). Domains 100.. are the test suite's; 0 is the demo's.
+set(SLEIGH_NEXT_TEST_DOMAIN 100 CACHE INTERNAL "")
+function(sleigh_take_domain out)
+  set(${out} ${SLEIGH_NEXT_TEST_DOMAIN} PARENT_SCOPE)
+  math(EXPR next "${SLEIGH_NEXT_TEST_DOMAIN} + 1")
+  set(SLEIGH_NEXT_TEST_DOMAIN ${next} CACHE INTERNAL "")
+endfunction()
+
+# A gtest binary that uses DDS: one ctest test (one process, one domain), run with a main that
+# refuses to start without CYCLONEDDS_URI.
+function(sleigh_add_dds_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES} support/dds_test_main.cc)
+  target_include_directories(${name} PRIVATE support)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest sleigh::warnings)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  sleigh_take_domain(domain)
+  add_test(NAME ${name} COMMAND ${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+                       ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain}")
+endfunction()
 
 # sleigh_add_test(NAME SOURCES... [LIBS ...] [LABELS ...])
 function(sleigh_add_test name)
@@ -30,5 +58,11 @@ sleigh_add_test(cli_unit_test
 add_test(NAME cli.analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_test.sh
          $<TARGET_FILE:sleigh-analyze>)
 set_tests_properties(cli.analyze PROPERTIES LABELS cli)
+
+sleigh_add_dds_test(wire_test
+  SOURCES wire/wire_test.cc
+  LIBS sleigh::idl sleigh::wire
+  LABELS dds)
+target_compile_definitions(wire_test PRIVATE SLEIGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_subdirectory(bench)

@@ -1,0 +1,82 @@
+// The codes of the wire contract as plain C++ (no DDS): error codes of replies and events,
+// control modes, instance status, event kinds. Shared by the server core and the client
+// library; the numeric values equal the enumerators of idl/sleigh.idl (the DDS adapters
+// static_assert it), and the names are what sleighctl prints.
+#pragma once
+
+namespace sleigh::protocol {
+
+enum class ErrorCode : int {
+  kOk = 0,
+  kUnknownInstance,
+  kDuplicateId,
+  kUnknownModel,
+  kInvalidParameter,
+  kInvalidState,
+  kInvalidTorque,
+  kTorqueLimit,
+  kInvalidGoal,
+  kNotActuated,
+  kBadRequest,
+  kFaulted,
+  kTimeout,
+  kCapacity,
+  kInternal,
+};
+inline constexpr int kErrorCodeCount = static_cast<int>(ErrorCode::kInternal) + 1;
+
+inline const char* ToString(ErrorCode code) {
+  static const char* const kNames[] = {
+      "OK",           "UNKNOWN_INSTANCE", "DUPLICATE_ID", "UNKNOWN_MODEL", "INVALID_PARAMETER",
+      "INVALID_STATE", "INVALID_TORQUE",  "TORQUE_LIMIT", "INVALID_GOAL",  "NOT_ACTUATED",
+      "BAD_REQUEST",  "FAULTED",          "TIMEOUT",      "CAPACITY",      "INTERNAL"};
+  const int i = static_cast<int>(code);
+  return i >= 0 && i < kErrorCodeCount ? kNames[i] : "INTERNAL";
+}
+
+// Per-instance control mode.
+enum class ControlMode : int { kNone = 0, kExternal, kPeriodic, kSpeedHeading, kPath, kWell };
+inline const char* ToString(ControlMode mode) {
+  static const char* const kNames[] = {"none", "external", "periodic", "speed_heading", "path", "well"};
+  const int i = static_cast<int>(mode);
+  return i >= 0 && i < 6 ? kNames[i] : "none";
+}
+
+enum class InstanceStatus : int { kRunning = 0, kFault };
+inline const char* ToString(InstanceStatus status) {
+  return status == InstanceStatus::kFault ? "fault" : "running";
+}
+
+enum class Severity : int { kInfo = 0, kWarning, kError };
+inline const char* ToString(Severity s) {
+  return s == Severity::kError ? "error" : s == Severity::kWarning ? "warning" : "info";
+}
+
+enum class EventKind : int {
+  kServerStarted = 0,
+  kServerStopping,
+  kSpawned,
+  kKilled,
+  kReset,
+  kParamsChanged,
+  kGoalSet,
+  kGoalCancelled,
+  kCommandRejected,
+  kTorqueWriterLost,
+  kCommandTimeout,
+  kFault,
+  kWorldChanged,
+};
+inline const char* ToString(EventKind kind) {
+  static const char* const kNames[] = {
+      "server_started",  "server_stopping", "spawned",   "killed",         "reset",
+      "params_changed",  "goal_set",        "goal_cancelled", "command_rejected",
+      "torque_writer_lost", "command_timeout", "fault",  "world_changed"};
+  const int i = static_cast<int>(kind);
+  return i >= 0 && i <= static_cast<int>(EventKind::kWorldChanged) ? kNames[i] : "unknown";
+}
+
+// How the world's time advances.
+enum class TimeMode : int { kKeep = 0, kRealtime, kAsFastAsPossible };
+
+}  // namespace sleigh::protocol

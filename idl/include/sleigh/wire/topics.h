@@ -1,0 +1,47 @@
+// Topic names and the one function that defines every topic's QoS, shared by sleighd and the
+// client library so both sides always agree. Cyclone DDS C API only; no generated types here.
+//
+//  topic              reliability  durability       history        notes
+//  sleigh/state       best-effort  volatile         keep-last 1    the sim thread never blocks on a reader
+//  sleigh/instances   reliable     transient-local  keep-last 1    kill = dispose; durability service depth 1
+//  sleigh/torque      reliable     volatile         keep-last 1    writers: MANUAL_BY_TOPIC lease, autodispose off
+//  sleigh/goal        reliable     volatile         keep-last 1
+//  sleigh/request     reliable     volatile         keep-all       keyed by client GUID (guide §5)
+//  sleigh/reply       reliable     volatile         keep-all
+//  sleigh/clock       best-effort  volatile         keep-last 1
+//  sleigh/controller  reliable     volatile         keep-last 1
+//  sleigh/events      reliable     transient-local  keep-last 64   durability service depth 64 (guide §3.1)
+//  sleigh/servers     reliable     transient-local  keep-last 1
+//
+// No DEADLINE QoS anywhere: Cyclone 0.10.2 loses track of a writer once a reader deadline is
+// missed (guide §3.4); the server tracks "last command" itself (command timeout).
+#pragma once
+
+#include <dds/dds.h>
+
+#include <memory>
+
+namespace sleigh::wire {
+
+enum class Topic { kState, kInstances, kTorque, kGoal, kRequest, kReply, kClock, kController, kEvents, kServers };
+enum class Endpoint { kTopic, kReader, kWriter };
+
+// "sleigh/state", ...
+const char* TopicName(Topic topic);
+
+// Depth of the events history kept for late joiners.
+inline constexpr int kEventHistory = 64;
+
+// Writer liveliness lease of torque writers unless the client chooses another one [s].
+inline constexpr double kDefaultTorqueLease = 0.5;
+
+struct QosDeleter {
+  void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
+};
+using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
+
+// The QoS of `topic` for a topic, reader or writer entity. Torque writers get liveliness
+// MANUAL_BY_TOPIC with `torque_lease` seconds (ignored for every other endpoint).
+QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease = kDefaultTorqueLease);
+
+}  // namespace sleigh::wire
