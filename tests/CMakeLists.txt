@@ -59,6 +59,12 @@ add_test(NAME cli.analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_te
          $<TARGET_FILE:sleigh-analyze>)
 set_tests_properties(cli.analyze PROPERTIES LABELS cli)
 
+sleigh_add_test(server_core_test
+  SOURCES server/world_test.cc server/scheduler_test.cc server/server_loop_test.cc
+  LIBS sleigh::server_core
+  LABELS server)
+target_include_directories(server_core_test PRIVATE server)
+
 sleigh_add_dds_test(wire_test
   SOURCES wire/wire_test.cc
   LIBS sleigh::idl sleigh::wire

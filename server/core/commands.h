@@ -1,0 +1,52 @@
+// Commands the core accepts. Transports translate requests and topic samples into these and
+// post them to the simulation thread (ServerLoop::Post); nothing else changes the world.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "config.h"
+#include "types.h"
+
+namespace sleigh::server {
+
+struct SpawnCommand { InstanceSpec spec; };
+struct KillCommand { std::string id; };
+struct ResetCommand { std::string id; models::ParamMap init; };
+struct SetParamsCommand { std::string id; models::ParamMap params; };
+struct ListCommand {};
+
+// Where a torque command came from: a request (held until changed) or the sleigh/torque
+// topic (also zeroed when its writer's liveliness lapses).
+enum class TorqueSource { kRequest, kTopic };
+struct TorqueCommand { std::string id; double tau = 0.0; TorqueSource source = TorqueSource::kRequest; };
+struct GoalCommand { std::string id; control::Goal goal; };
+// The last sleigh/torque writer of an instance went away (liveliness lapsed or deleted).
+struct TorqueWriterLost { std::string id; };
+
+// World control (handled by the loop's scheduler).
+struct PauseCommand {};
+struct ResumeCommand {};
+struct StepCommand { uint64_t ticks = 1; };       // only while paused
+struct SetRateCommand {
+  double rate_hz = 0.0;  // [1/s], 0 = keep
+  double rtf = 0.0;      // 0 = keep
+  TimeMode mode = TimeMode::kKeep;
+};
+
+// A request the transport could not translate: replied to and logged as an event.
+struct InvalidCommand { ErrorCode code = ErrorCode::kBadRequest; std::string message; };
+
+using Command = std::variant<SpawnCommand, KillCommand, ResetCommand, SetParamsCommand, ListCommand,
+                             TorqueCommand, GoalCommand, TorqueWriterLost, PauseCommand, ResumeCommand,
+                             StepCommand, SetRateCommand, InvalidCommand>;
+
+// A command and, for requests, where the reply goes.
+struct Envelope {
+  Command command;
+  std::optional<RequestOrigin> origin;
+};
+
+}  // namespace sleigh::server

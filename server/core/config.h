@@ -1,0 +1,63 @@
+// sleighd's configuration as plain structs with defaults. JSON lives in one adapter
+// (server/config_json.h); the core only sees these structs, validated once at load.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sleigh/control/goal.h"
+#include "sleigh/models/params.h"
+#include "sleigh/sim/integrator.h"
+
+namespace sleigh::server {
+
+// One instance to spawn. Unset optionals take the server's defaults.
+struct InstanceSpec {
+  std::string id;                        // empty: the server picks "<model>-<n>"
+  std::string model;                     // catalogue id
+  models::ParamMap params;               // model parameters by name (sleigh-analyze models)
+  models::ParamMap init;                 // initial-state entries by name
+  std::optional<double> torque_limit;    // [N m] > 0: external commands above it are rejected
+  std::optional<double> command_timeout; // [s] >= 0, 0 = off (see Instance)
+  std::optional<double> rtol;            // CVODE relative tolerance
+  std::optional<double> atol;            // CVODE absolute tolerance
+  std::optional<long> max_steps;         // CVODE internal steps allowed per tick
+  control::Goal goal;                    // NoGoal: no server-side controller
+};
+
+// What an instance gets when its spec leaves a field unset.
+struct InstanceDefaults {
+  double torque_limit = 100.0;    // [N m]
+  double command_timeout = 0.0;   // [s] 0 = off
+  sim::IntegratorOptions integrator;
+};
+
+struct ServerConfig {
+  std::string name = "sleighd";  // server name on the wire (Clock, Event, ServerInfo), <= 31 chars
+  double rate_hz = 100.0;        // [1/s] wall tick rate
+  double rtf = 1.0;              // real-time factor: sim dt per tick = rtf / rate_hz
+  bool as_fast_as_possible = false;
+  bool start_paused = false;
+  int state_decimation = 1;      // publish each instance's state every N ticks
+  int status_decimation = 10;    // publish controller status every N ticks
+  int capacity = 10000;          // most instances one server hosts
+  InstanceDefaults defaults;
+  std::vector<InstanceSpec> fleet;  // spawned at start, in this order
+  // DDS (used by main, not by the core).
+  int domain = 0;
+  std::string dds_config;        // Cyclone config URI or path; empty: CYCLONEDDS_URI or built-in loopback
+};
+
+// Throws models::ParameterError naming the field (e.g. "rate_hz"). Fleet entries are checked by
+// CheckInstanceSpec (they need the models).
+void Validate(const ServerConfig& config);
+
+// The built-in fleet when sleighd gets no --config: a viscous sleigh on a speed goal, one
+// following a circle of radius 10 (Fig. 4.2's parameters), and a passive model showing free
+// dynamics (passive_rotor when the catalogue has it, else a Chaplygin sleigh). Goals this build
+// cannot plan yet fall back to the open-loop periodic input of Fig. 3.1; each fallback is
+// described in *notes for the log.
+ServerConfig DefaultConfig(std::vector<std::string>* notes);
+
+}  // namespace sleigh::server

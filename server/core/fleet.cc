@@ -1,0 +1,54 @@
+#include "fleet.h"
+
+#include <algorithm>
+
+namespace sleigh::server {
+
+void ValidateId(const std::string& id) {
+  const bool ok = !id.empty() && id.size() <= 63 && std::all_of(id.begin(), id.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '.' || c == '-';
+  });
+  if (!ok)
+    throw CommandError(ErrorCode::kInvalidParameter,
+                       "id: '" + id + "' must be 1..63 characters of A-Z a-z 0-9 _ . -");
+}
+
+Instance* Fleet::Find(const std::string& id) {
+  const auto it = by_id_.find(id);
+  return it == by_id_.end() ? nullptr : it->second;
+}
+
+const Instance* Fleet::Find(const std::string& id) const {
+  const auto it = by_id_.find(id);
+  return it == by_id_.end() ? nullptr : it->second;
+}
+
+Instance& Fleet::Add(std::unique_ptr<Instance> instance) {
+  Instance& ref = *instance;
+  by_id_.emplace(ref.id(), &ref);
+  order_.push_back(std::move(instance));
+  return ref;
+}
+
+bool Fleet::Remove(const std::string& id) {
+  if (by_id_.erase(id) == 0) return false;
+  order_.erase(std::find_if(order_.begin(), order_.end(), [&](const auto& p) { return p->id() == id; }));
+  return true;
+}
+
+std::string Fleet::FreeId(const std::string& model) const {
+  for (size_t n = 1;; ++n) {
+    std::string id = model + "-" + std::to_string(n);
+    if (by_id_.count(id) == 0) return id;
+  }
+}
+
+std::vector<std::string> Fleet::Ids() const {
+  std::vector<std::string> ids;
+  ids.reserve(order_.size());
+  for (const auto& p : order_) ids.push_back(p->id());
+  return ids;
+}
+
+}  // namespace sleigh::server

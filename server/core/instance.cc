@@ -1,0 +1,249 @@
+#include "instance.h"
+
+#include <cmath>
+#include <utility>
+
+namespace sleigh::server {
+namespace {
+
+using models::ParameterError;
+
+struct ModeVisitor {
+  ControlMode operator()(const control::NoGoal&) const { return ControlMode::kNone; }
+  ControlMode operator()(const control::PeriodicGoal&) const { return ControlMode::kPeriodic; }
+  ControlMode operator()(const control::SpeedHeadingGoal&) const { return ControlMode::kSpeedHeading; }
+  ControlMode operator()(const control::PathGoal&) const { return ControlMode::kPath; }
+  ControlMode operator()(const control::WellGoal&) const { return ControlMode::kWell; }
+};
+
+void RequireKnownModel(const std::string& id) {
+  std::string known;
+  for (const auto& info : models::Catalogue()) {
+    if (info.id == id) return;
+    known += (known.empty() ? "" : ", ") + info.id;
+  }
+  throw CommandError(ErrorCode::kUnknownModel, "model: unknown model '" + id + "'; known models are " + known);
+}
+
+// The largest |tau| an open-loop input reaches.
+double PeakTorque(const control::PeriodicTorque& p) { return std::abs(p.tau0) + std::abs(p.A); }
+
+}  // namespace
+
+ControlMode ModeOf(const control::Goal& goal) { return std::visit(ModeVisitor{}, goal); }
+
+Instance::Instance(std::string id, const InstanceSpec& spec, const InstanceDefaults& defaults,
+                   double t0, double wall_now)
+    : id_(std::move(id)), model_id_(spec.model) {
+  RequireKnownModel(spec.model);
+  try {
+    model_ = models::MakeModel(spec.model, spec.params);
+  } catch (const ParameterError& e) {
+    throw FieldError(ErrorCode::kInvalidParameter, "params.", e);
+  }
+  params_ = model_->Params();
+  torque_limit_ = spec.torque_limit.value_or(defaults.torque_limit);
+  command_timeout_ = spec.command_timeout.value_or(defaults.command_timeout);
+  integrator_options_ = defaults.integrator;
+  if (spec.rtol) integrator_options_.rtol = *spec.rtol;
+  if (spec.atol) integrator_options_.atol = *spec.atol;
+  if (spec.max_steps) integrator_options_.max_steps_per_call = *spec.max_steps;
+  try {
+    models::RequirePositive("torque_limit", torque_limit_);
+    models::RequireNonNegative("command_timeout", command_timeout_);
+    sim::Validate(integrator_options_);
+  } catch (const ParameterError& e) {
+    throw FieldError(ErrorCode::kInvalidParameter, "", e);
+  }
+  std::vector<double> x0;
+  try {
+    x0 = models::InitialState(*model_, spec.init);
+  } catch (const ParameterError& e) {
+    throw FieldError(ErrorCode::kInvalidState, "init.", e);
+  }
+  controller_ = MakeControllerFor(*model_, spec.goal, t0);
+  integrator_ = std::make_unique<sim::Integrator>(*model_, integrator_options_);
+  integrator_->Reset(t0, x0);
+  goal_ = spec.goal;
+  mode_ = ModeOf(goal_);
+  spawned_at_ = t0;
+  last_command_wall_ = wall_now;
+  xdot_.resize(model_->nx());
+}
+
+Instance::~Instance() = default;
+
+std::unique_ptr<control::Controller> Instance::MakeControllerFor(const models::Model& model,
+                                                                 const control::Goal& goal,
+                                                                 double t) const {
+  if (std::holds_alternative<control::NoGoal>(goal)) return nullptr;
+  if (!model.actuated())
+    throw CommandError(ErrorCode::kNotActuated,
+                       "goal: model '" + model.info().id + "' has no actuator");
+  const control::PeriodicTorque* open_loop = nullptr;
+  if (const auto* p = std::get_if<control::PeriodicGoal>(&goal)) open_loop = &p->torque;
+  if (const auto* w = std::get_if<control::WellGoal>(&goal)) open_loop = &w->resume;
+  if (open_loop != nullptr && std::isfinite(PeakTorque(*open_loop)) &&
+      PeakTorque(*open_loop) > torque_limit_)
+    throw CommandError(ErrorCode::kTorqueLimit,
+                       "goal: |tau0| + |A| = " + models::FormatValue(PeakTorque(*open_loop)) +
+                           " N m exceeds the instance's torque limit " +
+                           models::FormatValue(torque_limit_) + " N m");
+  try {
+    return control::MakeController(model, goal, t);
+  } catch (const ParameterError& e) {
+    if (e.name() == "goal") throw CommandError(ErrorCode::kInvalidGoal, "goal: " + Reason(e));
+    throw FieldError(ErrorCode::kInvalidGoal, "goal.", e);
+  } catch (const std::exception& e) {
+    throw CommandError(ErrorCode::kInvalidGoal, std::string("goal: ") + e.what());
+  }
+}
+
+bool Instance::CommandTorque(double tau, TorqueSource source, double wall_now) {
+  if (!std::isfinite(tau))
+    throw CommandError(ErrorCode::kInvalidTorque, "tau: must be finite, got " + models::FormatValue(tau));
+  if (!model_->actuated())
+    throw CommandError(ErrorCode::kNotActuated, "tau: model '" + model_id_ + "' has no actuator");
+  if (std::abs(tau) > torque_limit_)
+    throw CommandError(ErrorCode::kTorqueLimit, "tau: |" + models::FormatValue(tau) +
+                                                    "| N m exceeds the instance's limit " +
+                                                    models::FormatValue(torque_limit_) + " N m");
+  if (status_ == InstanceStatus::kFault)
+    throw CommandError(ErrorCode::kFaulted, "instance is in FAULT (" + fault_reason_ + "); reset it first");
+  const bool cancelled = controller_ != nullptr;
+  controller_.reset();
+  goal_ = control::NoGoal{};
+  if (mode_ != ControlMode::kExternal || tau != held_torque_) integrator_->MarkDiscontinuity();
+  mode_ = ControlMode::kExternal;
+  held_torque_ = tau;
+  torque_source_ = source;
+  last_command_wall_ = wall_now;
+  expired_ = false;
+  writer_lost_ = false;
+  return cancelled;
+}
+
+void Instance::SetGoal(const control::Goal& goal, double t) {
+  if (status_ == InstanceStatus::kFault)
+    throw CommandError(ErrorCode::kFaulted, "instance is in FAULT (" + fault_reason_ + "); reset it first");
+  controller_ = MakeControllerFor(*model_, goal, t);
+  goal_ = goal;
+  mode_ = ModeOf(goal);
+  held_torque_ = 0.0;
+  integrator_->MarkDiscontinuity();
+}
+
+void Instance::Reset(const models::ParamMap& init, double t) {
+  std::vector<double> x0;
+  try {
+    x0 = models::InitialState(*model_, init);
+  } catch (const ParameterError& e) {
+    throw FieldError(ErrorCode::kInvalidState, "init.", e);
+  }
+  auto controller = MakeControllerFor(*model_, goal_, t);
+  integrator_->Reset(t, x0);
+  controller_ = std::move(controller);
+  held_torque_ = 0.0;
+  status_ = InstanceStatus::kRunning;
+  fault_reason_.clear();
+}
+
+void Instance::SetParams(const models::ParamMap& params, double t) {
+  if (status_ == InstanceStatus::kFault)
+    throw CommandError(ErrorCode::kFaulted, "instance is in FAULT (" + fault_reason_ + "); reset it first");
+  models::ParamMap merged = params_;
+  for (const auto& [name, value] : params) merged[name] = value;
+  std::unique_ptr<models::Model> model;
+  try {
+    model = models::MakeModel(model_id_, merged);  // an unknown name in `params` throws here
+  } catch (const ParameterError& e) {
+    throw FieldError(ErrorCode::kInvalidParameter, "params.", e);
+  }
+  auto controller = MakeControllerFor(*model, goal_, t);
+  auto integrator = std::make_unique<sim::Integrator>(*model, integrator_options_);
+  integrator->Reset(t, integrator_->state());
+  // Old controller and integrator go before the model they refer to.
+  controller_ = std::move(controller);
+  integrator_ = std::move(integrator);
+  model_ = std::move(model);
+  params_ = model_->Params();
+}
+
+bool Instance::ExpireCommand(double wall_now) {
+  if (mode_ != ControlMode::kExternal || command_timeout_ <= 0.0 || expired_) return false;
+  if (wall_now - last_command_wall_ <= command_timeout_) return false;
+  expired_ = true;
+  if (held_torque_ != 0.0) integrator_->MarkDiscontinuity();
+  held_torque_ = 0.0;
+  return true;
+}
+
+bool Instance::LoseTorqueWriter() {
+  if (mode_ != ControlMode::kExternal || torque_source_ != TorqueSource::kTopic || writer_lost_)
+    return false;
+  writer_lost_ = true;
+  if (held_torque_ != 0.0) integrator_->MarkDiscontinuity();
+  held_torque_ = 0.0;
+  return true;
+}
+
+double Instance::TorqueAt(double t, const double* x) const {
+  if (controller_ != nullptr) return controller_->Torque(t, x);
+  return mode_ == ControlMode::kExternal ? held_torque_ : 0.0;
+}
+
+bool Instance::Advance(double t_to) {
+  if (status_ == InstanceStatus::kFault) return true;
+  try {
+    if (controller_ != nullptr && controller_->Update(integrator_->time(), integrator_->state()))
+      integrator_->MarkDiscontinuity();
+    auto torque = [this](double t, const double* x) { return TorqueAt(t, x); };
+    const sim::AdvanceResult r = integrator_->AdvanceTo(t_to, torque);
+    if (r.ok()) return true;
+    fault_reason_ = r.reason;
+  } catch (const std::exception& e) {
+    fault_reason_ = e.what();
+  }
+  status_ = InstanceStatus::kFault;
+  return false;
+}
+
+StateView Instance::View(uint64_t tick) {
+  StateView v;
+  v.id = &id_;
+  v.seq = tick;
+  v.t = integrator_->time();
+  v.x = integrator_->state();
+  v.nq = model_->nq();
+  v.nv = model_->nv();
+  v.tau = TorqueAt(v.t, v.x);
+  model_->Derivatives(v.x, v.tau, xdot_.data(), &v.lambda);
+  v.energy = model_->Energy(v.x);
+  v.mode = mode_;
+  v.status = status_;
+  return v;
+}
+
+control::ControllerStatus Instance::ControllerStatus() const {
+  return controller_ != nullptr ? controller_->Status() : control::ControllerStatus{};
+}
+
+InstanceSnapshot Instance::Snapshot() const {
+  InstanceSnapshot s;
+  s.id = id_;
+  s.model = model_id_;
+  s.mode = mode_;
+  s.status = status_;
+  s.status_reason = fault_reason_;
+  s.params = params_;
+  const auto& info = model_->info();
+  for (size_t i = 3; i < info.q.size(); ++i) s.shape_names.push_back(info.q[i].name);
+  for (const auto& c : info.v) s.velocity_names.push_back(c.name);
+  s.actuated = model_->actuated();
+  s.torque_limit = torque_limit_;
+  s.command_timeout = command_timeout_;
+  s.spawned_at = spawned_at_;
+  return s;
+}
+
+}  // namespace sleigh::server

@@ -1,0 +1,173 @@
+#include "server_loop.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sleigh::server {
+namespace {
+
+constexpr double kServerInfoPeriod = 1.0;  // [s] wall
+constexpr uint64_t kMaxStep = 1000000;     // ticks in one step request
+
+bool IsWorldControl(const Command& c) {
+  return std::holds_alternative<PauseCommand>(c) || std::holds_alternative<ResumeCommand>(c) ||
+         std::holds_alternative<StepCommand>(c) || std::holds_alternative<SetRateCommand>(c);
+}
+
+}  // namespace
+
+ServerLoop::ServerLoop(const ServerConfig& config, Transport& transport)
+    : start_(std::chrono::steady_clock::now()),
+      world_(config, transport),
+      scheduler_(config.rate_hz, config.rtf, config.as_fast_as_possible, config.start_paused, 0.0) {}
+
+double ServerLoop::Now() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void ServerLoop::Post(Envelope envelope) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    queue_.push_back(std::move(envelope));
+  }
+  wake_.notify_one();
+}
+
+void ServerLoop::Stop() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+}
+
+void ServerLoop::Run() {
+  world_.Emit(Severity::kInfo, EventKind::kServerStarted, ErrorCode::kOk, "",
+              world_.config().name + " started with " + std::to_string(world_.fleet().size()) + " instances",
+              Now());
+  double next_info = 0.0;
+  std::deque<Envelope> batch;
+  for (;;) {
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      for (;;) {
+        if (stop_ || !queue_.empty()) break;
+        const double due = std::min(scheduler_.NextTickAt(), next_info);
+        const double now = Now();
+        if (due <= now) break;
+        wake_.wait_until(lock, start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                            std::chrono::duration<double>(due)));
+      }
+      if (stop_) break;
+      batch.swap(queue_);
+    }
+    for (const Envelope& e : batch) Dispatch(e, Now());
+    batch.clear();
+
+    const double now = Now();
+    if (scheduler_.NextTickAt() <= now) {
+      const double dt = scheduler_.BeginTick(now);
+      world_.Tick(dt, now);
+      scheduler_.EndTick(Now());
+      PublishClock(now);
+      // Step requests are answered when their last tick has run.
+      auto done = [&](const auto& s) { return s.first <= world_.tick(); };
+      for (const auto& s : step_replies_)
+        if (done(s)) world_.Reply(s.second, ReplyData{});
+      step_replies_.erase(std::remove_if(step_replies_.begin(), step_replies_.end(), done), step_replies_.end());
+    }
+    if (now >= next_info) {
+      PublishServerInfo(now);
+      next_info = now + kServerInfoPeriod;
+    }
+  }
+  world_.Emit(Severity::kInfo, EventKind::kServerStopping, ErrorCode::kOk, "", world_.config().name + " stopping",
+              Now());
+}
+
+void ServerLoop::Dispatch(const Envelope& envelope, double now) {
+  if (IsWorldControl(envelope.command)) WorldControl(envelope, now);
+  else world_.Handle(envelope, now);
+}
+
+void ServerLoop::WorldControl(const Envelope& envelope, double now) {
+  const Command& command = envelope.command;
+  std::string what;
+  if (std::holds_alternative<PauseCommand>(command)) {
+    scheduler_.Pause();
+    what = "paused";
+  } else if (std::holds_alternative<ResumeCommand>(command)) {
+    if (scheduler_.paused()) world_.RestartWatchdogs(now);
+    scheduler_.Resume(now);
+    what = "resumed";
+  } else if (const auto* c = std::get_if<StepCommand>(&command)) {
+    if (!scheduler_.paused()) {
+      world_.Reject(envelope.origin, "", {ErrorCode::kBadRequest, "step: the world is running; pause first"}, now);
+      return;
+    }
+    if (c->ticks < 1 || c->ticks > kMaxStep) {
+      world_.Reject(envelope.origin, "",
+                    {ErrorCode::kBadRequest, "step: ticks must be in 1.." + std::to_string(kMaxStep)}, now);
+      return;
+    }
+    const uint64_t target = world_.tick() + scheduler_.pending_steps() + c->ticks;
+    scheduler_.AddSteps(c->ticks);
+    if (envelope.origin) step_replies_.emplace_back(target, *envelope.origin);
+    world_.Emit(Severity::kInfo, EventKind::kWorldChanged, ErrorCode::kOk, "",
+                "step " + std::to_string(c->ticks) + " ticks", now);
+    return;  // replied when the ticks have run
+  } else if (const auto* c = std::get_if<SetRateCommand>(&command)) {
+    const bool bad_rate = !(std::isfinite(c->rate_hz) && c->rate_hz >= 0.0 && c->rate_hz <= 10000.0);
+    const bool bad_rtf = !(std::isfinite(c->rtf) && c->rtf >= 0.0);
+    if (bad_rate || bad_rtf) {
+      world_.Reject(envelope.origin, "",
+                    {ErrorCode::kInvalidParameter,
+                     bad_rate ? "rate_hz: must be in (0, 10000]" : "rtf: must be finite and > 0"},
+                    now);
+      return;
+    }
+    if (c->rate_hz > 0.0) scheduler_.SetRate(c->rate_hz, now);
+    if (c->rtf > 0.0) scheduler_.SetRtf(c->rtf);
+    if (c->mode != TimeMode::kKeep) scheduler_.SetAsFastAsPossible(c->mode == TimeMode::kAsFastAsPossible, now);
+    what = "rate " + models::FormatValue(scheduler_.rate_hz()) + " Hz, rtf " + models::FormatValue(scheduler_.rtf()) +
+           (scheduler_.as_fast_as_possible() ? ", as fast as possible" : ", real time");
+  }
+  world_.Emit(Severity::kInfo, EventKind::kWorldChanged, ErrorCode::kOk, "", what, now);
+  PublishClock(now);
+  PublishServerInfo(now);
+  if (envelope.origin) world_.Reply(*envelope.origin, ReplyData{});
+}
+
+void ServerLoop::PublishClock(double now) {
+  ClockSample c;
+  c.tick = world_.tick();
+  c.sim_time = world_.sim_time();
+  c.wall_time = now;
+  c.rate_hz = scheduler_.rate_hz();
+  c.rtf = scheduler_.rtf();
+  c.paused = scheduler_.paused();
+  c.as_fast_as_possible = scheduler_.as_fast_as_possible();
+  c.missed_ticks = scheduler_.missed_ticks();
+  c.lateness = scheduler_.last_lateness();
+  world_.transport().PublishClock(c);
+}
+
+void ServerLoop::PublishServerInfo(double now) {
+  ServerSnapshot s;
+  s.name = world_.config().name;
+  s.instances = static_cast<int>(world_.fleet().size());
+  s.capacity = world_.config().capacity;
+  s.rate_hz = scheduler_.rate_hz();
+  s.rtf = scheduler_.rtf();
+  s.paused = scheduler_.paused();
+  s.as_fast_as_possible = scheduler_.as_fast_as_possible();
+  s.ticks = scheduler_.ticks();
+  s.missed_ticks = scheduler_.missed_ticks();
+  s.lateness_p50 = scheduler_.LatenessPercentile(0.5);
+  s.lateness_p99 = scheduler_.LatenessPercentile(0.99);
+  s.load = scheduler_.TakeLoad(now);
+  for (const auto& info : models::Catalogue()) s.models.push_back(info.id);
+  world_.transport().PublishServerInfo(s);
+}
+
+}  // namespace sleigh::server

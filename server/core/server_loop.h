@@ -1,0 +1,55 @@
+// The simulation thread of sleighd: owns the World and the Scheduler, and is the only thread
+// that touches them. Other threads (DDS readers, the signal thread) only Post commands or Stop;
+// both wake the loop at once. Commands that arrive before a tick starts apply to that tick's
+// interval (so an external torque takes effect from the tick after its arrival).
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <utility>
+#include <vector>
+
+#include "commands.h"
+#include "config.h"
+#include "scheduler.h"
+#include "transport.h"
+#include "world.h"
+
+namespace sleigh::server {
+
+class ServerLoop {
+ public:
+  ServerLoop(const ServerConfig& config, Transport& transport);
+
+  // Before Run only (the thread that will call Run).
+  World& world() { return world_; }
+
+  void Post(Envelope envelope);  // any thread
+  void Stop();                   // any thread; Run returns after the current tick
+  // Runs until Stop. Publishes a ServerInfo every second and the Clock every tick.
+  void Run();
+
+  // Seconds on the loop's steady clock (0 at construction).
+  double Now() const;
+
+ private:
+  void Dispatch(const Envelope& envelope, double now);
+  void WorldControl(const Envelope& envelope, double now);
+  void PublishClock(double now);
+  void PublishServerInfo(double now);
+
+  const std::chrono::steady_clock::time_point start_;
+  World world_;
+  Scheduler scheduler_;
+  std::vector<std::pair<uint64_t, RequestOrigin>> step_replies_;  // (target tick, who asked)
+
+  std::mutex mu_;
+  std::condition_variable wake_;
+  std::deque<Envelope> queue_;
+  bool stop_ = false;
+};
+
+}  // namespace sleigh::server

@@ -1,0 +1,27 @@
+// The one interface the server core publishes through. The DDS adapter implements it for
+// sleighd (server/dds/); tests/server/ has an in-process fake. All calls come from the
+// simulation thread; implementations must not block for long and must not throw.
+#pragma once
+
+#include <string>
+
+#include "types.h"
+
+namespace sleigh::server {
+
+class Transport {
+ public:
+  virtual ~Transport() = default;
+  virtual void PublishState(const StateView& state) = 0;
+  virtual void PublishInstance(const InstanceSnapshot& instance) = 0;
+  // The instance was killed: its catalogue entry, state and controller status go away.
+  virtual void RemoveInstance(const std::string& id) = 0;
+  virtual void PublishControllerStatus(const std::string& id, double t,
+                                       const control::ControllerStatus& status) = 0;
+  virtual void PublishClock(const ClockSample& clock) = 0;
+  virtual void PublishEvent(const EventRecord& event) = 0;
+  virtual void PublishServerInfo(const ServerSnapshot& info) = 0;
+  virtual void Reply(const RequestOrigin& origin, const ReplyData& reply) = 0;
+};
+
+}  // namespace sleigh::server

@@ -1,0 +1,72 @@
+// An in-process Transport for unit tests of the server core: keeps copies of everything the
+// core publishes, in order.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/transport.h"
+
+namespace sleigh::server::testing {
+
+struct StateCopy {
+  std::string id;
+  uint64_t seq = 0;
+  double t = 0.0;
+  std::vector<double> x;
+  double tau = 0.0, lambda = 0.0, energy = 0.0;
+  ControlMode mode = ControlMode::kNone;
+  InstanceStatus status = InstanceStatus::kRunning;
+};
+
+struct ReplyCopy {
+  RequestOrigin origin;
+  ReplyData data;
+};
+
+class FakeTransport : public Transport {
+ public:
+  void PublishState(const StateView& s) override {
+    states.push_back({*s.id, s.seq, s.t, std::vector<double>(s.x, s.x + s.nq + s.nv), s.tau, s.lambda,
+                      s.energy, s.mode, s.status});
+  }
+  void PublishInstance(const InstanceSnapshot& i) override { catalogue[i.id] = i; }
+  void RemoveInstance(const std::string& id) override {
+    catalogue.erase(id);
+    removed.push_back(id);
+  }
+  void PublishControllerStatus(const std::string& id, double, const control::ControllerStatus&) override {
+    controller_status.push_back(id);
+  }
+  void PublishClock(const ClockSample& c) override { clocks.push_back(c); }
+  void PublishEvent(const EventRecord& e) override { events.push_back(e); }
+  void PublishServerInfo(const ServerSnapshot& s) override { infos.push_back(s); }
+  void Reply(const RequestOrigin& o, const ReplyData& r) override { replies.push_back({o, r}); }
+
+  // States of one instance, in publishing order.
+  std::vector<StateCopy> StatesOf(const std::string& id) const {
+    std::vector<StateCopy> out;
+    for (const auto& s : states)
+      if (s.id == id) out.push_back(s);
+    return out;
+  }
+  // Events of a kind.
+  std::vector<EventRecord> EventsOf(EventKind kind) const {
+    std::vector<EventRecord> out;
+    for (const auto& e : events)
+      if (e.kind == kind) out.push_back(e);
+    return out;
+  }
+
+  std::vector<StateCopy> states;
+  std::map<std::string, InstanceSnapshot> catalogue;
+  std::vector<std::string> removed;
+  std::vector<std::string> controller_status;
+  std::vector<ClockSample> clocks;
+  std::vector<EventRecord> events;
+  std::vector<ServerSnapshot> infos;
+  std::vector<ReplyCopy> replies;
+};
+
+}  // namespace sleigh::server::testing

@@ -1,0 +1,117 @@
+// The simulation thread with a real steady clock (short and bounded): commands posted from
+// another thread are applied before the next tick, pause stops time, step runs exactly N ticks
+// and replies after them, Stop returns promptly.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include "core/server_loop.h"
+#include "fake_transport.h"
+
+namespace sleigh::server {
+namespace {
+
+using namespace std::chrono_literals;
+
+// FakeTransport is touched by the loop thread; the test reads it under this lock.
+class LockedTransport : public testing::FakeTransport {
+ public:
+  void PublishClock(const ClockSample& c) override {
+    std::lock_guard<std::mutex> l(mu);
+    last_clock = c;
+    ++clock_count;
+  }
+  void Reply(const RequestOrigin& o, const ReplyData& r) override {
+    std::lock_guard<std::mutex> l(mu);
+    FakeTransport::Reply(o, r);
+  }
+  void PublishEvent(const EventRecord& e) override {
+    std::lock_guard<std::mutex> l(mu);
+    FakeTransport::PublishEvent(e);
+  }
+  ClockSample Clock() {
+    std::lock_guard<std::mutex> l(mu);
+    return last_clock;
+  }
+  size_t ReplyCount() {
+    std::lock_guard<std::mutex> l(mu);
+    return replies.size();
+  }
+  ReplyData LastReply() {
+    std::lock_guard<std::mutex> l(mu);
+    return replies.back().data;
+  }
+  std::mutex mu;
+  ClockSample last_clock;
+  int clock_count = 0;
+};
+
+template <class F>
+bool WaitFor(F ok, std::chrono::milliseconds limit = 3000ms) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (ok()) return true;
+    std::this_thread::sleep_for(2ms);
+  }
+  return ok();
+}
+
+TEST(ServerLoop, PauseStepResumeAndStop) {
+  ServerConfig config;
+  config.fleet.push_back({});
+  config.fleet[0].id = "a";
+  config.fleet[0].model = "viscous";
+  LockedTransport transport;
+  ServerLoop loop(config, transport);
+  loop.world().SpawnFleet(0.0);
+  std::thread sim([&] { loop.Run(); });
+
+  // Real time at 100 Hz: ticks advance sim time by 10 ms each.
+  ASSERT_TRUE(WaitFor([&] { return transport.Clock().tick >= 10; }));
+  ClockSample c = transport.Clock();
+  EXPECT_NEAR(c.sim_time, 0.01 * static_cast<double>(c.tick), 1e-9);
+
+  loop.Post({PauseCommand{}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 1; }));
+  const uint64_t paused_at = transport.Clock().tick;
+  EXPECT_TRUE(transport.Clock().paused);
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(transport.Clock().tick, paused_at);
+
+  RequestOrigin step_origin;
+  step_origin.seq = 7;
+  loop.Post({StepCommand{5}, step_origin});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 2; }));
+  EXPECT_TRUE(transport.LastReply().result.ok());
+  EXPECT_EQ(transport.LastReply().tick, paused_at + 5);
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(transport.Clock().tick, paused_at + 5);
+
+  loop.Post({ResumeCommand{}, RequestOrigin{}});
+  loop.Post({StepCommand{1}, RequestOrigin{}});  // running: rejected
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 4; }));
+  EXPECT_EQ(transport.LastReply().result.code, ErrorCode::kBadRequest);
+  ASSERT_TRUE(WaitFor([&] { return transport.Clock().tick >= paused_at + 10; }));
+
+  loop.Post({SetRateCommand{0.0, 0.0, TimeMode::kAsFastAsPossible}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.Clock().as_fast_as_possible; }));
+  const uint64_t before = transport.Clock().tick;
+  // As fast as possible: far more than the 100 Hz rate would give in 100 ms.
+  std::this_thread::sleep_for(100ms);
+  EXPECT_GT(transport.Clock().tick, before + 50);
+
+  loop.Post({SetRateCommand{-1.0, 0.0, TimeMode::kKeep}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 6; }));
+  EXPECT_EQ(transport.LastReply().result.code, ErrorCode::kInvalidParameter);
+
+  const auto stop_asked = std::chrono::steady_clock::now();
+  loop.Stop();
+  sim.join();
+  EXPECT_LT(std::chrono::steady_clock::now() - stop_asked, 500ms);
+}
+
+}  // namespace
+}  // namespace sleigh::server

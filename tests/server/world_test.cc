@@ -1,0 +1,368 @@
+// The server core against the in-process fake transport: typed errors that change nothing,
+// zero-order hold of external torque, server-side controllers inside the right-hand side,
+// fail-safes, fault isolation, catalogue changes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/world.h"
+#include "fake_transport.h"
+#include "sleigh/models/model.h"
+#include "sleigh/sim/integrator.h"
+
+namespace sleigh::server {
+namespace {
+
+using testing::FakeTransport;
+
+constexpr double kDt = 0.01;  // [s] one tick at 100 Hz, rtf 1
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+InstanceSpec Spec(const std::string& id, const std::string& model) {
+  InstanceSpec s;
+  s.id = id;
+  s.model = model;
+  return s;
+}
+
+class WorldTest : public ::testing::Test {
+ protected:
+  WorldTest() : world_(config_, transport_) {}
+
+  // Handles a command as a request and returns the reply.
+  ReplyData Request(Command command) {
+    RequestOrigin origin;
+    origin.seq = ++seq_;
+    world_.Handle({std::move(command), origin}, wall_);
+    EXPECT_FALSE(transport_.replies.empty());
+    EXPECT_EQ(transport_.replies.back().origin.seq, seq_);
+    return transport_.replies.back().data;
+  }
+  void Ticks(int n) {
+    for (int i = 0; i < n; ++i) {
+      wall_ += kDt;
+      world_.Tick(kDt, wall_);
+    }
+  }
+  const Instance& Get(const std::string& id) {
+    const Instance* i = world_.fleet().Find(id);
+    EXPECT_NE(i, nullptr) << id;
+    return *i;
+  }
+  std::vector<double> StateOf(const std::string& id) {
+    const Instance& i = Get(id);
+    return std::vector<double>(i.state(), i.state() + i.model().nx());
+  }
+
+  ServerConfig config_;
+  FakeTransport transport_;
+  World world_;
+  uint64_t seq_ = 0;
+  double wall_ = 0.0;
+};
+
+TEST_F(WorldTest, SpawnPublishesTheCatalogueEntryAndRepliesWithTheId) {
+  const ReplyData r = Request(SpawnCommand{Spec("", "viscous")});
+  ASSERT_TRUE(r.result.ok()) << r.result.message;
+  EXPECT_EQ(r.id, "viscous-1");
+  ASSERT_EQ(transport_.catalogue.count("viscous-1"), 1u);
+  const InstanceSnapshot& s = transport_.catalogue["viscous-1"];
+  EXPECT_EQ(s.model, "viscous");
+  EXPECT_EQ(s.velocity_names, (std::vector<std::string>{"u", "omega"}));
+  EXPECT_TRUE(s.shape_names.empty());
+  EXPECT_EQ(s.params.at("c"), 0.5);
+  EXPECT_EQ(s.torque_limit, config_.defaults.torque_limit);
+  EXPECT_EQ(Request(SpawnCommand{Spec("", "viscous")}).id, "viscous-2");
+  EXPECT_EQ(transport_.EventsOf(EventKind::kSpawned).size(), 2u);
+}
+
+// Every rejected spawn leaves the fleet, the catalogue and the other instances as they were.
+TEST_F(WorldTest, BadSpawnsGetTypedErrorsAndChangeNothing) {
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());
+  Ticks(3);
+  const std::vector<double> before = StateOf("a");
+  const size_t catalogue_changes = transport_.catalogue.size();
+
+  auto expect = [&](InstanceSpec spec, ErrorCode code, const std::string& names) {
+    const ReplyData r = Request(SpawnCommand{std::move(spec)});
+    EXPECT_EQ(r.result.code, code) << r.result.message;
+    EXPECT_NE(r.result.message.find(names), std::string::npos) << r.result.message;
+  };
+  expect(Spec("a", "viscous"), ErrorCode::kDuplicateId, "'a'");
+  expect(Spec("b", "hovercraft"), ErrorCode::kUnknownModel, "hovercraft");
+  InstanceSpec bad_m = Spec("b", "viscous");
+  bad_m.params["m"] = -1.0;
+  expect(bad_m, ErrorCode::kInvalidParameter, "params.m: must be > 0");
+  InstanceSpec unknown_param = Spec("b", "viscous");
+  unknown_param.params["mass"] = 1.0;
+  expect(unknown_param, ErrorCode::kInvalidParameter, "params.mass");
+  InstanceSpec bad_init = Spec("b", "viscous");
+  bad_init.init["omega2"] = 1.0;
+  expect(bad_init, ErrorCode::kInvalidState, "init.omega2");
+  InstanceSpec nan_init = Spec("b", "viscous");
+  nan_init.init["u"] = kNaN;
+  expect(nan_init, ErrorCode::kInvalidState, "init.u");
+  expect(Spec("has space", "viscous"), ErrorCode::kInvalidParameter, "id:");
+  expect(Spec(std::string(64, 'x'), "viscous"), ErrorCode::kInvalidParameter, "id:");
+  InstanceSpec bad_limit = Spec("b", "viscous");
+  bad_limit.torque_limit = 0.0;
+  expect(bad_limit, ErrorCode::kInvalidParameter, "torque_limit");
+  InstanceSpec bad_rtol = Spec("b", "viscous");
+  bad_rtol.rtol = 2.0;
+  expect(bad_rtol, ErrorCode::kInvalidParameter, "rtol");
+  InstanceSpec unactuated_goal = Spec("b", "chaplygin");
+  unactuated_goal.goal = control::PeriodicGoal{{1.0, 1.0}};
+  expect(unactuated_goal, ErrorCode::kNotActuated, "actuator");
+  InstanceSpec bad_goal = Spec("b", "viscous");
+  bad_goal.goal = control::SpeedHeadingGoal{-0.2};
+  expect(bad_goal, ErrorCode::kInvalidGoal, "goal.speed");
+  InstanceSpec strong_goal = Spec("b", "viscous");
+  strong_goal.goal = control::PeriodicGoal{{150.0, 1.0}};  // A > the default limit of 100 N m
+  expect(strong_goal, ErrorCode::kTorqueLimit, "limit");
+
+  EXPECT_EQ(world_.fleet().Ids(), std::vector<std::string>{"a"});
+  EXPECT_EQ(transport_.catalogue.size(), catalogue_changes);
+  EXPECT_EQ(StateOf("a"), before);
+  EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 13u);
+}
+
+TEST_F(WorldTest, CapacityIsEnforced) {
+  config_.capacity = 1;
+  World small(config_, transport_);
+  small.Handle({SpawnCommand{Spec("a", "viscous")}, RequestOrigin{}}, 0.0);
+  small.Handle({SpawnCommand{Spec("b", "viscous")}, RequestOrigin{}}, 0.0);
+  EXPECT_EQ(transport_.replies.back().data.result.code, ErrorCode::kCapacity);
+  EXPECT_EQ(small.fleet().size(), 1u);
+}
+
+// A torque command is held from the tick after it arrives: exactly what an offline integration
+// with tau switched at that tick boundary gives (same integrator and the same stop times at
+// every tick, so equal to round-off).
+TEST_F(WorldTest, ExternalTorqueIsAZeroOrderHoldFromTheNextTick) {
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());
+  Ticks(2);
+  ASSERT_TRUE(Request(TorqueCommand{"a", 0.7, TorqueSource::kRequest}).result.ok());
+  EXPECT_EQ(Get("a").mode(), ControlMode::kExternal);
+  EXPECT_EQ(transport_.catalogue["a"].mode, ControlMode::kExternal);
+  Ticks(3);
+
+  const auto model = models::MakeModel("viscous");
+  sim::Integrator offline(*model);
+  offline.Reset(0.0, models::InitialState(*model, {}));
+  auto zero = [](double, const double*) { return 0.0; };
+  auto held = [](double, const double*) { return 0.7; };
+  for (int k = 1; k <= 2; ++k) ASSERT_TRUE(offline.AdvanceTo(k * kDt, zero).ok());
+  offline.MarkDiscontinuity();
+  for (int k = 3; k <= 5; ++k) ASSERT_TRUE(offline.AdvanceTo(k * kDt, held).ok());
+  const std::vector<double> got = StateOf("a");
+  for (int i = 0; i < model->nx(); ++i) EXPECT_NEAR(got[i], offline.state()[i], 1e-12) << i;
+  EXPECT_EQ(transport_.StatesOf("a").back().tau, 0.7);
+}
+
+TEST_F(WorldTest, BadTorqueCommandsAreRejectedAndChangeNothing) {
+  InstanceSpec periodic = Spec("a", "viscous");
+  periodic.goal = control::PeriodicGoal{{2.0, 1.0}};
+  ASSERT_TRUE(Request(SpawnCommand{periodic}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("c", "chaplygin")}).result.ok());
+  Ticks(2);
+  const auto expect = [&](TorqueCommand cmd, ErrorCode code) {
+    const ReplyData r = Request(cmd);
+    EXPECT_EQ(r.result.code, code) << r.result.message;
+  };
+  expect({"a", kNaN, TorqueSource::kRequest}, ErrorCode::kInvalidTorque);
+  expect({"a", std::numeric_limits<double>::infinity(), TorqueSource::kRequest}, ErrorCode::kInvalidTorque);
+  expect({"a", 100.5, TorqueSource::kRequest}, ErrorCode::kTorqueLimit);
+  expect({"nobody", 1.0, TorqueSource::kRequest}, ErrorCode::kUnknownInstance);
+  expect({"c", 1.0, TorqueSource::kRequest}, ErrorCode::kNotActuated);
+  // Still on its periodic goal, untouched.
+  EXPECT_EQ(Get("a").mode(), ControlMode::kPeriodic);
+  EXPECT_TRUE(Get("a").has_controller());
+  EXPECT_EQ(transport_.catalogue["a"].mode, ControlMode::kPeriodic);
+  EXPECT_TRUE(transport_.EventsOf(EventKind::kGoalCancelled).empty());
+  const auto rejected = transport_.EventsOf(EventKind::kCommandRejected);
+  ASSERT_EQ(rejected.size(), 5u);
+  EXPECT_EQ(rejected[0].code, ErrorCode::kInvalidTorque);
+  EXPECT_EQ(rejected[0].id, "a");
+}
+
+TEST_F(WorldTest, TorqueCommandCancelsTheGoalWithAnEvent) {
+  InstanceSpec periodic = Spec("a", "viscous");
+  periodic.goal = control::PeriodicGoal{{2.0, 1.0}};
+  ASSERT_TRUE(Request(SpawnCommand{periodic}).result.ok());
+  ASSERT_TRUE(Request(TorqueCommand{"a", 0.1, TorqueSource::kTopic}).result.ok());
+  EXPECT_EQ(Get("a").mode(), ControlMode::kExternal);
+  EXPECT_FALSE(Get("a").has_controller());
+  const auto cancelled = transport_.EventsOf(EventKind::kGoalCancelled);
+  ASSERT_EQ(cancelled.size(), 1u);
+  EXPECT_NE(cancelled[0].text.find("periodic"), std::string::npos);
+}
+
+// The server-side periodic controller runs inside the right-hand side: the same trajectory as
+// integrating tau(t) = A sin(Omega t) offline in one go (tick boundaries are stop times only).
+TEST_F(WorldTest, ServerSideControllerRunsInsideTheRightHandSide) {
+  InstanceSpec periodic = Spec("a", "viscous");
+  periodic.goal = control::PeriodicGoal{{2.0, 1.0}};
+  ASSERT_TRUE(Request(SpawnCommand{periodic}).result.ok());
+  Ticks(100);
+  const auto model = models::MakeModel("viscous");
+  sim::Integrator offline(*model);
+  offline.Reset(0.0, models::InitialState(*model, {}));
+  auto tau = [](double t, const double*) { return 2.0 * std::sin(t); };
+  for (int k = 1; k <= 100; ++k) ASSERT_TRUE(offline.AdvanceTo(k * kDt, tau).ok());
+  const std::vector<double> got = StateOf("a");
+  for (int i = 0; i < model->nx(); ++i) EXPECT_NEAR(got[i], offline.state()[i], 1e-12) << i;
+  EXPECT_NEAR(transport_.StatesOf("a").back().tau, 2.0 * std::sin(1.0), 1e-12);
+  EXPECT_EQ(transport_.controller_status.size(), 10u);  // every status_decimation = 10 ticks
+}
+
+// One instance that cannot integrate goes to FAULT with CVODE's reason; the other steps on
+// exactly as if it were alone.
+TEST_F(WorldTest, AFaultStopsOnlyThatInstance) {
+  InstanceSpec good = Spec("good", "viscous");
+  good.goal = control::PeriodicGoal{{2.0, 1.0}};
+  InstanceSpec bad = good;
+  bad.id = "bad";
+  bad.max_steps = 1;  // CVODE needs more than one internal step per 10 ms tick: CV_TOO_MUCH_WORK
+  ASSERT_TRUE(Request(SpawnCommand{bad}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{good}).result.ok());
+  Ticks(50);
+
+  EXPECT_EQ(Get("bad").status(), InstanceStatus::kFault);
+  EXPECT_NE(Get("bad").fault_reason().find("CV_TOO_MUCH_WORK"), std::string::npos) << Get("bad").fault_reason();
+  EXPECT_EQ(transport_.catalogue["bad"].status, InstanceStatus::kFault);
+  const auto faults = transport_.EventsOf(EventKind::kFault);
+  ASSERT_EQ(faults.size(), 1u);
+  EXPECT_EQ(faults[0].id, "bad");
+  EXPECT_EQ(faults[0].code, ErrorCode::kFaulted);
+  EXPECT_EQ(transport_.StatesOf("good").size(), 51u);  // spawn + 50 ticks
+  const auto bad_states = transport_.StatesOf("bad");
+  ASSERT_EQ(bad_states.size(), 2u);                   // spawn + the fault
+  EXPECT_EQ(bad_states.back().status, InstanceStatus::kFault);
+
+  FakeTransport alone_transport;
+  World alone(config_, alone_transport);
+  alone.Handle({SpawnCommand{good}, std::nullopt}, 0.0);
+  for (int i = 0; i < 50; ++i) alone.Tick(kDt, 0.0);
+  const Instance* ref = alone.fleet().Find("good");
+  for (int i = 0; i < ref->model().nx(); ++i) EXPECT_EQ(StateOf("good")[i], ref->state()[i]) << i;
+
+  EXPECT_EQ(Request(TorqueCommand{"bad", 0.1, TorqueSource::kRequest}).result.code, ErrorCode::kFaulted);
+  EXPECT_EQ(Request(GoalCommand{"bad", control::NoGoal{}}).result.code, ErrorCode::kFaulted);
+  ASSERT_TRUE(Request(ResetCommand{"bad", {}}).result.ok());
+  EXPECT_EQ(Get("bad").status(), InstanceStatus::kRunning);
+  EXPECT_EQ(transport_.catalogue["bad"].status, InstanceStatus::kRunning);
+}
+
+TEST_F(WorldTest, CommandTimeoutZeroesTheTorqueOnceWithAnEvent) {
+  InstanceSpec spec = Spec("a", "viscous");
+  spec.command_timeout = 0.5;
+  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
+  ASSERT_TRUE(Request(TorqueCommand{"a", 1.0, TorqueSource::kRequest}).result.ok());
+  Ticks(45);  // wall 0.45 s after the command
+  EXPECT_EQ(Get("a").held_torque(), 1.0);
+  EXPECT_TRUE(transport_.EventsOf(EventKind::kCommandTimeout).empty());
+  Ticks(10);  // wall 0.55 s
+  EXPECT_EQ(Get("a").held_torque(), 0.0);
+  EXPECT_EQ(transport_.StatesOf("a").back().tau, 0.0);
+  Ticks(10);
+  EXPECT_EQ(transport_.EventsOf(EventKind::kCommandTimeout).size(), 1u);
+  // A new command re-arms it.
+  ASSERT_TRUE(Request(TorqueCommand{"a", 0.5, TorqueSource::kRequest}).result.ok());
+  EXPECT_EQ(Get("a").held_torque(), 0.5);
+}
+
+TEST_F(WorldTest, LosingTheTorqueWriterZeroesTopicTorqueOnly) {
+  ASSERT_TRUE(Request(SpawnCommand{Spec("topic", "viscous")}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("request", "viscous")}).result.ok());
+  world_.Handle({TorqueCommand{"topic", 1.0, TorqueSource::kTopic}, std::nullopt}, wall_);
+  world_.Handle({TorqueCommand{"request", 1.0, TorqueSource::kRequest}, std::nullopt}, wall_);
+  world_.Handle({TorqueWriterLost{"topic"}, std::nullopt}, wall_);
+  world_.Handle({TorqueWriterLost{"request"}, std::nullopt}, wall_);
+  world_.Handle({TorqueWriterLost{"topic"}, std::nullopt}, wall_);  // once is enough
+  EXPECT_EQ(Get("topic").held_torque(), 0.0);
+  EXPECT_EQ(Get("request").held_torque(), 1.0);
+  const auto lost = transport_.EventsOf(EventKind::kTorqueWriterLost);
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0].id, "topic");
+}
+
+TEST_F(WorldTest, KillRemovesFromTheCatalogue) {
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("b", "chaplygin")}).result.ok());
+  ASSERT_TRUE(Request(KillCommand{"a"}).result.ok());
+  EXPECT_EQ(transport_.removed, std::vector<std::string>{"a"});
+  EXPECT_EQ(transport_.catalogue.count("a"), 0u);
+  EXPECT_EQ(Request(ListCommand{}).ids, std::vector<std::string>{"b"});
+  EXPECT_EQ(Request(KillCommand{"a"}).result.code, ErrorCode::kUnknownInstance);
+  Ticks(1);
+  EXPECT_EQ(transport_.states.back().id, "b");
+}
+
+TEST_F(WorldTest, SetParamsValidatesAndKeepsTheState) {
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());
+  ASSERT_TRUE(Request(TorqueCommand{"a", 1.0, TorqueSource::kRequest}).result.ok());
+  Ticks(10);
+  const std::vector<double> before = StateOf("a");
+  EXPECT_EQ(Request(SetParamsCommand{"a", {{"c", -1.0}}}).result.code, ErrorCode::kInvalidParameter);
+  EXPECT_EQ(Request(SetParamsCommand{"a", {{"mass", 1.0}}}).result.code, ErrorCode::kInvalidParameter);
+  EXPECT_EQ(transport_.catalogue["a"].params.at("c"), 0.5);
+  ASSERT_TRUE(Request(SetParamsCommand{"a", {{"c", 2.0}}}).result.ok());
+  EXPECT_EQ(transport_.catalogue["a"].params.at("c"), 2.0);
+  EXPECT_EQ(transport_.catalogue["a"].params.at("m"), 1.0);
+  EXPECT_EQ(StateOf("a"), before);
+  EXPECT_EQ(Get("a").held_torque(), 1.0);
+  Ticks(1);
+  EXPECT_NEAR(Get("a").time(), 11 * kDt, 1e-12);
+}
+
+TEST_F(WorldTest, ResetReturnsToTheInitialState) {
+  InstanceSpec spec = Spec("a", "chaplygin");
+  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
+  Ticks(20);
+  ASSERT_TRUE(Request(ResetCommand{"a", {{"u", 0.3}}}).result.ok());
+  const auto& model = Get("a").model();
+  std::vector<double> expected = models::InitialState(model, {{"u", 0.3}});
+  EXPECT_EQ(StateOf("a"), expected);
+  EXPECT_EQ(Request(ResetCommand{"a", {{"zeta", 1.0}}}).result.code, ErrorCode::kInvalidState);
+  EXPECT_NEAR(Get("a").time(), 20 * kDt, 1e-12);
+}
+
+TEST_F(WorldTest, StatesArePublishedEveryDecimationTicks) {
+  config_.state_decimation = 5;
+  FakeTransport t;
+  World w(config_, t);
+  w.Handle({SpawnCommand{Spec("a", "viscous")}, std::nullopt}, 0.0);
+  for (int i = 0; i < 20; ++i) w.Tick(kDt, 0.0);
+  const auto states = t.StatesOf("a");
+  ASSERT_EQ(states.size(), 5u);  // spawn + ticks 5, 10, 15, 20
+  EXPECT_EQ(states[1].seq, 5u);
+  EXPECT_EQ(states[4].seq, 20u);
+  EXPECT_NEAR(states[4].t, 0.2, 1e-12);
+}
+
+TEST_F(WorldTest, GoalNoneStopsTheController) {
+  InstanceSpec periodic = Spec("a", "viscous");
+  periodic.goal = control::PeriodicGoal{{2.0, 1.0}};
+  ASSERT_TRUE(Request(SpawnCommand{periodic}).result.ok());
+  ASSERT_TRUE(Request(GoalCommand{"a", control::NoGoal{}}).result.ok());
+  EXPECT_EQ(Get("a").mode(), ControlMode::kNone);
+  Ticks(1);
+  EXPECT_EQ(transport_.StatesOf("a").back().tau, 0.0);
+  EXPECT_EQ(Request(GoalCommand{"nobody", control::NoGoal{}}).result.code, ErrorCode::kUnknownInstance);
+}
+
+TEST_F(WorldTest, SpawnFleetNamesTheBadEntry) {
+  config_.fleet = {Spec("a", "viscous"), Spec("b", "viscous")};
+  config_.fleet[1].params["m"] = 0.0;
+  World w(config_, transport_);
+  try {
+    w.SpawnFleet(0.0);
+    FAIL() << "expected a CommandError";
+  } catch (const CommandError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("fleet[1].params.m: must be > 0", 0), 0u) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace sleigh::server
