@@ -34,8 +34,8 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(models)
 add_subdirectory(idl)
-add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(server)
 
 if(SLEIGH_BUILD_TESTS)
   find_package(GTest REQUIRED)

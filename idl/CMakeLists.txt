@@ -2,8 +2,9 @@
 #   sleigh::idl       idlc-generated C types of sleigh.idl, compiled once with the C compiler
 #                     (the generated .c is not valid C++, guide §1.3). Only the DDS adapter files
 #                     of server/ and client/ include its header.
-#   sleigh::wire      topic names, the one QoS function, participant creation with the built-in
-#                     loopback-only configuration (DDS C API, no generated types).
+#   sleigh::wire      what the DDS adapters of sleighd and of the client library share: topic
+#                     names, the one QoS function, participant creation with the built-in
+#                     loopback-only configuration, control::Goal <-> GoalSpec.
 #   sleigh::protocol  header-only codes (errors, modes, events) shared by the server core and the
 #                     client library; no DDS.
 idlc_generate(TARGET sleigh_idl_generated FILES ${CMAKE_CURRENT_SOURCE_DIR}/sleigh.idl)
@@ -24,8 +25,9 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${loopback_xml})
 file(READ ${loopback_xml} SLEIGH_LOOPBACK_XML)
 configure_file(wire/loopback_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cc @ONLY)
 
-add_library(sleigh_wire STATIC wire/topics.cc wire/participant.cc
+# The part of the DDS adapters that sleighd and the client library share.
+add_library(sleigh_wire STATIC wire/topics.cc wire/participant.cc wire/goal_wire.cc
             ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cc)
 add_library(sleigh::wire ALIAS sleigh_wire)
 target_include_directories(sleigh_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sleigh_wire PUBLIC CycloneDDS::ddsc PRIVATE sleigh::warnings)
+target_link_libraries(sleigh_wire PUBLIC sleigh::idl sleigh::models CycloneDDS::ddsc PRIVATE sleigh::warnings)

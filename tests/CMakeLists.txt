@@ -61,9 +61,15 @@ set_tests_properties(cli.analyze PROPERTIES LABELS cli)
 
 sleigh_add_test(server_core_test
   SOURCES server/world_test.cc server/scheduler_test.cc server/server_loop_test.cc
-  LIBS sleigh::server_core
+          server/config_json_test.cc
+  LIBS sleigh::server_core sleigh_server_config
   LABELS server)
 target_include_directories(server_core_test PRIVATE server)
+
+sleigh_add_test(goal_wire_test
+  SOURCES wire/goal_wire_test.cc
+  LIBS sleigh::wire
+  LABELS unit)
 
 sleigh_add_dds_test(wire_test
   SOURCES wire/wire_test.cc

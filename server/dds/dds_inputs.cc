@@ -1,0 +1,131 @@
+#include "dds_inputs.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cstring>
+#include <stdexcept>
+
+#include "sleigh/wire/participant.h"
+#include "sleigh/wire/topics.h"
+#include "translate.h"
+
+namespace sleigh::server::dds {
+namespace {
+
+using wire::Endpoint;
+using wire::Topic;
+
+constexpr int kBatch = 64;  // samples taken per call
+
+dds_entity_t MakeReader(dds_entity_t participant, dds_entity_t subscriber, Topic t,
+                        const dds_topic_descriptor_t* desc) {
+  auto topic_qos = wire::MakeQos(t, Endpoint::kTopic);
+  const dds_entity_t topic = dds_create_topic(participant, desc, wire::TopicName(t), topic_qos.get(), nullptr);
+  if (topic < 0)
+    throw std::runtime_error(std::string("cannot create topic ") + wire::TopicName(t) + ": " + wire::DdsError(topic));
+  auto qos = wire::MakeQos(t, Endpoint::kReader);
+  const dds_entity_t reader = dds_create_reader(subscriber, topic, qos.get(), nullptr);
+  if (reader < 0)
+    throw std::runtime_error(std::string("cannot create reader for ") + wire::TopicName(t) + ": " +
+                             wire::DdsError(reader));
+  return reader;
+}
+
+// Takes everything available from `reader` in batches and calls f(sample, info) for each.
+template <class Sample, class F>
+void TakeAll(dds_entity_t reader, F f) {
+  for (;;) {
+    void* buf[kBatch] = {nullptr};
+    dds_sample_info_t info[kBatch];
+    const int n = dds_take(reader, buf, info, kBatch, kBatch);
+    if (n <= 0) return;
+    for (int i = 0; i < n; ++i) f(*static_cast<const Sample*>(buf[i]), info[i]);
+    dds_return_loan(reader, buf, n);
+    if (n < kBatch) return;
+  }
+}
+
+}  // namespace
+
+DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post post)
+    : server_(std::move(server_name)), post_(std::move(post)) {
+  subscriber_ = dds_create_subscriber(participant, nullptr, nullptr);
+  if (subscriber_ < 0) throw std::runtime_error("cannot create subscriber: " + wire::DdsError(subscriber_));
+  request_ = MakeReader(participant, subscriber_, Topic::kRequest, &sleigh_Request_desc);
+  torque_ = MakeReader(participant, subscriber_, Topic::kTorque, &sleigh_TorqueCommand_desc);
+  goal_ = MakeReader(participant, subscriber_, Topic::kGoal, &sleigh_Goal_desc);
+  waitset_ = dds_create_waitset(participant);
+  guard_ = dds_create_guardcondition(participant);
+  if (waitset_ < 0 || guard_ < 0) throw std::runtime_error("cannot create the input waitset");
+  // Wake on any sample, data or instance-state change (torque NOT_ALIVE_NO_WRITERS).
+  for (dds_entity_t reader : {request_, torque_, goal_}) {
+    const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
+    if (cond < 0 || dds_waitset_attach(waitset_, cond, reader) < 0)
+      throw std::runtime_error("cannot attach a read condition");
+  }
+  if (dds_waitset_attach(waitset_, guard_, guard_) < 0) throw std::runtime_error("cannot attach the guard");
+}
+
+DdsInputs::~DdsInputs() {
+  Stop();
+  dds_delete(waitset_);
+  dds_delete(guard_);
+  dds_delete(subscriber_);
+}
+
+void DdsInputs::Start() { thread_ = std::thread([this] { Run(); }); }
+
+void DdsInputs::Stop() {
+  if (!thread_.joinable()) return;
+  dds_set_guardcondition(guard_, true);
+  thread_.join();
+}
+
+void DdsInputs::Run() {
+  for (;;) {
+    dds_attach_t triggered[4];
+    const dds_return_t n = dds_waitset_wait(waitset_, triggered, 4, DDS_INFINITY);
+    if (n < 0) {
+      spdlog::error("input waitset failed: {}", wire::DdsError(n));
+      return;
+    }
+    bool stop = false;
+    for (dds_return_t i = 0; i < n; ++i) {
+      const auto which = static_cast<dds_entity_t>(triggered[i]);
+      if (which == guard_) stop = true;
+      else if (which == request_) TakeRequests();
+      else if (which == torque_) TakeTorque();
+      else if (which == goal_) TakeGoals();
+    }
+    if (stop) return;
+  }
+}
+
+void DdsInputs::TakeRequests() {
+  TakeAll<sleigh_Request>(request_, [&](const sleigh_Request& r, const dds_sample_info_t& info) {
+    if (!info.valid_data) return;
+    if (r.server[0] != '\0' && server_ != r.server) return;  // addressed to another server
+    spdlog::debug("request seq {} op {}", r.seq, static_cast<int>(r.body._d));
+    post_(FromWire(r));
+  });
+}
+
+void DdsInputs::TakeTorque() {
+  TakeAll<sleigh_TorqueCommand>(torque_, [&](const sleigh_TorqueCommand& t, const dds_sample_info_t& info) {
+    if (info.valid_data) {
+      post_(FromWire(t));
+    } else if (info.instance_state != DDS_IST_ALIVE) {
+      spdlog::debug("torque writer of '{}' gone ({})", t.id,
+                    info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "disposed" : "no writers");
+      post_({TorqueWriterLost{t.id}, std::nullopt});
+    }
+  });
+}
+
+void DdsInputs::TakeGoals() {
+  TakeAll<sleigh_Goal>(goal_, [&](const sleigh_Goal& g, const dds_sample_info_t& info) {
+    if (info.valid_data) post_(FromWire(g));
+  });
+}
+
+}  // namespace sleigh::server::dds

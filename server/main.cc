@@ -1,0 +1,171 @@
+// sleighd: hosts a fleet of simulated sleighs in real time and serves it over DDS.
+// Wires the config, the core (ServerLoop on this thread), the DDS adapter and the signals.
+// See --help.
+#include <pthread.h>
+#include <signal.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <thread>
+
+#include "config_json.h"
+#include "core/server_loop.h"
+#include "dds/dds_inputs.h"
+#include "dds/dds_transport.h"
+#include "sleigh/wire/participant.h"
+
+namespace {
+
+const char* kUsage = R"(usage: sleighd [options]
+
+Hosts a fleet of sleigh simulations stepping in real time and serves it over DDS
+(topics sleigh/*; see README). With no --config: the built-in default fleet.
+
+options:
+  --config FILE       JSON configuration (fleet, rate, real-time factor, limits, DDS);
+                      validated at load, errors name the field
+  --domain N          DDS domain id (default 0, or the config's dds.domain)
+  --name NAME         server name on the wire (default sleighd)
+  --log-level LEVEL   trace | debug | info | warn | error | off (default info)
+  --print-config      print the effective fleet and settings, then exit
+  -h, --help
+
+DDS configuration: the config's dds.config, else CYCLONEDDS_URI, else a built-in
+loopback-only configuration (no traffic leaves localhost).
+SIGINT / SIGTERM: clean shutdown (the fleet disappears from sleigh/instances).
+exit status: 0 after a clean shutdown, 2 bad arguments or configuration, 1 failure.
+)";
+
+struct Options {
+  std::string config_path;
+  int domain = -1;
+  std::string name;
+  std::string log_level = "info";
+  bool print_config = false;
+};
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+Options ParseArgs(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--config") o.config_path = value();
+    else if (a == "--domain") {
+      const std::string v = value();
+      char* end = nullptr;
+      const long d = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || d < 0 || d > 230) throw UsageError("--domain must be an integer in 0..230");
+      o.domain = static_cast<int>(d);
+    } else if (a == "--name") o.name = value();
+    else if (a == "--log-level") o.log_level = value();
+    else if (a == "--print-config") o.print_config = true;
+    else throw UsageError("unknown option '" + a + "' (try --help)");
+  }
+  if (spdlog::level::from_str(o.log_level) == spdlog::level::off && o.log_level != "off")
+    throw UsageError("--log-level must be trace, debug, info, warn, error or off");
+  return o;
+}
+
+void PrintConfig(const sleigh::server::ServerConfig& c) {
+  std::printf("name %s, domain %d, %g Hz, rtf %g%s%s, state every %d ticks\n", c.name.c_str(), c.domain, c.rate_hz,
+              c.rtf, c.as_fast_as_possible ? ", as fast as possible" : "", c.start_paused ? ", paused" : "",
+              c.state_decimation);
+  for (const auto& s : c.fleet)
+    std::printf("  %-12s %-14s goal %s\n", s.id.c_str(), s.model.c_str(), sleigh::control::GoalKind(s.goal).c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace sleigh;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+  }
+  // Signals are only waited for by one thread (below), never handled asynchronously: block them
+  // here, before any thread exists, so every thread DDS starts inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  server::ServerConfig config;
+  Options options;
+  try {
+    options = ParseArgs(argc, argv);
+    spdlog::set_default_logger(spdlog::stderr_color_mt("sleighd"));
+    spdlog::set_level(spdlog::level::from_str(options.log_level));
+    spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
+    if (options.config_path.empty()) {
+      std::vector<std::string> notes;
+      config = server::DefaultConfig(&notes);
+      for (const auto& n : notes) spdlog::warn("default fleet: {}", n);
+    } else {
+      config = server::LoadConfig(options.config_path);
+    }
+    if (options.domain >= 0) config.domain = options.domain;
+    if (!options.name.empty()) config.name = options.name;
+    server::Validate(config);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "sleighd: error: %s\n", e.what());
+    return 2;
+  } catch (const server::ConfigError& e) {
+    std::fprintf(stderr, "sleighd: error: %s\n", e.what());
+    return 2;
+  } catch (const models::ParameterError& e) {
+    std::fprintf(stderr, "sleighd: error: %s\n", e.what());
+    return 2;
+  }
+  if (options.print_config) {
+    PrintConfig(config);
+    return 0;
+  }
+
+  try {
+    wire::Participant participant(config.domain, config.dds_config);
+    spdlog::info("DDS domain {} ({})", config.domain, participant.config());
+    server::dds::DdsTransport transport(participant.handle(), config.name);
+    server::ServerLoop loop(config, transport);
+    try {
+      loop.world().SpawnFleet(loop.Now());
+    } catch (const server::CommandError& e) {
+      std::fprintf(stderr, "sleighd: error: %s\n", e.what());
+      return 2;
+    }
+    server::dds::DdsInputs inputs(participant.handle(), config.name,
+                                  [&loop](server::Envelope e) { loop.Post(std::move(e)); });
+    std::thread signal_thread([&] {
+      int sig = 0;
+      sigwait(&signals, &sig);
+      spdlog::info("{}: shutting down", sig == SIGINT ? "SIGINT" : "SIGTERM");
+      loop.Stop();
+    });
+    inputs.Start();
+    spdlog::info("{} serving {} instances at {} Hz, rtf {}", config.name, loop.world().fleet().size(), config.rate_hz,
+                 config.rtf);
+    loop.Run();
+    inputs.Stop();
+    signal_thread.join();
+    if (transport.write_failures() > 0) spdlog::warn("{} DDS writes failed during the run", transport.write_failures());
+    spdlog::info("stopped cleanly");
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,71 @@
+// sleighd's JSON config: values land in the struct, and every mistake is reported at load with
+// the field's path.
+#include <gtest/gtest.h>
+
+#include "config_json.h"
+
+namespace sleigh::server {
+namespace {
+
+std::string ErrorOf(const std::string& json) {
+  try {
+    ParseConfig(json, "/etc/sleigh");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ConfigJson, ReadsEveryField) {
+  const ServerConfig c = ParseConfig(R"({
+    "name": "lab", "rate_hz": 50, "rtf": 2, "as_fast_as_possible": true, "paused": true,
+    "state_decimation": 2, "status_decimation": 5, "capacity": 10,
+    "defaults": {"torque_limit": 5, "command_timeout": 0.5, "rtol": 1e-7, "atol": 1e-9, "max_steps": 500},
+    "dds": {"domain": 3, "config": "loop.xml"},
+    "fleet": [
+      {"id": "v1", "model": "viscous", "params": {"c": 1}, "init": {"u": 0.1}, "torque_limit": 2,
+       "command_timeout": 0, "goal": "periodic:A=1,Omega=2"},
+      {"model": "chaplygin"}
+    ]})", "/etc/sleigh");
+  EXPECT_EQ(c.name, "lab");
+  EXPECT_EQ(c.rate_hz, 50.0);
+  EXPECT_EQ(c.rtf, 2.0);
+  EXPECT_TRUE(c.as_fast_as_possible);
+  EXPECT_TRUE(c.start_paused);
+  EXPECT_EQ(c.state_decimation, 2);
+  EXPECT_EQ(c.capacity, 10);
+  EXPECT_EQ(c.defaults.torque_limit, 5.0);
+  EXPECT_EQ(c.defaults.integrator.max_steps_per_call, 500);
+  EXPECT_EQ(c.domain, 3);
+  EXPECT_EQ(c.dds_config, "/etc/sleigh/loop.xml");
+  ASSERT_EQ(c.fleet.size(), 2u);
+  EXPECT_EQ(c.fleet[0].params.at("c"), 1.0);
+  EXPECT_EQ(c.fleet[0].init.at("u"), 0.1);
+  EXPECT_EQ(*c.fleet[0].torque_limit, 2.0);
+  ASSERT_TRUE(std::holds_alternative<control::PeriodicGoal>(c.fleet[0].goal));
+  EXPECT_EQ(std::get<control::PeriodicGoal>(c.fleet[0].goal).torque.Omega, 2.0);
+  EXPECT_TRUE(c.fleet[1].id.empty());
+}
+
+TEST(ConfigJson, ErrorsNameTheField) {
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous"}, {"model": "viscous", "params": {"m": -1}}]})"),
+            "fleet[1].params.m: must be > 0, got -1");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "parms": {}}]})").rfind("fleet[0].parms: unknown key", 0), 0u);
+  EXPECT_EQ(ErrorOf(R"({"rate_hz": "fast"})"), "rate_hz: must be a number");
+  EXPECT_EQ(ErrorOf(R"({"rate_hz": 0})"), "rate_hz: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf(R"({"defaults": {"rtol": 3}})"), "defaults.rtol: must be in (0, 1)");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a"}]})"), "fleet[0].model: is required");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "hovercraft"}]})").rfind("fleet[0].model: unknown model 'hovercraft'", 0), 0u);
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "init": {"q": 1}}]})").rfind("fleet[0].init.q:", 0), 0u);
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "speed:v=-1"}]})").rfind("fleet[0].goal:", 0), 0u);
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "chaplygin", "goal": "periodic:A=1,Omega=1"}]})"),
+            "fleet[0].goal: model 'chaplygin' has no actuator");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a", "model": "viscous"}, {"id": "a", "model": "viscous"}]})"),
+            "fleet[1].id: 'a' appears twice in the fleet");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a b", "model": "viscous"}]})").rfind("fleet[0].id:", 0), 0u);
+  EXPECT_EQ(ErrorOf(R"({"dds": {"domain": 300}})"), "domain: must be in 0..230");
+  EXPECT_EQ(ErrorOf("{").rfind("not valid JSON", 0), 0u);
+}
+
+}  // namespace
+}  // namespace sleigh::server
