@@ -77,4 +77,9 @@ sleigh_add_dds_test(wire_test
   LABELS dds)
 target_compile_definitions(wire_test PRIVATE SLEIGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+sleigh_add_dds_test(client_test
+  SOURCES client/client_test.cc
+  LIBS sleigh::client sleigh_server_dds
+  LABELS dds)
+
 add_subdirectory(bench)

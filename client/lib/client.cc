@@ -1,0 +1,536 @@
+#include "sleigh/client/client.h"
+
+#include <dds/dds.h>
+
+#include <algorithm>
+#include <limits>
+#include <array>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+
+#include "convert.h"
+#include "sleigh/wire/goal_wire.h"
+#include "sleigh/wire/participant.h"
+#include "sleigh/wire/topics.h"
+
+namespace sleigh::client {
+
+std::vector<std::string> InstanceInfo::StateNames() const {
+  std::vector<std::string> names{"x", "y", "theta"};
+  names.insert(names.end(), shape_names.begin(), shape_names.end());
+  names.insert(names.end(), velocity_names.begin(), velocity_names.end());
+  return names;
+}
+
+namespace {
+
+using Clock_ = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+using wire::Endpoint;
+using wire::Topic;
+
+dds_duration_t Nanos(Clock_::duration d) {
+  return std::max<dds_duration_t>(0, std::chrono::duration_cast<std::chrono::nanoseconds>(d).count());
+}
+
+dds_entity_t MakeTopic(dds_entity_t pp, Topic t, const dds_topic_descriptor_t* desc) {
+  auto qos = wire::MakeQos(t, Endpoint::kTopic);
+  const dds_entity_t topic = dds_create_topic(pp, desc, wire::TopicName(t), qos.get(), nullptr);
+  if (topic < 0)
+    throw std::runtime_error(std::string("cannot create topic ") + wire::TopicName(t) + ": " + wire::DdsError(topic));
+  return topic;
+}
+
+dds_entity_t MakeReader(dds_entity_t pp, dds_entity_t topic, Topic t, int depth = 0) {
+  auto qos = wire::MakeQos(t, Endpoint::kReader);
+  if (depth > 1) dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, depth);
+  const dds_entity_t r = dds_create_reader(pp, topic, qos.get(), nullptr);
+  if (r < 0) throw std::runtime_error(std::string("cannot create reader for ") + wire::TopicName(t) + ": " + wire::DdsError(r));
+  return r;
+}
+
+// Checks that a string fits its IDL bound, so that nothing is cut silently.
+void Fits(const std::string& field, const std::string& text, size_t bound) {
+  if (text.size() > bound)
+    throw RequestError(ErrorCode::kInvalidParameter, field + ": longer than " + std::to_string(bound) + " characters");
+}
+std::vector<sleigh_NamedValue> Values(const std::string& field, const models::ParamMap& values) {
+  if (values.size() > 32) throw RequestError(ErrorCode::kInvalidParameter, field + ": at most 32 entries");
+  for (const auto& [name, value] : values) Fits(field + "." + name, name, 31);
+  return wire::ToWire(values);
+}
+
+// A stream over one reader: a waitset with a read condition; `convert` returns nullopt to skip
+// a sample (invalid data, another instance).
+template <class T, class Sample>
+class DdsSource final : public Stream<T>::Source {
+ public:
+  using Convert = std::function<std::optional<T>(const Sample&, const dds_sample_info_t&)>;
+  DdsSource(dds_entity_t pp, dds_entity_t reader, Convert convert) : reader_(reader), convert_(std::move(convert)) {
+    waitset_ = dds_create_waitset(pp);
+    const dds_entity_t cond = dds_create_readcondition(reader_, DDS_ANY_STATE);
+    if (waitset_ < 0 || cond < 0 || dds_waitset_attach(waitset_, cond, 0) < 0)
+      throw std::runtime_error("cannot create a waitset for a stream");
+  }
+  ~DdsSource() override {
+    dds_delete(waitset_);
+    dds_delete(reader_);
+  }
+  std::optional<T> Next(milliseconds timeout) override {
+    const auto deadline = Clock_::now() + timeout;
+    for (;;) {
+      if (!queue_.empty()) {
+        T v = std::move(queue_.front());
+        queue_.pop_front();
+        return v;
+      }
+      Take();
+      if (!queue_.empty()) continue;
+      const auto left = deadline - Clock_::now();
+      if (left <= Clock_::duration::zero()) return std::nullopt;
+      dds_waitset_wait(waitset_, nullptr, 0, Nanos(left));
+    }
+  }
+
+ private:
+  void Take() {
+    constexpr int kBatch = 256;
+    void* buf[kBatch] = {nullptr};
+    dds_sample_info_t info[kBatch];
+    const int n = dds_take(reader_, buf, info, kBatch, kBatch);
+    for (int i = 0; i < n; ++i)
+      if (auto v = convert_(*static_cast<const Sample*>(buf[i]), info[i])) queue_.push_back(std::move(*v));
+    if (n > 0) dds_return_loan(reader_, buf, n);
+  }
+
+  dds_entity_t reader_;
+  dds_entity_t waitset_ = 0;
+  Convert convert_;
+  std::deque<T> queue_;
+};
+
+// Data samples only, optionally of one instance.
+template <class T, class Sample>
+typename DdsSource<T, Sample>::Convert DataOf(const std::string& id) {
+  return [id](const Sample& s, const dds_sample_info_t& info) -> std::optional<T> {
+    if (!info.valid_data || (!id.empty() && id != s.id)) return std::nullopt;
+    return detail::FromWire(s);
+  };
+}
+
+struct ReplyResult {
+  std::string id;
+  std::vector<std::string> ids;
+  uint64_t tick = 0;
+  std::string server;
+};
+
+}  // namespace
+
+struct TorqueWriter::Impl {
+  dds_entity_t writer = 0;
+  std::string id;
+  double lease = 0.0;
+  uint64_t seq = 0;
+};
+
+TorqueWriter::TorqueWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+TorqueWriter::~TorqueWriter() { dds_delete(impl_->writer); }
+
+void TorqueWriter::Send(double tau, uint64_t answers) {
+  sleigh_TorqueCommand c{};
+  wire::CopyBounded(c.id, impl_->id);
+  c.tau = tau;
+  c.seq = ++impl_->seq;
+  c.answers = answers;
+  const dds_return_t rc = dds_write(impl_->writer, &c);
+  if (rc != DDS_RETCODE_OK) throw std::runtime_error("torque write failed: " + wire::DdsError(rc));
+}
+
+void TorqueWriter::AssertAlive() { dds_assert_liveliness(impl_->writer); }
+const std::string& TorqueWriter::id() const { return impl_->id; }
+double TorqueWriter::lease() const { return impl_->lease; }
+
+struct Client::Impl {
+  explicit Impl(ClientOptions o) : options(std::move(o)), participant(options.domain, options.dds_config) {
+    const dds_entity_t pp = participant.handle();
+    request_topic = MakeTopic(pp, Topic::kRequest, &sleigh_Request_desc);
+    reply_topic = MakeTopic(pp, Topic::kReply, &sleigh_Reply_desc);
+    state_topic = MakeTopic(pp, Topic::kState, &sleigh_State_desc);
+    instances_topic = MakeTopic(pp, Topic::kInstances, &sleigh_InstanceInfo_desc);
+    torque_topic = MakeTopic(pp, Topic::kTorque, &sleigh_TorqueCommand_desc);
+    events_topic = MakeTopic(pp, Topic::kEvents, &sleigh_Event_desc);
+    clock_topic = MakeTopic(pp, Topic::kClock, &sleigh_Clock_desc);
+    controller_topic = MakeTopic(pp, Topic::kController, &sleigh_ControllerStatus_desc);
+    servers_topic = MakeTopic(pp, Topic::kServers, &sleigh_ServerInfo_desc);
+
+    auto wqos = wire::MakeQos(Topic::kRequest, Endpoint::kWriter);
+    request_writer = dds_create_writer(pp, request_topic, wqos.get(), nullptr);
+    if (request_writer < 0) throw std::runtime_error("cannot create the request writer: " + wire::DdsError(request_writer));
+    dds_guid_t g;
+    if (dds_get_guid(request_writer, &g) != DDS_RETCODE_OK) throw std::runtime_error("cannot read the writer GUID");
+    std::copy(std::begin(g.v), std::end(g.v), guid.begin());
+    reply_reader = MakeReader(pp, reply_topic, Topic::kReply);
+    reply_waitset = dds_create_waitset(pp);
+    const dds_entity_t cond = dds_create_readcondition(reply_reader, DDS_ANY_STATE);
+    if (reply_waitset < 0 || cond < 0 || dds_waitset_attach(reply_waitset, cond, 0) < 0)
+      throw std::runtime_error("cannot create the reply waitset");
+    // Transient-local readers made now, so the fleet and the server are known by first use.
+    catalogue_reader = MakeReader(pp, instances_topic, Topic::kInstances);
+    servers_reader = MakeReader(pp, servers_topic, Topic::kServers);
+  }
+
+  // Sends one request and waits for its reply. Throws RequestError.
+  ReplyResult Call(sleigh_RequestBody body) {
+    std::lock_guard<std::mutex> lock(mu);
+    const auto deadline = Clock_::now() + options.timeout;
+    if (!connected) Connect(deadline);
+    const uint64_t seq = Send(body);
+    if (auto r = Await(seq, deadline)) return *r;
+    throw RequestError(ErrorCode::kTimeout, "no reply from sleighd within " + Seconds(options.timeout) +
+                                                " (DDS domain " + std::to_string(options.domain) + ")");
+  }
+
+  uint64_t Send(const sleigh_RequestBody& body) {
+    sleigh_Request r{};
+    std::copy(guid.begin(), guid.end(), std::begin(r.client));
+    r.seq = ++seq;
+    wire::CopyBounded(r.server, options.server);
+    r.body = body;
+    const dds_return_t rc = dds_write(request_writer, &r);
+    if (rc != DDS_RETCODE_OK) throw RequestError(ErrorCode::kInternal, "request write failed: " + wire::DdsError(rc));
+    return r.seq;
+  }
+
+  // The reply to `seq`, or nullopt at the deadline. Replies to other clients and stale ones are
+  // dropped. Throws RequestError for an error reply.
+  std::optional<ReplyResult> Await(uint64_t want, Clock_::time_point deadline) {
+    for (;;) {
+      std::optional<ReplyResult> result;
+      std::optional<RequestError> error;
+      void* buf[16] = {nullptr};
+      dds_sample_info_t info[16];
+      int n;
+      while ((n = dds_take(reply_reader, buf, info, 16, 16)) > 0) {
+        for (int i = 0; i < n; ++i) {
+          const auto& r = *static_cast<const sleigh_Reply*>(buf[i]);
+          if (!info[i].valid_data || r.seq != want || !std::equal(guid.begin(), guid.end(), std::begin(r.client)))
+            continue;
+          if (result || error) continue;  // a second server answered too
+          if (r.code != sleigh_ERR_OK) {
+            error.emplace(static_cast<ErrorCode>(r.code), r.message);
+          } else {
+            ReplyResult out;
+            out.id = r.id;
+            for (uint32_t k = 0; k < r.ids._length; ++k) out.ids.emplace_back(r.ids._buffer[k]);
+            out.tick = r.tick;
+            out.server = r.server;
+            result = out;
+          }
+        }
+        dds_return_loan(reply_reader, buf, n);
+      }
+      if (error) throw *error;
+      if (result) {
+        answering_server = result->server;
+        return result;
+      }
+      const auto left = deadline - Clock_::now();
+      if (left <= Clock_::duration::zero()) return std::nullopt;
+      dds_waitset_wait(reply_waitset, nullptr, 0, Nanos(left));
+    }
+  }
+
+  // Waits until a server's request reader and reply writer are matched, then until it has
+  // answered one idempotent LIST: only then is our reply reader known to its reply writer (a
+  // reply written before that would be lost, the topics are volatile).
+  void Connect(Clock_::time_point deadline) {
+    for (;;) {
+      dds_publication_matched_status_t pub;
+      dds_subscription_matched_status_t sub;
+      dds_get_publication_matched_status(request_writer, &pub);
+      dds_get_subscription_matched_status(reply_reader, &sub);
+      if (pub.current_count > 0 && sub.current_count > 0) break;
+      if (Clock_::now() >= deadline)
+        throw RequestError(ErrorCode::kTimeout, "no sleighd found on DDS domain " + std::to_string(options.domain) +
+                                                    " within " + Seconds(options.timeout));
+      std::this_thread::sleep_for(milliseconds(5));
+    }
+    sleigh_RequestBody ping{};
+    ping._d = sleigh_OP_LIST;
+    for (;;) {
+      const uint64_t s = Send(ping);
+      const auto retry = std::min(deadline, Clock_::now() + milliseconds(200));
+      if (Await(s, retry)) break;
+      if (Clock_::now() >= deadline)
+        throw RequestError(ErrorCode::kTimeout, "sleighd on DDS domain " + std::to_string(options.domain) +
+                                                    " did not answer within " + Seconds(options.timeout));
+    }
+    connected = true;
+  }
+
+  static std::string Seconds(milliseconds d) { return models::FormatValue(static_cast<double>(d.count()) / 1000.0) + " s"; }
+
+  // Alive catalogue entries currently held by the reader.
+  std::map<std::string, InstanceInfo> CatalogueNow() {
+    std::map<std::string, InstanceInfo> out;
+    std::vector<void*> buf(16384, nullptr);
+    std::vector<dds_sample_info_t> info(buf.size());
+    const uint32_t mask = DDS_ANY_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ALIVE_INSTANCE_STATE;
+    const int n = dds_read_mask(catalogue_reader, buf.data(), info.data(), buf.size(), static_cast<uint32_t>(buf.size()), mask);
+    for (int i = 0; i < n; ++i)
+      if (info[i].valid_data) {
+        InstanceInfo entry = detail::FromWire(*static_cast<const sleigh_InstanceInfo*>(buf[i]));
+        if (options.server.empty() || entry.server == options.server) out[entry.id] = std::move(entry);
+      }
+    if (n > 0) dds_return_loan(catalogue_reader, buf.data(), n);
+    return out;
+  }
+
+  ClientOptions options;
+  wire::Participant participant;
+  dds_entity_t request_topic = 0, reply_topic = 0, state_topic = 0, instances_topic = 0, torque_topic = 0,
+               events_topic = 0, clock_topic = 0, controller_topic = 0, servers_topic = 0;
+  dds_entity_t request_writer = 0, reply_reader = 0, reply_waitset = 0, catalogue_reader = 0, servers_reader = 0;
+  std::array<uint8_t, 16> guid{};
+  std::mutex mu;
+  uint64_t seq = 0;
+  bool connected = false;
+  std::string answering_server;
+};
+
+Client::Client(ClientOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
+Client::~Client() = default;
+int Client::domain() const { return impl_->options.domain; }
+
+std::string Client::Spawn(const SpawnOptions& o) {
+  Fits("id", o.id, 63);
+  Fits("model", o.model, 31);
+  auto params = Values("params", o.params);
+  auto init = Values("init", o.init);
+  wire::WireGoal goal;
+  try {
+    wire::ToWire(o.goal, &goal);
+  } catch (const std::invalid_argument& e) {
+    throw RequestError(ErrorCode::kInvalidGoal, e.what());
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();  // NaN = the server's default
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_SPAWN;
+  auto& a = b._u.spawn;
+  wire::CopyBounded(a.id, o.id);
+  wire::CopyBounded(a.model, o.model);
+  a.params = wire::View(params);
+  a.init = wire::View(init);
+  a.torque_limit = o.torque_limit.value_or(nan);
+  a.command_timeout = o.command_timeout.value_or(nan);
+  a.rtol = o.rtol.value_or(nan);
+  a.atol = o.atol.value_or(nan);
+  a.goal = goal.spec;
+  return impl_->Call(b).id;
+}
+
+void Client::Kill(const std::string& id) {
+  Fits("id", id, 63);
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_KILL;
+  wire::CopyBounded(b._u.kill, id);
+  impl_->Call(b);
+}
+
+void Client::Reset(const std::string& id, const models::ParamMap& init) {
+  Fits("id", id, 63);
+  auto values = Values("init", init);
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_RESET;
+  wire::CopyBounded(b._u.reset.id, id);
+  b._u.reset.init = wire::View(values);
+  impl_->Call(b);
+}
+
+void Client::SetParams(const std::string& id, const models::ParamMap& params) {
+  Fits("id", id, 63);
+  auto values = Values("params", params);
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_SET_PARAMS;
+  wire::CopyBounded(b._u.set_params.id, id);
+  b._u.set_params.params = wire::View(values);
+  impl_->Call(b);
+}
+
+void Client::SetGoal(const std::string& id, const control::Goal& goal) {
+  Fits("id", id, 63);
+  wire::WireGoal w;
+  try {
+    wire::ToWire(goal, &w);
+  } catch (const std::invalid_argument& e) {
+    throw RequestError(ErrorCode::kInvalidGoal, e.what());
+  }
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_SET_GOAL;
+  wire::CopyBounded(b._u.goal.id, id);
+  b._u.goal.goal = w.spec;
+  impl_->Call(b);
+}
+
+void Client::Torque(const std::string& id, double tau) {
+  Fits("id", id, 63);
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_TORQUE;
+  wire::CopyBounded(b._u.torque.id, id);
+  b._u.torque.tau = tau;
+  impl_->Call(b);
+}
+
+std::vector<std::string> Client::List() {
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_LIST;
+  return impl_->Call(b).ids;
+}
+
+void Client::Pause() {
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_PAUSE;
+  impl_->Call(b);
+}
+
+void Client::Resume() {
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_RESUME;
+  impl_->Call(b);
+}
+
+uint64_t Client::Step(uint64_t ticks) {
+  if (ticks > 0xffffffffu) throw RequestError(ErrorCode::kBadRequest, "step: too many ticks");
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_STEP;
+  b._u.step = static_cast<uint32_t>(ticks);
+  return impl_->Call(b).tick;
+}
+
+void Client::SetRate(const RateOptions& rate) {
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_SET_RATE;
+  b._u.rate.rate_hz = rate.rate_hz;
+  b._u.rate.rtf = rate.rtf;
+  b._u.rate.mode = static_cast<sleigh_TimeMode>(rate.mode);
+  impl_->Call(b);
+}
+
+std::vector<InstanceInfo> Client::Catalogue() {
+  const std::vector<std::string> ids = List();
+  const auto deadline = Clock_::now() + impl_->options.timeout;
+  for (;;) {
+    std::map<std::string, InstanceInfo> now = impl_->CatalogueNow();
+    std::vector<std::string> missing;
+    for (const auto& id : ids)
+      if (now.count(id) == 0) missing.push_back(id);
+    if (missing.empty()) {
+      std::vector<InstanceInfo> out;
+      for (const auto& id : ids) {
+        out.push_back(now[id]);
+        now.erase(id);
+      }
+      for (auto& [id, info] : now) out.push_back(std::move(info));
+      return out;
+    }
+    if (Clock_::now() >= deadline) {
+      std::string list;
+      for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+      throw RequestError(ErrorCode::kTimeout, "sleigh/instances lacks " + list + " after " + Impl::Seconds(impl_->options.timeout));
+    }
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+}
+
+std::optional<InstanceInfo> Client::Info(const std::string& id, milliseconds wait) {
+  const auto deadline = Clock_::now() + wait;
+  for (;;) {
+    auto now = impl_->CatalogueNow();
+    const auto it = now.find(id);
+    if (it != now.end()) return it->second;
+    if (Clock_::now() >= deadline) return std::nullopt;
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+}
+
+std::unique_ptr<StateStream> Client::SubscribeState(const std::string& id, int depth) {
+  const dds_entity_t pp = impl_->participant.handle();
+  const dds_entity_t r = MakeReader(pp, impl_->state_topic, Topic::kState, depth);
+  return std::make_unique<StateStream>(std::make_unique<DdsSource<State, sleigh_State>>(pp, r, DataOf<State, sleigh_State>(id)));
+}
+
+std::unique_ptr<EventStream> Client::SubscribeEvents() {
+  const dds_entity_t pp = impl_->participant.handle();
+  const dds_entity_t r = MakeReader(pp, impl_->events_topic, Topic::kEvents);
+  auto convert = [](const sleigh_Event& e, const dds_sample_info_t& info) -> std::optional<Event> {
+    if (!info.valid_data) return std::nullopt;
+    return detail::FromWire(e);
+  };
+  return std::make_unique<EventStream>(std::make_unique<DdsSource<Event, sleigh_Event>>(pp, r, convert));
+}
+
+std::unique_ptr<ClockStream> Client::SubscribeClock() {
+  const dds_entity_t pp = impl_->participant.handle();
+  const dds_entity_t r = MakeReader(pp, impl_->clock_topic, Topic::kClock);
+  auto convert = [](const sleigh_Clock& c, const dds_sample_info_t& info) -> std::optional<Clock> {
+    if (!info.valid_data) return std::nullopt;
+    return detail::FromWire(c);
+  };
+  return std::make_unique<ClockStream>(std::make_unique<DdsSource<Clock, sleigh_Clock>>(pp, r, convert));
+}
+
+std::unique_ptr<ControllerStream> Client::SubscribeControllerStatus(const std::string& id) {
+  const dds_entity_t pp = impl_->participant.handle();
+  const dds_entity_t r = MakeReader(pp, impl_->controller_topic, Topic::kController);
+  return std::make_unique<ControllerStream>(std::make_unique<DdsSource<ControllerReport, sleigh_ControllerStatus>>(
+      pp, r, DataOf<ControllerReport, sleigh_ControllerStatus>(id)));
+}
+
+std::optional<ServerInfo> Client::Server(milliseconds wait) {
+  const auto deadline = Clock_::now() + wait;
+  for (;;) {
+    std::optional<ServerInfo> found;
+    void* buf[16] = {nullptr};
+    dds_sample_info_t info[16];
+    const int n = dds_read(impl_->servers_reader, buf, info, 16, 16);
+    const std::string want = !impl_->options.server.empty() ? impl_->options.server : impl_->answering_server;
+    for (int i = 0; i < n; ++i) {
+      if (!info[i].valid_data) continue;
+      ServerInfo s = detail::FromWire(*static_cast<const sleigh_ServerInfo*>(buf[i]));
+      if (want.empty() || s.name == want) found = std::move(s);
+    }
+    if (n > 0) dds_return_loan(impl_->servers_reader, buf, n);
+    if (found) return found;
+    if (Clock_::now() >= deadline) return std::nullopt;
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+}
+
+std::unique_ptr<TorqueWriter> Client::MakeTorqueWriter(const std::string& id, double lease_s) {
+  Fits("id", id, 63);
+  if (!(lease_s > 0.0 && lease_s < 3600.0))
+    throw RequestError(ErrorCode::kInvalidParameter, "lease: must be in (0, 3600) s");
+  auto impl = std::make_unique<TorqueWriter::Impl>();
+  impl->id = id;
+  impl->lease = lease_s;
+  auto qos = wire::MakeQos(Topic::kTorque, Endpoint::kWriter, lease_s);
+  impl->writer = dds_create_writer(impl_->participant.handle(), impl_->torque_topic, qos.get(), nullptr);
+  if (impl->writer < 0) throw std::runtime_error("cannot create the torque writer: " + wire::DdsError(impl->writer));
+  const dds_entity_t handle = impl->writer;
+  auto writer = std::make_unique<TorqueWriter>(std::move(impl));
+  const auto deadline = Clock_::now() + impl_->options.timeout;
+  for (;;) {
+    dds_publication_matched_status_t st;
+    dds_get_publication_matched_status(handle, &st);
+    if (st.current_count > 0) return writer;
+    if (Clock_::now() >= deadline)
+      throw RequestError(ErrorCode::kTimeout, "no sleighd torque reader matched within " + Impl::Seconds(impl_->options.timeout));
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+}
+
+}  // namespace sleigh::client

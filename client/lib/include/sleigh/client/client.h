@@ -1,0 +1,151 @@
+// libsleigh_client: a C++ API to sleighd that hides DDS and the generated types.
+//
+//   sleigh::client::Client c;                        // domain 0, 3 s timeout
+//   sleigh::client::SpawnOptions spawn;
+//   spawn.model = "viscous";
+//   std::string id = c.Spawn(spawn);
+//   auto states = c.SubscribeState(id);
+//   if (auto s = states->Next(std::chrono::seconds(1))) use(s->x);
+//   auto torque = c.MakeTorqueWriter(id);     // liveliness lease 0.5 s
+//   torque->Send(0.2);
+//
+// Requests (Spawn ... SetRate) block until the server replies or the client's timeout passes,
+// and throw RequestError with the server's typed error code (or kTimeout). The first request
+// also waits for a server to be discovered (within the same timeout).
+//
+// Torque writers (MakeTorqueWriter) have MANUAL_BY_TOPIC liveliness with a lease: every Send
+// asserts it. A writer that neither sends nor calls AssertAlive for one lease (because its
+// process hangs or dies) is "not alive"; the server then zeroes that instance's torque and
+// publishes EV_TORQUE_WRITER_LOST. Destroying the writer has the same effect at once. Keep the
+// lease a few ticks longer than your command period; a torque request (Torque()) is held until
+// changed and has no lease (only the instance's command timeout, if set, applies).
+//
+// Streams deliver in arrival order; Next(timeout) returns nullopt on timeout. A State stream
+// keeps `depth` samples per instance (1: only the newest if you fall behind).
+// Thread safety: a Client may be used from several threads; a stream or writer from one.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sleigh/client/types.h"
+
+namespace sleigh::client {
+
+struct ClientOptions {
+  int domain = 0;
+  std::string server;                        // address one server by name; empty: any
+  std::chrono::milliseconds timeout{3000};   // per request (and for discovery of the server)
+  std::string dds_config;                    // empty: CYCLONEDDS_URI, else built-in loopback-only
+};
+
+template <class T>
+class Stream {
+ public:
+  struct Source {
+    virtual ~Source() = default;
+    virtual std::optional<T> Next(std::chrono::milliseconds timeout) = 0;
+  };
+  explicit Stream(std::unique_ptr<Source> source) : source_(std::move(source)) {}
+  std::optional<T> Next(std::chrono::milliseconds timeout) { return source_->Next(timeout); }
+
+ private:
+  std::unique_ptr<Source> source_;
+};
+using StateStream = Stream<State>;
+using EventStream = Stream<Event>;
+using ClockStream = Stream<Clock>;
+using ControllerStream = Stream<ControllerReport>;
+
+// Calls f for every sample of a stream, on its own thread, until destroyed (which takes at
+// most 100 ms).
+class Subscription {
+ public:
+  template <class T>
+  Subscription(std::unique_ptr<Stream<T>> stream, std::function<void(const T&)> f)
+      : thread_([this, s = std::shared_ptr<Stream<T>>(std::move(stream)), f = std::move(f)] {
+          while (!stop_)
+            if (auto v = s->Next(std::chrono::milliseconds(100))) f(*v);
+        }) {}
+  ~Subscription() {
+    stop_ = true;
+    thread_.join();
+  }
+  Subscription(const Subscription&) = delete;
+  Subscription& operator=(const Subscription&) = delete;
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+class TorqueWriter {
+ public:
+  struct Impl;
+  explicit TorqueWriter(std::unique_ptr<Impl> impl);
+  ~TorqueWriter();  // the server sees the writer gone: zero torque
+  // tau [N m] for the instance; `answers` = State::seq it responds to. Throws std::runtime_error
+  // when DDS refuses the write (the server validates the value and reports on sleigh/events).
+  void Send(double tau, uint64_t answers = 0);
+  // Liveliness without a new command (e.g. while the world is paused).
+  void AssertAlive();
+  const std::string& id() const;
+  double lease() const;  // [s]
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+class Client {
+ public:
+  // Joins the DDS domain; throws std::runtime_error when DDS cannot start.
+  explicit Client(ClientOptions options = {});
+  ~Client();
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
+
+  // Requests. Each throws RequestError.
+  std::string Spawn(const SpawnOptions& options);  // the new instance's id
+  void Kill(const std::string& id);
+  void Reset(const std::string& id, const models::ParamMap& init = {});
+  void SetParams(const std::string& id, const models::ParamMap& params);
+  void SetGoal(const std::string& id, const control::Goal& goal);
+  void Torque(const std::string& id, double tau);  // held until changed (zero-order hold)
+  std::vector<std::string> List();                 // ids in the server's order
+  void Pause();
+  void Resume();
+  uint64_t Step(uint64_t ticks);                   // paused world only; returns the tick reached
+  void SetRate(const RateOptions& rate);
+
+  // The catalogue as sleigh/instances shows it (transient-local: what any late joiner sees):
+  // waits until it holds every id of List(), then returns every alive entry, List() order
+  // first. Throws RequestError(kTimeout) when entries are missing after the timeout.
+  std::vector<InstanceInfo> Catalogue();
+  // One entry, waiting up to `wait` for it to arrive.
+  std::optional<InstanceInfo> Info(const std::string& id, std::chrono::milliseconds wait);
+
+  // Streams: id empty = every instance.
+  std::unique_ptr<StateStream> SubscribeState(const std::string& id = "", int depth = 1);
+  std::unique_ptr<EventStream> SubscribeEvents();  // with the last 64 events as history
+  std::unique_ptr<ClockStream> SubscribeClock();
+  std::unique_ptr<ControllerStream> SubscribeControllerStatus(const std::string& id = "");
+  // The newest ServerInfo of the answering server (transient-local), waiting up to `wait`.
+  std::optional<ServerInfo> Server(std::chrono::milliseconds wait);
+
+  // Waits until the server's torque reader has matched (throws RequestError(kTimeout)).
+  std::unique_ptr<TorqueWriter> MakeTorqueWriter(const std::string& id, double lease_s = 0.5);
+
+  int domain() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sleigh::client

@@ -1,0 +1,40 @@
+// sleighd's pieces (core loop, DDS transport, DDS inputs) running on a thread of the test
+// process, on real DDS: for tests of the DDS adapters and the client library. The several-process
+// tests in tests/e2e/ start the real sleighd instead.
+#pragma once
+
+#include <thread>
+
+#include "core/server_loop.h"
+#include "dds/dds_inputs.h"
+#include "dds/dds_transport.h"
+#include "sleigh/wire/participant.h"
+
+namespace sleigh::testing {
+
+class InProcessServer {
+ public:
+  InProcessServer(const server::ServerConfig& config, int domain)
+      : participant_(domain),
+        transport_(participant_.handle(), config.name),
+        loop_(config, transport_),
+        inputs_(participant_.handle(), config.name, [this](server::Envelope e) { loop_.Post(std::move(e)); }) {
+    loop_.world().SpawnFleet(loop_.Now());
+    inputs_.Start();
+    thread_ = std::thread([this] { loop_.Run(); });
+  }
+  ~InProcessServer() {
+    loop_.Stop();
+    thread_.join();
+    inputs_.Stop();
+  }
+
+ private:
+  wire::Participant participant_;
+  server::dds::DdsTransport transport_;
+  server::ServerLoop loop_;
+  server::dds::DdsInputs inputs_;
+  std::thread thread_;
+};
+
+}  // namespace sleigh::testing
