@@ -20,3 +20,9 @@ add_library(sleigh::client ALIAS sleigh_client)
 target_include_directories(sleigh_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
 target_link_libraries(sleigh_client PUBLIC sleigh::models sleigh::protocol Threads::Threads
                       PRIVATE sleigh::wire sleigh::idl sleigh::warnings)
+
+# sleighctl: command-line client of sleighd. `models` prints what sleigh-analyze models prints.
+add_executable(sleighctl ctl/main.cc ctl/fleet_commands.cc ctl/stream_commands.cc ctl/output.cc
+               analyze/models_command.cc)
+target_include_directories(sleighctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sleighctl PRIVATE sleigh::client sleigh::cli nlohmann_json::nlohmann_json sleigh::warnings)

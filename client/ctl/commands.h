@@ -1,0 +1,46 @@
+// The subcommands of sleighctl. Each parses its own arguments (cli::UsageError for bad ones,
+// before anything is sent), talks to sleighd through the client library (client::RequestError
+// for a rejected request or a timeout) and prints its result on stdout.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "cli/args.h"
+#include "sleigh/client/client.h"
+
+namespace sleigh::ctl {
+
+// Shared by the commands: the client is made on first use (so `models` and usage errors never
+// start DDS); `interrupted` is set by SIGINT/SIGTERM.
+struct Context {
+  client::ClientOptions options;
+  std::unique_ptr<client::Client> client;
+  const std::atomic<bool>* interrupted = nullptr;
+  client::Client& Client() {
+    if (!client) client = std::make_unique<client::Client>(options);
+    return *client;
+  }
+};
+
+void Spawn(Context& c, cli::ArgScanner& args);
+void Kill(Context& c, cli::ArgScanner& args);
+void List(Context& c, cli::ArgScanner& args);
+void Reset(Context& c, cli::ArgScanner& args);
+void Set(Context& c, cli::ArgScanner& args);
+void Torque(Context& c, cli::ArgScanner& args);
+void Goal(Context& c, cli::ArgScanner& args);
+void Pause(Context& c, cli::ArgScanner& args);
+void Resume(Context& c, cli::ArgScanner& args);
+void Step(Context& c, cli::ArgScanner& args);
+void Rate(Context& c, cli::ArgScanner& args);
+void Server(Context& c, cli::ArgScanner& args);
+void Echo(Context& c, cli::ArgScanner& args);
+void Events(Context& c, cli::ArgScanner& args);
+
+// A number that may be NaN or infinite (the server decides what it accepts).
+double ParseAnyNumber(const std::string& what, const std::string& text);
+
+}  // namespace sleigh::ctl

@@ -1,0 +1,154 @@
+// sleighctl spawn / kill / list / reset / set / torque / goal / pause / resume / step / rate / server.
+#include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+
+#include "cli/goal_grammar.h"
+#include "commands.h"
+#include "output.h"
+
+namespace sleigh::ctl {
+namespace {
+
+void NoMoreArgs(const char* command, cli::ArgScanner& args) {
+  if (!args.done()) throw cli::UsageError(std::string(command) + ": unexpected argument '" + args.Next() + "'");
+}
+
+std::string Required(const char* command, const char* what, cli::ArgScanner& args) {
+  if (args.done()) throw cli::UsageError(std::string(command) + " needs " + what);
+  return args.Next();
+}
+
+}  // namespace
+
+double ParseAnyNumber(const std::string& what, const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == text.c_str() || *end != '\0' || errno == ERANGE)
+    throw cli::UsageError(what + ": '" + text + "' is not a number");
+  return v;
+}
+
+void Spawn(Context& c, cli::ArgScanner& args) {
+  client::SpawnOptions o;
+  o.model = Required("spawn", "a MODEL (see 'sleighctl models')", args);
+  while (!args.done()) {
+    const std::string a = args.Next();
+    if (a == "--id") o.id = args.Value(a);
+    else if (a == "--param") cli::ParseAssignments(a, args.Value(a), &o.params);
+    else if (a == "--init") cli::ParseAssignments(a, args.Value(a), &o.init);
+    else if (a == "--torque-limit") o.torque_limit = ParseAnyNumber(a, args.Value(a));
+    else if (a == "--command-timeout") o.command_timeout = ParseAnyNumber(a, args.Value(a));
+    else if (a == "--rtol") o.rtol = ParseAnyNumber(a, args.Value(a));
+    else if (a == "--atol") o.atol = ParseAnyNumber(a, args.Value(a));
+    else if (a == "--goal") o.goal = cli::ParseGoal(args.Value(a));
+    else throw cli::UsageError("spawn: unknown option '" + a + "'");
+  }
+  std::printf("%s\n", c.Client().Spawn(o).c_str());
+}
+
+void Kill(Context& c, cli::ArgScanner& args) {
+  const std::string id = Required("kill", "an ID", args);
+  NoMoreArgs("kill", args);
+  c.Client().Kill(id);
+}
+
+void List(Context& c, cli::ArgScanner& args) {
+  std::string format = "table";
+  while (!args.done()) {
+    const std::string a = args.Next();
+    if (a == "--format") format = args.Value(a);
+    else throw cli::UsageError("list: unknown option '" + a + "'");
+  }
+  if (format != "table" && format != "jsonl") throw cli::UsageError("list: --format must be table or jsonl");
+  const auto fleet = c.Client().Catalogue();
+  std::string out;
+  if (format == "jsonl") {
+    for (const auto& i : fleet) out += InstanceJson(i) + "\n";
+  } else {
+    out = InstanceTable(fleet);
+  }
+  std::fwrite(out.data(), 1, out.size(), stdout);
+}
+
+void Reset(Context& c, cli::ArgScanner& args) {
+  const std::string id = Required("reset", "an ID", args);
+  models::ParamMap init;
+  while (!args.done()) {
+    const std::string a = args.Next();
+    if (a == "--init") cli::ParseAssignments(a, args.Value(a), &init);
+    else throw cli::UsageError("reset: unknown option '" + a + "'");
+  }
+  c.Client().Reset(id, init);
+}
+
+void Set(Context& c, cli::ArgScanner& args) {
+  const std::string id = Required("set", "an ID", args);
+  models::ParamMap params;
+  while (!args.done()) {
+    const std::string a = args.Next();
+    if (a == "--param") cli::ParseAssignments(a, args.Value(a), &params);
+    else throw cli::UsageError("set: unknown option '" + a + "'");
+  }
+  if (params.empty()) throw cli::UsageError("set: needs at least one --param k=v");
+  c.Client().SetParams(id, params);
+}
+
+void Torque(Context& c, cli::ArgScanner& args) {
+  const std::string id = Required("torque", "an ID", args);
+  const double tau = ParseAnyNumber("torque VALUE", Required("torque", "a VALUE [N m]", args));
+  NoMoreArgs("torque", args);
+  c.Client().Torque(id, tau);
+}
+
+void Goal(Context& c, cli::ArgScanner& args) {
+  const std::string id = Required("goal", "an ID", args);
+  const control::Goal goal = cli::ParseGoal(Required("goal", "a goal (e.g. speed:v=0.3)", args));
+  NoMoreArgs("goal", args);
+  c.Client().SetGoal(id, goal);
+}
+
+void Pause(Context& c, cli::ArgScanner& args) {
+  NoMoreArgs("pause", args);
+  c.Client().Pause();
+}
+
+void Resume(Context& c, cli::ArgScanner& args) {
+  NoMoreArgs("resume", args);
+  c.Client().Resume();
+}
+
+void Step(Context& c, cli::ArgScanner& args) {
+  const long n = cli::ParseCount("step N", Required("step", "a tick count N", args));
+  NoMoreArgs("step", args);
+  std::printf("%llu\n", static_cast<unsigned long long>(c.Client().Step(static_cast<uint64_t>(n))));
+}
+
+void Rate(Context& c, cli::ArgScanner& args) {
+  client::RateOptions r;
+  bool any = false;
+  while (!args.done()) {
+    const std::string a = args.Next();
+    any = true;
+    if (a == "--hz") r.rate_hz = ParseAnyNumber(a, args.Value(a));
+    else if (a == "--rtf") r.rtf = ParseAnyNumber(a, args.Value(a));
+    else if (a == "--realtime") r.mode = client::TimeMode::kRealtime;
+    else if (a == "--afap") r.mode = client::TimeMode::kAsFastAsPossible;
+    else throw cli::UsageError("rate: unknown option '" + a + "'");
+  }
+  if (!any) throw cli::UsageError("rate needs --hz HZ, --rtf R, --realtime or --afap");
+  c.Client().SetRate(r);
+}
+
+void Server(Context& c, cli::ArgScanner& args) {
+  NoMoreArgs("server", args);
+  c.Client().List();  // find the server (and its name) first
+  const auto info = c.Client().Server(c.options.timeout);
+  if (!info) throw client::RequestError(client::ErrorCode::kTimeout, "no ServerInfo on sleigh/servers");
+  std::printf("%s\n", ServerJson(*info).c_str());
+}
+
+}  // namespace sleigh::ctl

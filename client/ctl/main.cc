@@ -1,0 +1,125 @@
+// sleighctl: command-line client of sleighd. See --help.
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "../analyze/commands.h"
+#include "commands.h"
+#include "sleigh/models/params.h"
+
+namespace {
+
+const char* kUsage = R"(usage: sleighctl [--domain N] [--server NAME] [--timeout S] COMMAND [args]
+
+commands:
+  models                         the model catalogue as JSON (same as sleigh-analyze models)
+  spawn MODEL [--id ID] [--param k=v[,k=v]] [--init k=v[,k=v]] [--goal SPEC]
+        [--torque-limit T] [--command-timeout S] [--rtol R] [--atol A]
+                                 prints the new instance's id
+  kill ID
+  list [--format table|jsonl]    the fleet as sleigh/instances shows it to a newcomer
+  echo ID|--all [--count N] [--duration S] [--format jsonl|csv]
+                                 states as they arrive (csv columns: those of sleigh-analyze
+                                 simulate; with --all: id,seq,t,x,y,theta,tau,lambda,energy,mode,status)
+  torque ID VALUE                external torque [N m], held until changed (cancels a goal)
+  goal ID SPEC                   server-side goal, e.g. speed:v=0.3 or path:circle:0,0,10
+                                 (grammar: none | periodic:... | speed:... | path:line|circle|waypoints:... | well:...)
+  reset ID [--init k=v[,k=v]]
+  set ID --param k=v[,k=v]       change parameters at run time
+  pause | resume | step N        world control (step: paused only; prints the tick reached)
+  rate [--hz HZ] [--rtf R] [--realtime|--afap]
+  events [--count N] [--duration S]   the last 64 events, then new ones
+  server                         the server's ServerInfo as JSON
+
+Names of parameters and states are those of 'sleighctl models'. Without --count/--duration,
+echo and events run until interrupted.
+
+exit status:
+  0   success
+  1   failure on this side (DDS could not start, ...)
+  2   bad arguments (nothing was sent)
+  10+code  the server rejected the request (or it timed out) with a typed error, printed on
+      stderr as one line 'sleighctl: error: CODE: message':
+      11 UNKNOWN_INSTANCE  12 DUPLICATE_ID    13 UNKNOWN_MODEL  14 INVALID_PARAMETER
+      15 INVALID_STATE     16 INVALID_TORQUE  17 TORQUE_LIMIT   18 INVALID_GOAL
+      19 NOT_ACTUATED      20 BAD_REQUEST     21 FAULTED        22 TIMEOUT (no answer)
+      23 CAPACITY          24 INTERNAL
+)";
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnSignal(int) { g_interrupted = true; }  // only sets the flag the loops poll
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace sleigh;
+  ctl::Context context;
+  context.interrupted = &g_interrupted;
+  cli::ArgScanner args(argc, argv, 1);
+  try {
+    std::string command;
+    while (!args.done()) {
+      command = args.Next();
+      if (command == "--domain") {
+        const long d = cli::ParseCount(command, args.Value(command));
+        if (d > 230) throw cli::UsageError("--domain must be in 0..230");
+        context.options.domain = static_cast<int>(d);
+      } else if (command == "--server") {
+        context.options.server = args.Value(command);
+      } else if (command == "--timeout") {
+        const double s = cli::ParseNumber(command, args.Value(command));
+        if (!(s > 0.0 && s <= 3600.0)) throw cli::UsageError("--timeout must be in (0, 3600] s");
+        context.options.timeout = std::chrono::milliseconds(static_cast<long>(s * 1000.0));
+      } else {
+        break;
+      }
+      command.clear();
+    }
+    if (command.empty()) throw cli::UsageError("no command (try --help)");
+    if (command == "--help" || command == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    struct sigaction sa;
+    std::memset(&sa, 0, sizeof sa);
+    sa.sa_handler = OnSignal;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+
+    if (command == "models") {
+      const std::string out = analyze::ModelsCommand(args);
+      std::fwrite(out.data(), 1, out.size(), stdout);
+    } else if (command == "spawn") ctl::Spawn(context, args);
+    else if (command == "kill") ctl::Kill(context, args);
+    else if (command == "list") ctl::List(context, args);
+    else if (command == "reset") ctl::Reset(context, args);
+    else if (command == "set") ctl::Set(context, args);
+    else if (command == "torque") ctl::Torque(context, args);
+    else if (command == "goal") ctl::Goal(context, args);
+    else if (command == "pause") ctl::Pause(context, args);
+    else if (command == "resume") ctl::Resume(context, args);
+    else if (command == "step") ctl::Step(context, args);
+    else if (command == "rate") ctl::Rate(context, args);
+    else if (command == "server") ctl::Server(context, args);
+    else if (command == "echo") ctl::Echo(context, args);
+    else if (command == "events") ctl::Events(context, args);
+    else throw cli::UsageError("unknown command '" + command + "' (try --help)");
+    return 0;
+  } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "sleighctl: error: %s\n", e.what());
+    return 2;
+  } catch (const models::ParameterError& e) {  // from the goal grammar's validation
+    std::fprintf(stderr, "sleighctl: error: %s\n", e.what());
+    return 2;
+  } catch (const client::RequestError& e) {
+    std::fprintf(stderr, "sleighctl: error: %s\n", e.what());
+    return 10 + static_cast<int>(e.code());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sleighctl: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,150 @@
+#include "output.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "sleigh/models/model.h"
+
+namespace sleigh::ctl {
+namespace {
+
+using nlohmann::ordered_json;
+
+// %.10g; non-finite values are null in JSON and nan in CSV.
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+// Rounded to 10 significant digits, printed by nlohmann as the shortest text for that value.
+ordered_json JsonNum(double v) { return std::isfinite(v) ? ordered_json(std::strtod(Num(v).c_str(), nullptr)) : ordered_json(nullptr); }
+
+// Which state entries are periodic angles, from the model catalogue.
+std::vector<bool> Periodic(const client::InstanceInfo& info) {
+  std::vector<bool> out;
+  for (const auto& m : models::Catalogue()) {
+    if (m.id != info.model) continue;
+    for (const auto& c : m.q) out.push_back(c.periodic);
+    for (const auto& c : m.v) out.push_back(c.periodic);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> StateColumns(const client::InstanceInfo& info) {
+  std::vector<std::string> cols{"t"};
+  for (const auto& n : info.StateNames()) cols.push_back(n);
+  for (const char* extra : {"tau", "lambda", "energy"}) cols.push_back(extra);
+  return cols;
+}
+
+std::vector<double> StateValues(const client::State& s, const client::InstanceInfo& info) {
+  const std::vector<bool> periodic = Periodic(info);
+  std::vector<double> v{s.t};
+  for (size_t i = 0; i < s.x.size(); ++i)
+    v.push_back(i < periodic.size() && periodic[i] ? models::WrapAngle(s.x[i]) : s.x[i]);
+  v.push_back(s.tau);
+  v.push_back(s.lambda);
+  v.push_back(s.energy);
+  return v;
+}
+
+std::string StateJson(const client::State& s, const client::InstanceInfo& info) {
+  ordered_json j;
+  j["id"] = s.id;
+  j["seq"] = s.seq;
+  const std::vector<std::string> cols = StateColumns(info);
+  const std::vector<double> vals = StateValues(s, info);
+  for (size_t i = 0; i < cols.size() && i < vals.size(); ++i) j[cols[i]] = JsonNum(vals[i]);
+  j["mode"] = protocol::ToString(s.mode);
+  j["status"] = protocol::ToString(s.status);
+  return j.dump();
+}
+
+std::string StateCsvRow(const client::State& s, const client::InstanceInfo& info) {
+  std::string row;
+  for (double v : StateValues(s, info)) row += (row.empty() ? "" : ",") + Num(v);
+  return row;
+}
+
+std::string CommonCsvHeader() { return "id,seq,t,x,y,theta,tau,lambda,energy,mode,status"; }
+
+std::string CommonCsvRow(const client::State& s) {
+  std::string row = s.id + "," + std::to_string(s.seq) + "," + Num(s.t);
+  for (int i = 0; i < 3; ++i) row += "," + Num(i == 2 ? models::WrapAngle(s.x[i]) : s.x[i]);
+  row += "," + Num(s.tau) + "," + Num(s.lambda) + "," + Num(s.energy);
+  return row + "," + protocol::ToString(s.mode) + "," + protocol::ToString(s.status);
+}
+
+std::string InstanceJson(const client::InstanceInfo& i) {
+  ordered_json params = ordered_json::object();
+  for (const auto& [name, value] : i.params) params[name] = JsonNum(value);
+  ordered_json j;
+  j["id"] = i.id;
+  j["model"] = i.model;
+  j["server"] = i.server;
+  j["mode"] = protocol::ToString(i.mode);
+  j["status"] = protocol::ToString(i.status);
+  if (!i.status_reason.empty()) j["status_reason"] = i.status_reason;
+  j["params"] = params;
+  j["state"] = i.StateNames();
+  j["actuated"] = i.actuated;
+  j["torque_limit"] = JsonNum(i.torque_limit);
+  j["command_timeout"] = JsonNum(i.command_timeout);
+  j["spawned_at"] = JsonNum(i.spawned_at);
+  return j.dump();
+}
+
+std::string InstanceTable(const std::vector<client::InstanceInfo>& fleet) {
+  char line[512];
+  std::string out;
+  std::snprintf(line, sizeof line, "%-16s %-14s %-14s %-8s %s\n", "ID", "MODEL", "MODE", "STATUS", "PARAMS");
+  out += line;
+  for (const auto& i : fleet) {
+    std::string params;
+    for (const auto& [name, value] : i.params) params += (params.empty() ? "" : ",") + name + "=" + Num(value);
+    std::snprintf(line, sizeof line, "%-16s %-14s %-14s %-8s %s\n", i.id.c_str(), i.model.c_str(),
+                  protocol::ToString(i.mode), protocol::ToString(i.status), params.c_str());
+    out += line;
+  }
+  return out;
+}
+
+std::string EventJson(const client::Event& e) {
+  ordered_json j;
+  j["server"] = e.server;
+  j["seq"] = e.seq;
+  j["sim_time"] = JsonNum(e.sim_time);
+  j["wall_time"] = JsonNum(e.wall_time);
+  j["severity"] = protocol::ToString(e.severity);
+  j["kind"] = protocol::ToString(e.kind);
+  j["code"] = protocol::ToString(e.code);
+  j["id"] = e.id;
+  j["text"] = e.text;
+  return j.dump();
+}
+
+std::string ServerJson(const client::ServerInfo& s) {
+  ordered_json j;
+  j["name"] = s.name;
+  j["version"] = s.version;
+  j["instances"] = s.instances;
+  j["capacity"] = s.capacity;
+  j["rate_hz"] = JsonNum(s.rate_hz);
+  j["rtf"] = JsonNum(s.rtf);
+  j["paused"] = s.paused;
+  j["as_fast_as_possible"] = s.as_fast_as_possible;
+  j["ticks"] = s.ticks;
+  j["missed_ticks"] = s.missed_ticks;
+  j["lateness_p50"] = JsonNum(s.lateness_p50);
+  j["lateness_p99"] = JsonNum(s.lateness_p99);
+  j["load"] = JsonNum(s.load);
+  j["models"] = s.models;
+  return j.dump();
+}
+
+}  // namespace sleigh::ctl

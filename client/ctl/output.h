@@ -1,0 +1,29 @@
+// How sleighctl prints things: JSON lines (one object per line, numbers as %.10g like
+// sleigh-analyze, non-finite as null), CSV, and a table of the fleet for people.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sleigh/client/types.h"
+
+namespace sleigh::ctl {
+
+// Column names of a state row for this instance: t, the state names, tau, lambda, energy
+// (the columns of `sleigh-analyze simulate`).
+std::vector<std::string> StateColumns(const client::InstanceInfo& info);
+// Periodic coordinates (theta, free rotor angles) wrapped to (-pi, pi], as sleigh-analyze does.
+std::vector<double> StateValues(const client::State& s, const client::InstanceInfo& info);
+
+std::string StateJson(const client::State& s, const client::InstanceInfo& info);
+std::string StateCsvRow(const client::State& s, const client::InstanceInfo& info);
+// --all as CSV: the columns every model shares.
+std::string CommonCsvHeader();
+std::string CommonCsvRow(const client::State& s);
+
+std::string InstanceJson(const client::InstanceInfo& i);
+std::string InstanceTable(const std::vector<client::InstanceInfo>& fleet);
+std::string EventJson(const client::Event& e);
+std::string ServerJson(const client::ServerInfo& s);
+
+}  // namespace sleigh::ctl

@@ -1,0 +1,113 @@
+// sleighctl echo / events: print samples as they arrive, one line each, flushed.
+#include <cstdio>
+#include <map>
+
+#include "commands.h"
+#include "output.h"
+
+namespace sleigh::ctl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+struct StreamLimits {
+  long count = -1;         // stop after this many lines; -1: no limit
+  double duration = -1.0;  // [s] stop after this long; < 0: no limit
+};
+
+// Reads --count N and --duration S; returns false for other options (left to the caller).
+bool LimitOption(const std::string& a, cli::ArgScanner& args, StreamLimits* l) {
+  if (a == "--count") l->count = cli::ParseCount(a, args.Value(a));
+  else if (a == "--duration") l->duration = cli::ParseNumber(a, args.Value(a));
+  else return false;
+  return true;
+}
+
+void PrintLine(const std::string& line) {
+  std::fputs(line.c_str(), stdout);
+  std::fputc('\n', stdout);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+void Echo(Context& c, cli::ArgScanner& args) {
+  if (args.done()) throw cli::UsageError("echo needs an ID or --all");
+  std::string id = args.Next();
+  const bool all = id == "--all";
+  if (all) id.clear();
+  StreamLimits limits;
+  std::string format = "jsonl";
+  while (!args.done()) {
+    const std::string a = args.Next();
+    if (LimitOption(a, args, &limits)) continue;
+    if (a == "--format") format = args.Value(a);
+    else throw cli::UsageError("echo: unknown option '" + a + "'");
+  }
+  if (format != "jsonl" && format != "csv") throw cli::UsageError("echo: --format must be jsonl or csv");
+
+  client::Client& client = c.Client();
+  std::map<std::string, client::InstanceInfo> infos;  // names of each instance's state
+  if (!all) {
+    client.List();  // a server must answer (typed timeout otherwise)
+    auto info = client.Info(id, c.options.timeout);
+    if (!info) throw client::RequestError(client::ErrorCode::kUnknownInstance, "id: no instance '" + id + "'");
+    infos[id] = *info;
+  }
+  auto states = client.SubscribeState(id, 64);
+  if (format == "csv") {
+    if (all) PrintLine(CommonCsvHeader());
+    else {
+      std::string header;
+      for (const auto& col : StateColumns(infos[id])) header += (header.empty() ? "" : ",") + col;
+      PrintLine(header);
+    }
+  }
+  const auto start = Clock::now();
+  auto last_sample = start;
+  long printed = 0;
+  while (!*c.interrupted && (limits.count < 0 || printed < limits.count)) {
+    if (limits.duration >= 0.0 && Clock::now() - start >= std::chrono::duration<double>(limits.duration)) break;
+    auto s = states->Next(milliseconds(100));
+    if (!s) {
+      if (Clock::now() - last_sample > c.options.timeout)
+        throw client::RequestError(client::ErrorCode::kTimeout, "no state received for " +
+                                                                    models::FormatValue(c.options.timeout.count() / 1000.0) + " s");
+      continue;
+    }
+    last_sample = Clock::now();
+    if (format == "csv" && all) {
+      PrintLine(CommonCsvRow(*s));
+    } else {
+      auto it = infos.find(s->id);
+      if (it == infos.end()) {
+        auto info = client.Info(s->id, milliseconds(1000));
+        if (!info) continue;  // killed meanwhile
+        it = infos.emplace(s->id, *info).first;
+      }
+      PrintLine(format == "csv" ? StateCsvRow(*s, it->second) : StateJson(*s, it->second));
+    }
+    ++printed;
+  }
+}
+
+void Events(Context& c, cli::ArgScanner& args) {
+  StreamLimits limits;
+  while (!args.done()) {
+    const std::string a = args.Next();
+    if (!LimitOption(a, args, &limits)) throw cli::UsageError("events: unknown option '" + a + "'");
+  }
+  auto events = c.Client().SubscribeEvents();
+  const auto start = Clock::now();
+  long printed = 0;
+  while (!*c.interrupted && (limits.count < 0 || printed < limits.count)) {
+    if (limits.duration >= 0.0 && Clock::now() - start >= std::chrono::duration<double>(limits.duration)) break;
+    if (auto e = events->Next(milliseconds(100))) {
+      PrintLine(EventJson(*e));
+      ++printed;
+    }
+  }
+}
+
+}  // namespace sleigh::ctl

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# sleighctl without a server: bad arguments exit 2 with one line on stderr and never start DDS;
+# `models` prints exactly what `sleigh-analyze models` prints.
+set -u
+ctl="$1"; analyze="$2"
+fail=0
+err=$(mktemp)
+trap 'rm -f "$err"' EXIT
+expect_usage() {  # expect_usage NAME args...
+  local name="$1"; shift
+  # With no CYCLONEDDS_URI and a domain nobody uses: a usage error must come before any DDS.
+  out=$(env -u CYCLONEDDS_URI "$ctl" "$@" 2>"$err"); status=$?
+  if [ "$status" -ne 2 ]; then echo "FAIL $name: status $status, want 2 ($(cat "$err"))"; fail=1; fi
+  [ -z "$out" ] || { echo "FAIL $name: printed output"; fail=1; }
+  [ "$(wc -l < "$err")" -eq 1 ] || { echo "FAIL $name: error is not one line: $(cat "$err")"; fail=1; }
+  grep -q '^sleighctl: error: ' "$err" || { echo "FAIL $name: unexpected message $(cat "$err")"; fail=1; }
+}
+expect_usage no-command
+expect_usage unknown-command frobnicate
+expect_usage spawn-no-model spawn
+expect_usage bad-param spawn viscous --param m
+expect_usage bad-goal goal v1 speed:v=fast
+expect_usage bad-goal-value goal v1 speed:v=-1
+expect_usage torque-no-value torque v1
+expect_usage torque-not-number torque v1 strong
+expect_usage step-negative step -3
+expect_usage echo-format echo v1 --format xml
+expect_usage rate-nothing rate
+expect_usage bad-domain --domain 999 list
+expect_usage kill-extra kill a b
+
+"$ctl" --help > /dev/null || { echo "FAIL help"; fail=1; }
+"$ctl" --help | grep -q "16 INVALID_TORQUE" || { echo "FAIL help lists exit codes"; fail=1; }
+diff <(env -u CYCLONEDDS_URI "$ctl" models) <("$analyze" models) > /dev/null || { echo "FAIL models differs from sleigh-analyze models"; fail=1; }
+exit $fail
