@@ -6,10 +6,17 @@ add_library(sleigh_models
   src/viscous.cc
   src/integrator.cc
   src/controller.cc
+  src/newton.cc
+  src/harmonic_balance.cc
+  src/path.cc
+  src/period_meter.cc
+  src/speed_heading.cc
+  src/path_follower.cc
+  src/closed_loop.cc
 )
 add_library(sleigh::models ALIAS sleigh_models)
 target_include_directories(sleigh_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sleigh_models
   PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
-          SUNDIALS::sunnonlinsolfixedpoint sleigh::warnings)
+          SUNDIALS::sunnonlinsolfixedpoint SUNDIALS::kinsol sleigh::warnings)

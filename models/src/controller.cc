@@ -3,6 +3,10 @@
 
 #include <cmath>
 
+#include "sleigh/control/path_follower.h"
+#include "sleigh/control/speed_heading.h"
+#include "sleigh/models/viscous.h"
+
 namespace sleigh::control {
 namespace {
 
@@ -92,7 +96,7 @@ void Validate(const Goal& goal) {
 }
 
 std::unique_ptr<Controller> MakeController(const models::Model& model, const Goal& goal,
-                                           double /*t0*/) {
+                                           double t0) {
   Validate(goal);
   const std::string kind = GoalKind(goal);
   if (std::holds_alternative<NoGoal>(goal)) return std::make_unique<OpenLoopController>(kind, PeriodicTorque{});
@@ -100,6 +104,14 @@ std::unique_ptr<Controller> MakeController(const models::Model& model, const Goa
     throw ParameterError("goal", "model '" + model.info().id + "' has no actuator");
   if (const auto* g = std::get_if<PeriodicGoal>(&goal))
     return std::make_unique<OpenLoopController>(kind, g->torque);
+  const std::string& id = model.info().id;
+  if (id == "viscous") {
+    const auto p = models::ViscousSystem::Table().Apply(model.Params());
+    if (const auto* g = std::get_if<SpeedHeadingGoal>(&goal))
+      return std::make_unique<SpeedHeadingController>(p, *g, t0);
+    if (const auto* g = std::get_if<PathGoal>(&goal))
+      return std::make_unique<PathFollower>(p, *g, t0);
+  }
   throw ParameterError("goal", kind + " goals are not available for model '" + model.info().id + "' yet");
 }
 
