@@ -21,6 +21,14 @@ sleigh_add_test(models_test
   LIBS sleigh::models
   LABELS models)
 
+sleigh_add_test(control_test
+  SOURCES
+    control/harmonic_balance_test.cc
+    control/path_following_test.cc
+    control/speed_heading_test.cc
+  LIBS sleigh::models
+  LABELS control)
+
 sleigh_add_test(cli_unit_test
   SOURCES unit/goal_grammar_test.cc
   LIBS sleigh::cli

@@ -78,7 +78,9 @@ PathPoint PathFollower::ClosestTo(double px, double py) const {
 }
 
 double PathFollower::Torque(double t, const double* x) const {
-  if (finished_ && goal_.end == PathEnd::kStop) return 0.0;
+  // Stopped: no propulsion; damp the remaining spin (the sleigh has no rotational friction and
+  // would otherwise keep circling about P) with a 1 s time constant: alpha w_dot = -alpha w.
+  if (finished_ && goal_.end == PathEnd::kStop) return -(p_.I + p_.m * p_.b * p_.b) * x[4];
   const double c = std::cos(x[2]), s = std::sin(x[2]);
   const double px = x[0] - p_.b * c, py = x[1] - p_.b * s;  // contact point P
   const PathPoint closest = ClosestTo(px, py);

@@ -14,9 +14,15 @@ SpeedHeadingController::SpeedHeadingController(const models::ViscousParams& p,
     : p_(p), goal_(goal), t0_(t0), loop_(loop), v_cmd_(goal.speed),
       meter_(t0, 2.0 * kPi / goal.Omega) {
   const bool heading = IsSet(goal_.heading);
-  if (goal_.law == HeadingLaw::kProportional) K_ = heading ? (IsSet(goal_.gain) ? goal_.gain : -1.0) : 0.0;
-  else K_ = heading ? (IsSet(goal_.gain) ? goal_.gain : 0.1) : 0.0;
+  K_ = heading && IsSet(goal_.gain) ? goal_.gain : (heading && goal_.law == HeadingLaw::kProportional ? -1.0 : 0.0);
   if (!Plan(v_cmd_)) throw models::ParameterError("speed", message_);
+  if (heading && goal_.law == HeadingLaw::kIntegral && !IsSet(goal_.gain)) {
+    // The mean heading answers a constant tau_I with rate tau_I / (m b u_c); the moving window
+    // adds a delay of about T/2. K_I = m b u_c / (2 T^2) makes the period-averaged error decay
+    // with a time constant of two periods, a quarter of the delay's stability limit.
+    const double T = meter_.period();
+    K_ = p_.m * p_.b * integral_.cycle.u_c / (2.0 * T * T);
+  }
 }
 
 bool SpeedHeadingController::Plan(double v_cmd) {

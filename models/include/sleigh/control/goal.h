@@ -33,7 +33,7 @@ struct SpeedHeadingGoal {
   double heading = kUnset;
   double Omega = 1.0;      // [rad/s] forcing frequency
   HeadingLaw law = HeadingLaw::kProportional;
-  double gain = kUnset;    // K of (4.4) (default -1) or K_I of (3.11) (default 0.1)
+  double gain = kUnset;    // K of (4.4) (default -1) or K_I of (3.11) (default m b u_c / 2T^2)
 };
 
 // Paths in the world frame.

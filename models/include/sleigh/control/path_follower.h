@@ -18,8 +18,9 @@
 // speed and, on circles, the mean radius of the centre of mass correct the commanded speed and
 // the radius the pursuit aims at (integral action); the plan is then solved again.
 // End of a waypoint path: when the closest point passes the last vertex the controller reports
-// `finished`; PathEnd::kStop then switches the torque off (the sleigh coasts and friction stops
-// it), kHoldHeading keeps the plan and pursues the last segment's extension.
+// `finished`; PathEnd::kStop then switches the propulsion off and damps the spin (tau = -alpha
+// omega: without it this sleigh, which has no rotational friction, keeps circling about P while
+// friction stops u), kHoldHeading keeps the plan and pursues the last segment's extension.
 #pragma once
 
 #include <vector>

@@ -7,7 +7,9 @@
 // Integral law (3.11)-(3.12) (Ch. 3):
 //   tau = A sin(Omega (t - t0)) + tau_I,  tau_I = -K_I int_{t-T}^{t} (theta - theta_r) dt,
 // with A from the speed inverse (3.6) + (3.10). The moving-window integral is evaluated from the
-// Update samples (trapezoid) and held between them: a zero-order hold at the update rate.
+// Update samples (trapezoid) and held between them: a zero-order hold at the update rate. The
+// text gives no K_I; the default m b u_c / (2 T^2) is derived in the constructor (K_I = 0.05
+// already oscillates for Fig. 3.1's sleigh at 0.2 m/s).
 // Outer speed loop (not in the text, on by default): once per forcing period the measured
 // phase-independent speed (period_meter.h) corrects the commanded speed of the plan,
 //   v_cmd <- v_cmd - g (v_bar - v_d),
