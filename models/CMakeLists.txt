@@ -13,6 +13,9 @@ add_library(sleigh_models
   src/speed_heading.cc
   src/path_follower.cc
   src/closed_loop.cc
+  src/well_switch.cc
+  src/shooting.cc
+  src/surrogate_fit.cc
 )
 add_library(sleigh::models ALIAS sleigh_models)
 target_include_directories(sleigh_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -26,6 +26,8 @@ sleigh_add_test(control_test
     control/harmonic_balance_test.cc
     control/path_following_test.cc
     control/speed_heading_test.cc
+    control/surrogate_fit_test.cc
+    control/shooting_test.cc
   LIBS sleigh::models
   LABELS control)
 

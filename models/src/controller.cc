@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "sleigh/control/path_follower.h"
+#include "sleigh/control/shooting.h"
+#include "sleigh/control/well_switch.h"
 #include "sleigh/control/speed_heading.h"
 #include "sleigh/models/viscous.h"
 
@@ -112,6 +114,16 @@ std::unique_ptr<Controller> MakeController(const models::Model& model, const Goa
     if (const auto* g = std::get_if<PathGoal>(&goal))
       return std::make_unique<PathFollower>(p, *g, t0);
   }
+  if (const auto* g = std::get_if<WellGoal>(&goal)) {
+    const auto wells = models::ShapeWells(model);
+    if (!wells) throw ParameterError("goal", "well goals need a bistable model (compliant, kresling); '" + id + "' is not");
+    return std::make_unique<WellSwitchController>(*wells, *g, t0);
+  }
+  if (const auto* g = std::get_if<SpeedHeadingGoal>(&goal))
+    return std::make_unique<ShootingSpeedController>(model, *g, t0);
+  if (std::holds_alternative<PathGoal>(goal))
+    throw ParameterError("goal", "path goals are available for the viscous sleigh only (vector pursuit on "
+                                 "Chapter 4's harmonic balance); '" + id + "' takes speed goals");
   throw ParameterError("goal", kind + " goals are not available for model '" + model.info().id + "' yet");
 }
 
