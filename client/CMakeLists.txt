@@ -11,5 +11,8 @@ add_executable(sleigh-analyze
   analyze/main.cc
   analyze/models_command.cc
   analyze/simulate_command.cc
+  analyze/hb_command.cc
+  analyze/track_command.cc
+  analyze/trajectory.cc
 )
 target_link_libraries(sleigh-analyze PRIVATE sleigh::cli nlohmann_json::nlohmann_json sleigh::warnings)

@@ -11,5 +11,8 @@ namespace sleigh::analyze {
 
 std::string ModelsCommand(cli::ArgScanner& args);
 std::string SimulateCommand(cli::ArgScanner& args);
+std::string HbCommand(cli::ArgScanner& args);
+std::string TrackCommand(cli::ArgScanner& args);
+std::string FitCommand(cli::ArgScanner& args);
 
 }  // namespace sleigh::analyze

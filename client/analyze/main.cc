@@ -24,6 +24,21 @@ commands:
       --bdf                   BDF instead of Adams
       --format csv|jsonl|table  (default csv)
 
+  hb MODEL [options]          harmonic balance (viscous) or shooting (other forced models), JSON
+      --A A [--Omega W]       forward: the limit cycle of tau = A sin(Omega t), (3.6)
+      --speed V [--Omega W]   inverse: the amplitude for average speed V, (3.6) + (3.10)
+      --path line|circle --speed V [--R R] [--K -1] [--phase aligned|dissertation]
+                              Chapter 4's 11 equations (tau0, A) for tau = tau0 + A cos + K sin(theta - theta_r)
+      --param k=v             model parameters
+  track MODEL --goal GOAL [options]   closed loop under a controller; trajectory + per-period
+                              v_bar, theta_bar, e_v, heading_error, cross_track; last line: summary JSON
+      GOAL: none | periodic:A=2,Omega=1 | speed:v=0.2[,heading=1.57][,law=integral]
+            | path:line:X0,Y0,DIR[,v=0.2,L=2] | path:circle:CX,CY,R[,v=0.2,L=1.5]
+            | path:waypoints:X1,Y1;X2,Y2;...[,end=stop|hold] | well:to=0|1[,Kp=400,Kd=400,A=100]
+      --param, --init, --t-end T (200), --dt DT (0.1), --update U (0.01), --format csv|jsonl|table
+  fit --A A --Omega W --harmonics u_c=..,A_u=..,B_u=..,A_w=..,B_w=.. [--wave sin|cos]
+                              surrogate sleigh (m b, m, c, alpha) by non-negative least squares (3.13)
+
 exit status: 0 success, 2 bad arguments, 1 computation failed; errors are one line on stderr.
 )";
 
@@ -41,6 +56,9 @@ int main(int argc, char** argv) {
     std::string out;
     if (command == "models") out = analyze::ModelsCommand(args);
     else if (command == "simulate") out = analyze::SimulateCommand(args);
+    else if (command == "hb") out = analyze::HbCommand(args);
+    else if (command == "track") out = analyze::TrackCommand(args);
+    else if (command == "fit") out = analyze::FitCommand(args);
     else throw cli::UsageError("unknown command '" + command + "' (try --help)");
     std::fwrite(out.data(), 1, out.size(), stdout);
     return 0;

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "../cli/table_writer.h"
 #include "commands.h"
+#include "trajectory.h"
 #include "sleigh/models/model.h"
 #include "sleigh/sim/integrator.h"
 
@@ -45,28 +45,8 @@ std::string SimulateCommand(cli::ArgScanner& args) {
     throw cli::UsageError("--torque: model '" + id + "' has no actuator");
   const std::vector<double> x0 = models::InitialState(*model, init);
 
-  std::vector<std::string> columns{"t"};
-  for (const auto& name : model->StateNames()) columns.push_back(name);
-  for (const char* extra : {"tau", "lambda", "energy"}) columns.push_back(extra);
-  cli::TableWriter writer(format, columns);
-
-  const auto& info = model->info();
-  const int nx = model->nx();
-  std::vector<double> row(columns.size()), xdot(nx);
-  auto record = [&](double t, const double* x) {
-    row[0] = t;
-    for (int i = 0; i < nx; ++i) {
-      const bool periodic = i < model->nq() ? info.q[i].periodic : info.v[i - model->nq()].periodic;
-      row[1 + i] = periodic ? models::WrapAngle(x[i]) : x[i];
-    }
-    const double tau = torque(t);
-    double lambda = 0.0;
-    model->Derivatives(x, tau, xdot.data(), &lambda);
-    row[1 + nx] = tau;
-    row[2 + nx] = lambda;
-    row[3 + nx] = model->Energy(x);
-    writer.Row(row);
-  };
+  TrajectoryRecorder recorder(*model, format);
+  auto record = [&](double t, const double* x) { recorder.Record(t, x, torque(t)); };
 
   sim::Integrator integrator(*model, options);
   integrator.Reset(0.0, x0);
@@ -81,7 +61,7 @@ std::string SimulateCommand(cli::ArgScanner& args) {
                                ": " + r.reason);
     record(t, integrator.state());
   }
-  return writer.text();
+  return recorder.text();
 }
 
 }  // namespace sleigh::analyze

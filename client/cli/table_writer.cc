@@ -1,6 +1,7 @@
 #include "table_writer.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 
 namespace sleigh::cli {
@@ -24,6 +25,7 @@ std::string Pad(const std::string& s, size_t width) {
   return s.size() >= width ? s : std::string(width - s.size(), ' ') + s;
 }
 constexpr size_t kTableWidth = 11;
+size_t Width(const std::string& column) { return std::max(kTableWidth, column.size() + 2); }
 }  // namespace
 
 TableWriter::TableWriter(Format format, std::vector<std::string> columns)
@@ -32,7 +34,7 @@ TableWriter::TableWriter(Format format, std::vector<std::string> columns)
     for (size_t i = 0; i < columns_.size(); ++i) text_ += (i ? "," : "") + columns_[i];
     text_ += '\n';
   } else if (format_ == Format::kTable) {
-    for (const auto& c : columns_) text_ += Pad(c, kTableWidth);
+    for (const auto& c : columns_) text_ += Pad(c, Width(c));
     text_ += '\n';
   }
 }
@@ -49,10 +51,10 @@ void TableWriter::Row(const std::vector<double>& values) {
       text_ += '}';
       break;
     case Format::kTable:
-      for (double v : values) {
+      for (size_t i = 0; i < values.size(); ++i) {
         char buf[32];
-        std::snprintf(buf, sizeof buf, "%.5g", v);
-        text_ += Pad(buf, kTableWidth);
+        std::snprintf(buf, sizeof buf, "%.5g", values[i]);
+        text_ += Pad(buf, i < columns_.size() ? Width(columns_[i]) : kTableWidth);
       }
       break;
   }

@@ -153,6 +153,7 @@ ControllerStatus PathFollower::Status() const {
     s.plan.push_back({"mean_radius", mean_radius_});
   }
   s.measured_speed = meter_.Speed();
+  if (meter_.completed() > 0) s.mean_heading = meter_.last().mean_theta;
   if (std::isfinite(s.measured_speed)) s.speed_error = (s.measured_speed - goal_.speed) / goal_.speed;
   s.plan.push_back({"chord_speed_4_8", meter_.ChordSpeed()});
   s.cross_track = cross_track_;

@@ -204,6 +204,7 @@ ControllerStatus ShootingSpeedController::Status() const {
             {"log_slope", plan_.log_slope}};
   for (size_t i = 0; i < plan_.orbit.z.size(); ++i) s.plan.push_back({"z" + std::to_string(i), plan_.orbit.z[i]});
   s.measured_speed = meter_.Speed();
+  if (meter_.completed() > 0) s.mean_heading = meter_.last().mean_theta;
   if (std::isfinite(s.measured_speed)) s.speed_error = (s.measured_speed - goal_.speed) / goal_.speed;
   s.converged = std::isfinite(s.speed_error) && std::abs(s.speed_error) < 0.02;
   return s;

@@ -101,6 +101,7 @@ ControllerStatus SpeedHeadingController::Status() const {
   }
   s.message = message_;
   s.measured_speed = meter_.Speed();
+  if (meter_.completed() > 0) s.mean_heading = meter_.last().mean_theta;
   if (std::isfinite(s.measured_speed)) s.speed_error = (s.measured_speed - goal_.speed) / goal_.speed;
   if (IsSet(goal_.heading) && meter_.completed() > 0)
     s.heading_error = Wrap(meter_.last().mean_theta - goal_.heading);

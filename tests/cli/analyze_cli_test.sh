@@ -37,6 +37,22 @@ check unknown-option 2 -- "$bin" simulate viscous --frobnicate
 check bad-init 2 -- "$bin" simulate viscous --init omega2=1
 check unknown-command 2 -- "$bin" frobnicate
 
+check hb 0 -- "$bin" hb viscous --A 2 --Omega 1
+echo "$LAST_OUT" | grep -q '"u_c": 0.6340' || { echo "FAIL hb: $LAST_OUT"; fail=1; }
+check hb-inverse 0 -- "$bin" hb viscous --speed 0.2 --Omega 1
+check hb-path 0 -- "$bin" hb viscous --speed 0.2 --path circle --R 10 --param m=1,I=1,c=1
+check hb-too-fast 1 -- "$bin" hb viscous --speed 20
+echo "$LAST_ERR" | grep -q "efficient range" || { echo "FAIL hb-too-fast message: $LAST_ERR"; fail=1; }
+check hb-both 2 -- "$bin" hb viscous --A 2 --speed 0.2
+check track 0 -- "$bin" track viscous --goal speed:v=0.2,heading=0 --t-end 60 --dt 10 --format jsonl
+echo "$LAST_OUT" | tail -1 | grep -q '"summary"' || { echo "FAIL track summary: $(echo "$LAST_OUT" | tail -1)"; fail=1; }
+check track-bad-goal 2 -- "$bin" track viscous --goal path:circle:0,0,-1
+check track-no-goal 2 -- "$bin" track viscous
+check track-path-unsupported 2 -- "$bin" track chaplygin --goal speed:v=0.2
+check fit 0 -- "$bin" fit --A 2 --Omega 1 --harmonics u_c=0.6341,A_u=0.1103,B_u=0.1071,A_w=0.2069,B_w=-0.7689
+echo "$LAST_OUT" | grep -q '"m": 1.000' || { echo "FAIL fit: $LAST_OUT"; fail=1; }
+check fit-missing 2 -- "$bin" fit --A 2 --Omega 1 --harmonics u_c=1
+
 rm -f /tmp/analyze_cli_err.$$
 [ "$fail" -eq 0 ] && echo "all sleigh-analyze CLI checks passed"
 exit "$fail"

@@ -33,6 +33,7 @@ struct ControllerStatus {
   std::vector<std::pair<std::string, double>> plan;
   // Tracking, refreshed once per forcing period (NaN until measured):
   double measured_speed = kUnset;  // [m/s] period-averaged planar speed
+  double mean_heading = kUnset;    // [rad] heading averaged over the last period (unwrapped)
   double speed_error = kUnset;     // e_v = (v_bar - v_d) / v_d
   double heading_error = kUnset;   // [rad] mean heading minus reference, wrapped
   double cross_track = kUnset;     // [m] signed distance of the period-mean position to the path
