@@ -208,24 +208,49 @@ double AverageSpeed(const SinCycle& cycle, double Omega) {
   return Speed<double>(z.data(), Omega);
 }
 
-ForwardSolution SolveForward(const models::ViscousParams& p, double A, double Omega) {
+sim::NewtonResult NewtonForward(const models::ViscousParams& p, double A, double Omega,
+                                std::vector<double>* z) {
+  auto fn = sim::WithAutoDiffJacobian<5>([&p, A, Omega](const auto* zz, auto* rr) {
+    using T = std::decay_t<decltype(*zz)>;
+    Forward<T>(p, T(A), Omega, zz, rr);
+    return true;
+  });
+  return sim::SolveNewton(fn, z, true);
+}
+
+sim::NewtonResult NewtonSpeed(const models::ViscousParams& p, double v, double Omega,
+                              std::vector<double>* z) {
+  auto fn = sim::WithAutoDiffJacobian<6>([&p, v, Omega](const auto* zz, auto* rr) {
+    using T = std::decay_t<decltype(*zz)>;
+    Forward<T>(p, zz[5], Omega, zz, rr);
+    rr[5] = Speed<T>(zz, Omega) - v;
+    return true;
+  });
+  return sim::SolveNewton(fn, z, true);
+}
+
+ForwardSolution SolveForward(const models::ViscousParams& p, double A, double Omega,
+                             const SinCycle* warm) {
   ValidateParams(p);
   models::RequireFinite("A", A);
   models::RequirePositive("Omega", Omega);
   ForwardSolution out;
+  if (warm != nullptr) {
+    std::vector<double> z = ToVector(*warm);
+    const sim::NewtonResult r = NewtonForward(p, A, Omega, &z);
+    if (r.converged) {
+      out.cycle = ToSinCycle(z.data());
+      Fill(&out.report, r, 0);
+      return out;
+    }
+  }
   // Continuation in the amplitude from the linear response: A/n, 2A/n, ..., A.
   for (int steps : {1, 4, 16}) {
     std::vector<double> z = ToVector(LinearGuess(p, A / steps, Omega));
     sim::NewtonResult r;
     int total = 0;
     for (int k = 1; k <= steps; ++k) {
-      const double Ak = A * k / steps;
-      auto fn = sim::WithAutoDiffJacobian<5>( [&p, Ak, Omega](const auto* zz, auto* rr) {
-        using T = std::decay_t<decltype(*zz)>;
-        Forward<T>(p, T(Ak), Omega, zz, rr);
-        return true;
-      });
-      r = sim::SolveNewton(fn, &z, true);
+      r = NewtonForward(p, A * k / steps, Omega, &z);
       total += r.iterations;
       if (!r.converged) break;
     }
@@ -237,10 +262,23 @@ ForwardSolution SolveForward(const models::ViscousParams& p, double A, double Om
   return out;
 }
 
-SpeedSolution SolveSpeed(const models::ViscousParams& p, double v_bar, double Omega) {
+SpeedSolution SolveSpeed(const models::ViscousParams& p, double v_bar, double Omega,
+                         const SpeedSolution* warm) {
   ValidateParams(p);
   RequireSolvable(v_bar, Omega);
   SpeedSolution out;
+  if (warm != nullptr && warm->report.converged) {
+    // Accept a warm solution only near the warm amplitude: a far one may sit past the fold.
+    std::vector<double> z = ToVector(warm->cycle);
+    z.push_back(warm->A);
+    const sim::NewtonResult r = NewtonSpeed(p, v_bar, Omega, &z);
+    if (r.converged && z[5] > 0.5 * warm->A && z[5] < 2.0 * warm->A) {
+      out.cycle = ToSinCycle(z.data());
+      out.A = z[5];
+      Fill(&out.report, r, 0);
+      return out;
+    }
+  }
   // Follow the efficient branch by continuation in the speed from a slow, nearly linear cycle.
   double v = std::min(v_bar, 0.02);
   double guess_A = 0.0;
@@ -262,14 +300,8 @@ SpeedSolution SolveSpeed(const models::ViscousParams& p, double v_bar, double Om
   std::vector<double> z_done;
   bool first = true;
   while (true) {
-    auto fn = sim::WithAutoDiffJacobian<6>( [&p, v, Omega](const auto* zz, auto* rr) {
-      using T = std::decay_t<decltype(*zz)>;
-      Forward<T>(p, zz[5], Omega, zz, rr);
-      rr[5] = Speed<T>(zz, Omega) - v;
-      return true;
-    });
     std::vector<double> trial = first ? z : z_done;
-    const sim::NewtonResult r = sim::SolveNewton(fn, &trial, true);
+    const sim::NewtonResult r = NewtonSpeed(p, v, Omega, &trial);
     total += r.iterations;
     // On the efficient branch A grows with the speed; a solution with smaller A than the last
     // accepted one means Newton jumped across the fold of Fig. 3.4.
@@ -341,7 +373,8 @@ double ChordSpeed(const models::ViscousParams& p, const CosCycle& cycle, double 
 }
 
 TrackingPlan SolveTracking(const models::ViscousParams& p, double v_bar, double Omega, double K,
-                           double omega0, SineExpansion sine, HeadingPhase phase) {
+                           double omega0, SineExpansion sine, HeadingPhase phase,
+                           const TrackingPlan* warm) {
   ValidateParams(p);
   RequireSolvable(v_bar, Omega);
   models::RequireFinite("K", K);
@@ -352,6 +385,27 @@ TrackingPlan SolveTracking(const models::ViscousParams& p, double v_bar, double 
   plan.K = K;
   plan.phase = phase;
   models::RequireFinite("mean_offset", phase.mean_offset);
+  auto newton = [&](const Ch4Problem& problem, std::vector<double>* z) {
+    auto fn = sim::WithAutoDiffJacobian<11>([problem](const auto* zz, auto* rr) {
+      return Ch4Residuals(problem, zz, rr);
+    });
+    return sim::SolveNewton(fn, z, true);
+  };
+  auto finish = [&](const std::vector<double>& z, const sim::NewtonResult& r, int extra) {
+    plan.cycle = {z[0], z[1], z[2], z[3], z[4], omega0, z[5], z[6], z[7], z[8]};
+    plan.tau0 = z[9];
+    plan.A = z[10];
+    Fill(&plan.report, r, extra);
+  };
+  if (warm != nullptr && warm->report.converged) {
+    const CosCycle& c = warm->cycle;
+    std::vector<double> z{c.u0, c.A_u1, c.B_u1, c.A_u2, c.B_u2, c.A_w1, c.B_w1, c.A_w2, c.B_w2, warm->tau0, warm->A};
+    const sim::NewtonResult r = newton({p, v_bar, Omega, K, omega0, sine, phase}, &z);
+    if (r.converged && z[10] > 0.5 * warm->A && z[10] < 2.0 * warm->A) {
+      finish(z, r, 0);
+      return plan;
+    }
+  }
   // Start from Chapter 3's speed inverse (K = 0, omega0 = 0), shifted a quarter period so that
   // A sin(Omega t') becomes A cos(Omega t): t' = t + T/4 maps (A_w, B_w) -> (-B_w, A_w) on the
   // first harmonic and (A_u, B_u) -> (-A_u, -B_u) on the second.
@@ -371,12 +425,8 @@ TrackingPlan SolveTracking(const models::ViscousParams& p, double v_bar, double 
     bool ok = true;
     for (int k = 1; k <= steps && ok; ++k) {
       const double f = static_cast<double>(k) / steps;
-      const Ch4Problem problem{p, v_bar, Omega, K * f, omega0 * f, sine,
-                               {phase.dissertation, phase.mean_offset * f}};
-      auto fn = sim::WithAutoDiffJacobian<11>( [problem](const auto* zz, auto* rr) {
-        return Ch4Residuals(problem, zz, rr);
-      });
-      r = sim::SolveNewton(fn, &trial, true);
+      r = newton({p, v_bar, Omega, K * f, omega0 * f, sine, {phase.dissertation, phase.mean_offset * f}},
+                 &trial);
       iterations += r.iterations;
       ok = r.converged;
     }
@@ -386,10 +436,7 @@ TrackingPlan SolveTracking(const models::ViscousParams& p, double v_bar, double 
       break;
     }
   }
-  plan.cycle = {z[0], z[1], z[2], z[3], z[4], omega0, z[5], z[6], z[7], z[8]};
-  plan.tau0 = z[9];
-  plan.A = z[10];
-  Fill(&plan.report, r, total - r.iterations);
+  finish(z, r, total - r.iterations);
   if (!r.converged)
     plan.report.message = "Chapter 4 harmonic balance did not converge: " + plan.report.message;
   return plan;

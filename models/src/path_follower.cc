@@ -30,8 +30,8 @@ bool PathFollower::Plan(double v_cmd, double radius_cmd) {
     const double lag = circle_ ? std::asin(std::min(1.0, goal_.lookahead / (2.0 * radius_cmd))) : 0.0;
     phase = HeadingPhase::MeanOffset(-sense_ * lag);
   }
-  TrackingPlan plan = SolveTracking(p_, v_cmd, goal_.Omega, goal_.gain, omega0,
-                                    SineExpansion::kCubic, phase);
+  TrackingPlan plan = SolveTracking(p_, v_cmd, goal_.Omega, goal_.gain, omega0, SineExpansion::kCubic,
+                                    phase, plan_.report.converged ? &plan_ : nullptr);
   if (!plan.report.converged) {
     message_ = plan.report.message;
     return false;

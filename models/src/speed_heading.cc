@@ -27,15 +27,16 @@ SpeedHeadingController::SpeedHeadingController(const models::ViscousParams& p,
 
 bool SpeedHeadingController::Plan(double v_cmd) {
   if (goal_.law == HeadingLaw::kProportional) {
+    const bool warm = proportional_.report.converged;
     TrackingPlan plan = SolveTracking(p_, v_cmd, goal_.Omega, K_, 0.0, SineExpansion::kCubic,
-                                      HeadingPhase::MeanOffset(0.0));
+                                      HeadingPhase::MeanOffset(0.0), warm ? &proportional_ : nullptr);
     if (!plan.report.converged) {
       message_ = plan.report.message;
       return false;
     }
     proportional_ = plan;
   } else {
-    SpeedSolution plan = SolveSpeed(p_, v_cmd, goal_.Omega);
+    SpeedSolution plan = SolveSpeed(p_, v_cmd, goal_.Omega, integral_.report.converged ? &integral_ : nullptr);
     if (!plan.report.converged) {
       message_ = plan.report.message;
       return false;

@@ -66,7 +66,9 @@ struct ForwardSolution {
 
 // The limit cycle of tau = A sin(Omega t), (3.6a-e). Throws ParameterError for bad inputs
 // (Omega <= 0, non-finite A); a failed solve is reported, not thrown.
-ForwardSolution SolveForward(const models::ViscousParams& p, double A, double Omega);
+// `warm`: a nearby solution to start Newton from (falls back to the cold path if it fails).
+ForwardSolution SolveForward(const models::ViscousParams& p, double A, double Omega,
+                             const SinCycle* warm = nullptr);
 
 // (3.6a-e) residuals for z = (u_c, A_u, B_u, A_w, B_w), exposed for tests.
 std::array<double, 5> ForwardResiduals(const models::ViscousParams& p, double A, double Omega,
@@ -84,7 +86,8 @@ struct SpeedSolution {
 // Section 3.3: the amplitude giving average speed v_bar at frequency Omega, on the efficient
 // branch (speed increasing with A). Throws ParameterError for v_bar <= 0 or Omega <= 0;
 // reports failure when v_bar is beyond the branch's largest speed.
-SpeedSolution SolveSpeed(const models::ViscousParams& p, double v_bar, double Omega);
+SpeedSolution SolveSpeed(const models::ViscousParams& p, double v_bar, double Omega,
+                         const SpeedSolution* warm = nullptr);
 
 // Chapter 4 ansatz (4.5)-(4.6).
 struct CosCycle {
@@ -124,7 +127,8 @@ struct TrackingPlan {
 // omega0. Throws ParameterError for v_bar <= 0, Omega <= 0 or non-finite K/omega0.
 TrackingPlan SolveTracking(const models::ViscousParams& p, double v_bar, double Omega, double K,
                            double omega0, SineExpansion sine = SineExpansion::kCubic,
-                           HeadingPhase phase = HeadingPhase::Dissertation());
+                           HeadingPhase phase = HeadingPhase::Dissertation(),
+                           const TrackingPlan* warm = nullptr);
 
 // The chord speed (4.8) of the planned cycle, from t2 = 0 (the planner's 11th equation).
 double ChordSpeed(const models::ViscousParams& p, const CosCycle& cycle, double Omega);
