@@ -23,6 +23,12 @@ std::unique_ptr<Model> MakeSystemModel(const ParamMap& values, EvalPath path) {
   return std::make_unique<SystemModel<System>>(System::Table().Apply(values), path);
 }
 
+// Wells of a bistable System: its static ShapeWells(const Params&) on the model's parameters.
+template <class System>
+std::optional<Wells> SystemWells(const Model& model) {
+  return System::ShapeWells(System::Table().Apply(model.Params()));
+}
+
 // The entries, in catalogue order (catalogue.cc).
 const std::vector<CatalogueEntry>& Entries();
 
