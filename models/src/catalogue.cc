@@ -2,6 +2,7 @@
 
 #include "factories.h"
 #include "sleigh/models/chaplygin.h"
+#include "sleigh/models/compliant.h"
 #include "sleigh/models/viscous.h"
 
 namespace sleigh::models {
@@ -11,6 +12,8 @@ const std::vector<CatalogueEntry>& Entries() {
   static const std::vector<CatalogueEntry> entries{
       {&ChaplyginSystem::Info, &MakeSystemModel<ChaplyginSystem>},
       {&ViscousSystem::Info, &MakeSystemModel<ViscousSystem>},
+      {&CompliantSystem::Info, &MakeSystemModel<CompliantSystem>,
+       &SystemWells<CompliantSystem>},
   };
   return entries;
 }
