@@ -117,7 +117,8 @@ void CompliantSystem::Validate(const Params& p) {
   RequirePositive("l2", p.l2);
   if (!(p.l2 > p.l1))
     throw ParameterError("l2", "must be > l1 = " + FormatValue(p.l1) + " (got " +
-                                   FormatValue(p.l2) + "): the long links must span the short "
+                                   FormatValue(p.l2) +
+                                   "): the long links must span the short "
                                    "ones at phi = pi/2");
   RequirePositive("k1", p.k1);
   RequirePositive("k2", p.k2);

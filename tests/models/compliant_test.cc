@@ -139,9 +139,9 @@ TEST(Compliant, StraightLineIsInvariantWithoutForcing) {
   const auto model = models::MakeModel(
       "compliant", {{"c1", 0.0}, {"c2", 0.0}, {"c3", 0.0}, {"c4", 0.0}, {"c_m", 0.0}});
   auto x0 = model->DefaultInitialState();
-  x0[2] = 0.3;   // theta
-  x0[4] = 1.0;   // u
-  x0[6] = 0.4;   // omega2: the shape oscillates
+  x0[2] = 0.3;  // theta
+  x0[4] = 1.0;  // u
+  x0[6] = 0.4;  // omega2: the shape oscillates
   const auto traj = testing::Simulate(*model, x0, 50.0, 0.5, testing::NoTorque, testing::Tight());
   double phi_min = 10.0, phi_max = -10.0;
   for (const auto& s : traj) {
@@ -165,9 +165,9 @@ TEST(Compliant, StraightLineIsInvariantWithoutForcing) {
 // The eigenvalue is negative iff sign(u0) = sign(l_c) (Table 8.1).
 TEST(Compliant, RigidSleighEigenvalueAtTheWellsIsEquation810) {
   const CompliantParams p;
-  const auto model = models::MakeModel("compliant", {{"c1", 0.0}, {"c2", 0.0}, {"c3", 0.0},
-                                                     {"c4", 0.0}, {"c_m", 0.0}},
-                                       models::EvalPath::kEngine);
+  const auto model = models::MakeModel(
+      "compliant", {{"c1", 0.0}, {"c2", 0.0}, {"c3", 0.0}, {"c4", 0.0}, {"c_m", 0.0}},
+      models::EvalPath::kEngine);
   const auto wells = compliant::Wells(p);
   ASSERT_TRUE(wells.has_value());
   const double m = p.m1 + p.m2 + 2 * p.m3;

@@ -67,18 +67,18 @@
 namespace sleigh::models {
 
 struct CompliantParams {
-  double l1 = 1.0;     // [m] short link, P to m3 and m4
-  double l2 = 2.0;     // [m] long link, m3 and m4 to m2
-  double k1 = 0.578;   // [N m/rad] torsional stiffness of the joint at P (m1)
-  double k2 = 2.289;   // [N m/rad] torsional stiffness of the joint at m2
-  double m1 = 0.5;     // [kg] node at the wheel P
-  double m2 = 0.5;     // [kg] node on the axis
-  double m3 = 1.0;     // [kg] each of the two side nodes (m4 = m3)
-  double c1 = 0.05;    // [N s/m] longitudinal friction at P
-  double c2 = 0.05;    // [N s/m] viscous friction on m2's velocity
-  double c3 = 0.05;    // [N s/m] viscous friction on m3's velocity
-  double c4 = 0.05;    // [N s/m] viscous friction on m4's velocity
-  double c_m = 0.0;    // [N m s/rad] structural damping on phi_dot
+  double l1 = 1.0;    // [m] short link, P to m3 and m4
+  double l2 = 2.0;    // [m] long link, m3 and m4 to m2
+  double k1 = 0.578;  // [N m/rad] torsional stiffness of the joint at P (m1)
+  double k2 = 2.289;  // [N m/rad] torsional stiffness of the joint at m2
+  double m1 = 0.5;    // [kg] node at the wheel P
+  double m2 = 0.5;    // [kg] node on the axis
+  double m3 = 1.0;    // [kg] each of the two side nodes (m4 = m3)
+  double c1 = 0.05;   // [N s/m] longitudinal friction at P
+  double c2 = 0.05;   // [N s/m] viscous friction on m2's velocity
+  double c3 = 0.05;   // [N s/m] viscous friction on m3's velocity
+  double c4 = 0.05;   // [N s/m] viscous friction on m4's velocity
+  double c_m = 0.0;   // [N m s/rad] structural damping on phi_dot
 };
 
 // Pure helpers of Ch. 8.1 (templated where the engine needs them).
