@@ -5,6 +5,7 @@ add_library(sleigh_models
   src/chaplygin.cc
   src/viscous.cc
   src/compliant.cc
+  src/kresling.cc
   src/integrator.cc
   src/controller.cc
 )

@@ -3,6 +3,7 @@
 #include "factories.h"
 #include "sleigh/models/chaplygin.h"
 #include "sleigh/models/compliant.h"
+#include "sleigh/models/kresling.h"
 #include "sleigh/models/viscous.h"
 
 namespace sleigh::models {
@@ -14,6 +15,7 @@ const std::vector<CatalogueEntry>& Entries() {
       {&ViscousSystem::Info, &MakeSystemModel<ViscousSystem>},
       {&CompliantSystem::Info, &MakeSystemModel<CompliantSystem>,
        &SystemWells<CompliantSystem>},
+      {&KreslingSystem::Info, &MakeSystemModel<KreslingSystem>, &SystemWells<KreslingSystem>},
   };
   return entries;
 }
