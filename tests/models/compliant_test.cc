@@ -131,6 +131,13 @@ TEST(Compliant, UndampedUnforcedEnergyIsConserved) {
   // 1e-9 leaves room for other compilers and still catches a wrong sign anywhere in the engine.
   EXPECT_LT(worst, 1e-9);
   EXPECT_GT(phi_max, kPi / 2);  // the trajectory did cross to the open side (Fig. 8.3 (d))
+  // Fig. 8.3 (b): with l_c(phi1) < 0 and u > 0 the perturbation omega1(0) = 0.1 first grows
+  // (measured max 0.337 at t = 51), then decays once the interwell oscillations make l_c > 0 on
+  // average (measured 2.4e-4 at t = 100).
+  double w_max = 0.0;
+  for (const auto& s : traj) w_max = std::max(w_max, std::abs(s.x[5]));
+  EXPECT_GT(w_max, 0.3);
+  EXPECT_LT(std::abs(traj.back().x[5]), 1e-3);
 }
 
 // Sec. 8.1.3: unforced and undamped, omega1 = 0 is invariant: the sleigh runs on a straight line
