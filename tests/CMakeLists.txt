@@ -43,11 +43,23 @@ sleigh_add_test(models_test
   SOURCES
     models/chaplygin_test.cc
     models/viscous_test.cc
+    models/compliant_test.cc
+    models/kresling_test.cc
     models/engine_vs_closed_form_test.cc
     models/validation_test.cc
     unit/integrator_test.cc
   LIBS sleigh::models
   LABELS models)
+
+sleigh_add_test(control_test
+  SOURCES
+    control/harmonic_balance_test.cc
+    control/path_following_test.cc
+    control/speed_heading_test.cc
+    control/surrogate_fit_test.cc
+    control/shooting_test.cc
+  LIBS sleigh::models
+  LABELS control)
 
 sleigh_add_test(cli_unit_test
   SOURCES unit/goal_grammar_test.cc

@@ -2,6 +2,8 @@
 
 #include "factories.h"
 #include "sleigh/models/chaplygin.h"
+#include "sleigh/models/compliant.h"
+#include "sleigh/models/kresling.h"
 #include "sleigh/models/viscous.h"
 
 namespace sleigh::models {
@@ -11,6 +13,9 @@ const std::vector<CatalogueEntry>& Entries() {
   static const std::vector<CatalogueEntry> entries{
       {&ChaplyginSystem::Info, &MakeSystemModel<ChaplyginSystem>},
       {&ViscousSystem::Info, &MakeSystemModel<ViscousSystem>},
+      {&CompliantSystem::Info, &MakeSystemModel<CompliantSystem>,
+       &SystemWells<CompliantSystem>},
+      {&KreslingSystem::Info, &MakeSystemModel<KreslingSystem>, &SystemWells<KreslingSystem>},
   };
   return entries;
 }

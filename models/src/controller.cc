@@ -3,6 +3,12 @@
 
 #include <cmath>
 
+#include "sleigh/control/path_follower.h"
+#include "sleigh/control/shooting.h"
+#include "sleigh/control/well_switch.h"
+#include "sleigh/control/speed_heading.h"
+#include "sleigh/models/viscous.h"
+
 namespace sleigh::control {
 namespace {
 
@@ -92,7 +98,7 @@ void Validate(const Goal& goal) {
 }
 
 std::unique_ptr<Controller> MakeController(const models::Model& model, const Goal& goal,
-                                           double /*t0*/) {
+                                           double t0) {
   Validate(goal);
   const std::string kind = GoalKind(goal);
   if (std::holds_alternative<NoGoal>(goal)) return std::make_unique<OpenLoopController>(kind, PeriodicTorque{});
@@ -100,6 +106,24 @@ std::unique_ptr<Controller> MakeController(const models::Model& model, const Goa
     throw ParameterError("goal", "model '" + model.info().id + "' has no actuator");
   if (const auto* g = std::get_if<PeriodicGoal>(&goal))
     return std::make_unique<OpenLoopController>(kind, g->torque);
+  const std::string& id = model.info().id;
+  if (id == "viscous") {
+    const auto p = models::ViscousSystem::Table().Apply(model.Params());
+    if (const auto* g = std::get_if<SpeedHeadingGoal>(&goal))
+      return std::make_unique<SpeedHeadingController>(p, *g, t0);
+    if (const auto* g = std::get_if<PathGoal>(&goal))
+      return std::make_unique<PathFollower>(p, *g, t0);
+  }
+  if (const auto* g = std::get_if<WellGoal>(&goal)) {
+    const auto wells = models::ShapeWells(model);
+    if (!wells) throw ParameterError("goal", "well goals need a bistable model (compliant, kresling); '" + id + "' is not");
+    return std::make_unique<WellSwitchController>(*wells, *g, t0);
+  }
+  if (const auto* g = std::get_if<SpeedHeadingGoal>(&goal))
+    return std::make_unique<ShootingSpeedController>(model, *g, t0);
+  if (std::holds_alternative<PathGoal>(goal))
+    throw ParameterError("goal", "path goals are available for the viscous sleigh only (vector pursuit on "
+                                 "Chapter 4's harmonic balance); '" + id + "' takes speed goals");
   throw ParameterError("goal", kind + " goals are not available for model '" + model.info().id + "' yet");
 }
 
