@@ -29,3 +29,8 @@ add_executable(sleighctl ctl/main.cc ctl/fleet_commands.cc ctl/stream_commands.c
                analyze/models_command.cc)
 target_include_directories(sleighctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sleighctl PRIVATE sleigh::client sleigh::cli nlohmann_json::nlohmann_json sleigh::warnings)
+
+# Examples: an external speed + heading controller in its own process.
+add_executable(sleigh-speed-controller examples/speed_heading_controller.cc)
+target_include_directories(sleigh-speed-controller PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sleigh-speed-controller PRIVATE sleigh::client sleigh::cli sleigh::warnings)

@@ -33,6 +33,8 @@ commands:
   pause | resume | step N        world control (step: paused only; prints the tick reached)
   rate [--hz HZ] [--rtf R] [--realtime|--afap]
   events [--count N] [--duration S]   the last 64 events, then new ones
+  controller ID|--all [--count N] [--duration S]
+                                 what the server-side controllers report (plan, measured speed, errors)
   server                         the server's ServerInfo as JSON
 
 Names of parameters and states are those of 'sleighctl models'. Without --count/--duration,
@@ -107,6 +109,7 @@ int main(int argc, char** argv) {
     else if (command == "server") ctl::Server(context, args);
     else if (command == "echo") ctl::Echo(context, args);
     else if (command == "events") ctl::Events(context, args);
+    else if (command == "controller") ctl::Controller(context, args);
     else throw cli::UsageError("unknown command '" + command + "' (try --help)");
     return 0;
   } catch (const cli::UsageError& e) {

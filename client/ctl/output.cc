@@ -147,4 +147,29 @@ std::string ServerJson(const client::ServerInfo& s) {
   return j.dump();
 }
 
+std::string ControllerJson(const client::ControllerReport& r) {
+  const control::ControllerStatus& s = r.status;
+  ordered_json plan = ordered_json::object();
+  for (const auto& [name, value] : s.plan) plan[name] = JsonNum(value);
+  ordered_json j;
+  j["id"] = r.id;
+  j["t"] = JsonNum(r.t);
+  j["kind"] = s.kind;
+  j["method"] = s.method;
+  j["solved"] = s.solved;
+  j["converged"] = s.converged;
+  j["finished"] = s.finished;
+  j["message"] = s.message;
+  j["A"] = JsonNum(s.A);
+  j["Omega"] = JsonNum(s.Omega);
+  j["tau0"] = JsonNum(s.tau0);
+  j["measured_speed"] = JsonNum(s.measured_speed);
+  j["mean_heading"] = JsonNum(s.mean_heading);
+  j["speed_error"] = JsonNum(s.speed_error);
+  j["heading_error"] = JsonNum(s.heading_error);
+  j["cross_track"] = JsonNum(s.cross_track);
+  j["plan"] = plan;
+  return j.dump();
+}
+
 }  // namespace sleigh::ctl

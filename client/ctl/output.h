@@ -25,5 +25,6 @@ std::string InstanceJson(const client::InstanceInfo& i);
 std::string InstanceTable(const std::vector<client::InstanceInfo>& fleet);
 std::string EventJson(const client::Event& e);
 std::string ServerJson(const client::ServerInfo& s);
+std::string ControllerJson(const client::ControllerReport& r);
 
 }  // namespace sleigh::ctl

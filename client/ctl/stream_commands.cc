@@ -110,4 +110,25 @@ void Events(Context& c, cli::ArgScanner& args) {
   }
 }
 
+void Controller(Context& c, cli::ArgScanner& args) {
+  if (args.done()) throw cli::UsageError("controller needs an ID or --all");
+  std::string id = args.Next();
+  if (id == "--all") id.clear();
+  StreamLimits limits;
+  while (!args.done()) {
+    const std::string a = args.Next();
+    if (!LimitOption(a, args, &limits)) throw cli::UsageError("controller: unknown option '" + a + "'");
+  }
+  auto reports = c.Client().SubscribeControllerStatus(id);
+  const auto start = Clock::now();
+  long printed = 0;
+  while (!*c.interrupted && (limits.count < 0 || printed < limits.count)) {
+    if (limits.duration >= 0.0 && Clock::now() - start >= std::chrono::duration<double>(limits.duration)) break;
+    if (auto r = reports->Next(milliseconds(100))) {
+      PrintLine(ControllerJson(*r));
+      ++printed;
+    }
+  }
+}
+
 }  // namespace sleigh::ctl

@@ -101,6 +101,7 @@ ControllerReport FromWire(const sleigh_ControllerStatus& c) {
   s.speed_error = c.speed_error;
   s.heading_error = c.heading_error;
   s.cross_track = c.cross_track;
+  s.mean_heading = c.mean_heading;
   return out;
 }
 

@@ -162,6 +162,7 @@ void ToWire(const std::string& id, double t, const control::ControllerStatus& in
   s.speed_error = in.speed_error;
   s.heading_error = in.heading_error;
   s.cross_track = in.cross_track;
+  s.mean_heading = in.mean_heading;
 }
 
 sleigh_Clock ToWire(const ClockSample& in, const std::string& server) {
