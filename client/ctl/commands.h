@@ -40,6 +40,7 @@ void Server(Context& c, cli::ArgScanner& args);
 void Echo(Context& c, cli::ArgScanner& args);
 void Events(Context& c, cli::ArgScanner& args);
 void Controller(Context& c, cli::ArgScanner& args);
+void Watch(Context& c, cli::ArgScanner& args);
 
 // A number that may be NaN or infinite (the server decides what it accepts).
 double ParseAnyNumber(const std::string& what, const std::string& text);

@@ -35,6 +35,8 @@ commands:
   events [--count N] [--duration S]   the last 64 events, then new ones
   controller ID|--all [--count N] [--duration S]
                                  what the server-side controllers report (plan, measured speed, errors)
+  watch [--period S] [--count N] [--duration S]
+                                 a live table of every instance, every S seconds (default 1)
   server                         the server's ServerInfo as JSON
 
 Names of parameters and states are those of 'sleighctl models'. Without --count/--duration,
@@ -110,6 +112,7 @@ int main(int argc, char** argv) {
     else if (command == "echo") ctl::Echo(context, args);
     else if (command == "events") ctl::Events(context, args);
     else if (command == "controller") ctl::Controller(context, args);
+    else if (command == "watch") ctl::Watch(context, args);
     else throw cli::UsageError("unknown command '" + command + "' (try --help)");
     return 0;
   } catch (const cli::UsageError& e) {

@@ -26,5 +26,8 @@ std::string InstanceTable(const std::vector<client::InstanceInfo>& fleet);
 std::string EventJson(const client::Event& e);
 std::string ServerJson(const client::ServerInfo& s);
 std::string ControllerJson(const client::ControllerReport& r);
+// sleighctl watch: a header line and one line per instance (ends with a newline).
+std::string WatchHeader();
+std::string WatchRow(const client::State& s, const client::InstanceInfo& info);
 
 }  // namespace sleigh::ctl

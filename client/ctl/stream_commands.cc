@@ -131,4 +131,43 @@ void Controller(Context& c, cli::ArgScanner& args) {
   }
 }
 
+// A table of the newest state of every instance, printed every --period seconds.
+void Watch(Context& c, cli::ArgScanner& args) {
+  StreamLimits limits;
+  double period = 1.0;
+  while (!args.done()) {
+    const std::string a = args.Next();
+    if (LimitOption(a, args, &limits)) continue;
+    if (a == "--period") period = cli::ParseNumber(a, args.Value(a));
+    else throw cli::UsageError("watch: unknown option '" + a + "'");
+  }
+  if (!(period > 0.0)) throw cli::UsageError("watch: --period must be > 0");
+  client::Client& client = c.Client();
+  client.List();
+  auto states = client.SubscribeState("", 1);
+  std::map<std::string, client::State> latest;
+  std::map<std::string, client::InstanceInfo> infos;
+  const auto start = Clock::now();
+  auto next = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+  long printed = 0;
+  while (!*c.interrupted && (limits.count < 0 || printed < limits.count)) {
+    if (limits.duration >= 0.0 && Clock::now() - start >= std::chrono::duration<double>(limits.duration)) break;
+    if (auto s = states->Next(milliseconds(50))) latest[s->id] = *s;
+    if (Clock::now() < next) continue;
+    next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+    std::string table;
+    for (const auto& [id, s] : latest) {
+      auto it = infos.find(id);
+      if (it == infos.end()) {
+        auto info = client.Info(id, milliseconds(200));
+        if (!info) continue;
+        it = infos.emplace(id, *info).first;
+      }
+      table += WatchRow(s, it->second);
+    }
+    PrintLine(WatchHeader() + "\n" + table.substr(0, table.empty() ? 0 : table.size() - 1));
+    ++printed;
+  }
+}
+
 }  // namespace sleigh::ctl

@@ -73,6 +73,7 @@ ServerConfig DefaultConfig(std::vector<std::string>* notes) {
   circler.id = "circler";
   circler.model = "viscous";
   circler.params = {{"m", 1.0}, {"I", 1.0}, {"b", 1.0}, {"c", 1.0}};  // Fig. 4.2
+  circler.init = {{"x", 10.0}, {"theta", 1.5707963267948966}};        // on the circle, heading along it
   control::PathGoal path;
   path.path = control::CirclePath{0.0, 0.0, 10.0, false};
   path.lookahead = 1.5;

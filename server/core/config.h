@@ -53,9 +53,10 @@ struct ServerConfig {
 // CheckInstanceSpec (they need the models).
 void Validate(const ServerConfig& config);
 
-// The built-in fleet when sleighd gets no --config: a viscous sleigh on a speed goal, one
-// following a circle of radius 10 (Fig. 4.2's parameters), and a passive model showing free
-// dynamics (passive_rotor when the catalogue has it, else a Chaplygin sleigh). Goals this build
+// The built-in fleet when sleighd gets no --config: "cruiser", a viscous sleigh on a speed goal
+// of 0.3 m/s; "circler", one following the circle of radius 10 about the origin (Fig. 4.2's
+// parameters and start); "tumbler", a passive model showing free dynamics (passive_rotor when
+// the catalogue has it, else a Chaplygin sleigh). Goals this build
 // cannot plan yet fall back to the open-loop periodic input of Fig. 3.1; each fallback is
 // described in *notes for the log.
 ServerConfig DefaultConfig(std::vector<std::string>* notes);
