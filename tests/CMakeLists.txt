@@ -97,4 +97,24 @@ sleigh_add_dds_test(client_test
   LIBS sleigh::client sleigh_server_dds
   LABELS dds)
 
+# End to end: sleighd, sleighctl and the example controller as separate processes on real DDS
+# over loopback. One binary, one ctest test (and DDS domain) per suite, each bounded in time.
+add_executable(e2e_test
+  e2e/process.cc e2e/e2e_support.cc e2e/fleet_test.cc e2e/commands_test.cc e2e/goals_test.cc
+  e2e/failsafe_test.cc e2e/harness_test.cc support/dds_test_main.cc)
+target_include_directories(e2e_test PRIVATE support e2e)
+target_link_libraries(e2e_test PRIVATE sleigh::client nlohmann_json::nlohmann_json GTest::gtest sleigh::warnings)
+target_compile_definitions(e2e_test PRIVATE SLEIGH_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+set_target_properties(e2e_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_dependencies(e2e_test sleighd sleighctl sleigh-speed-controller)
+foreach(suite_timeout Fleet:60 Commands:60 Goals:150 FailSafe:60 Harness:30)
+  string(REPLACE ":" ";" parts ${suite_timeout})
+  list(GET parts 0 suite)
+  list(GET parts 1 seconds)
+  sleigh_take_domain(domain)
+  add_test(NAME e2e.${suite} COMMAND e2e_test --gtest_filter=${suite}.*)
+  set_tests_properties(e2e.${suite} PROPERTIES LABELS e2e TIMEOUT ${seconds}
+                       ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain}")
+endforeach()
+
 add_subdirectory(bench)

@@ -1,0 +1,102 @@
+// Commands from other processes: a torque from sleighctl changes that instance and no other;
+// bad commands get typed errors (exit codes, events) and leave the fleet as it was.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "e2e_support.h"
+
+namespace sleigh::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+const char* kConfig = R"({"name": "e2e", "fleet": [
+  {"id": "a", "model": "viscous"}, {"id": "b", "model": "viscous"}, {"id": "c", "model": "chaplygin", "init": {"u": 0.5}}]})";
+
+// A rejected request: the exit code of its error, and one line on stderr naming the code.
+void ExpectRejected(const std::vector<std::string>& args, int status, const std::string& code) {
+  const RunResult r = Ctl(args);
+  EXPECT_EQ(r.status, status) << r.err;
+  EXPECT_EQ(r.out, "");
+  const auto lines = Lines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_EQ(lines[0].rfind("sleighctl: error: " + code + ": ", 0), 0u) << lines[0];
+}
+
+TEST(Commands, TorqueFromAnotherProcessChangesOnlyThatInstance) {
+  Sleighd server(kConfig);
+  client::Client client(TestClientOptions());
+  auto states = client.SubscribeState("", 64);
+  ASSERT_EQ(Ctl({"torque", "a", "0.5"}).status, 0);
+  ASSERT_TRUE(NextWhere<client::State>(*states, [](const client::State& s) { return s.id == "a" && s.tau == 0.5; }));
+  // One second later: a turns and moves; b, identical but untouched, is still exactly at rest.
+  std::this_thread::sleep_for(1s);
+  while (states->Next(0ms)) {
+  }
+  const auto a = NextWhere<client::State>(*states, [](const client::State& s) { return s.id == "a"; });
+  const auto b = NextWhere<client::State>(*states, [](const client::State& s) { return s.id == "b"; });
+  const auto c = NextWhere<client::State>(*states, [](const client::State& s) { return s.id == "c"; });
+  ASSERT_TRUE(a && b && c);
+  EXPECT_GT(a->x[4], 0.1);  // omega [rad/s]: 0.5 N m on I + m b^2 = 2.5 kg m^2 for ~1 s
+  EXPECT_EQ(a->mode, client::ControlMode::kExternal);
+  for (double v : b->x) EXPECT_EQ(v, 0.0);
+  EXPECT_EQ(b->tau, 0.0);
+  EXPECT_EQ(b->mode, client::ControlMode::kNone);
+  EXPECT_EQ(c->tau, 0.0);
+  EXPECT_EQ(c->mode, client::ControlMode::kNone);
+  const auto fleet = client.Catalogue();
+  ASSERT_EQ(fleet.size(), 3u);
+  EXPECT_EQ(fleet[0].mode, client::ControlMode::kExternal);
+  EXPECT_EQ(fleet[1].mode, client::ControlMode::kNone);
+  EXPECT_EQ(fleet[2].mode, client::ControlMode::kNone);
+}
+
+TEST(Commands, BadCommandsGetTypedErrorsAndChangeNothing) {
+  Sleighd server(kConfig);
+  client::Client client(TestClientOptions());
+  ASSERT_EQ(Ctl({"torque", "a", "0.25"}).status, 0);
+  const auto before = client.Catalogue();
+  auto events = client.SubscribeEvents();
+  auto states = client.SubscribeState("a", 16);
+
+  ExpectRejected({"torque", "a", "nan"}, 16, "INVALID_TORQUE");
+  ExpectRejected({"torque", "a", "inf"}, 16, "INVALID_TORQUE");
+  ExpectRejected({"torque", "a", "1000"}, 17, "TORQUE_LIMIT");
+  ExpectRejected({"torque", "nobody", "1"}, 11, "UNKNOWN_INSTANCE");
+  ExpectRejected({"torque", "c", "1"}, 19, "NOT_ACTUATED");
+  ExpectRejected({"spawn", "viscous", "--param", "m=-1"}, 14, "INVALID_PARAMETER");
+  ExpectRejected({"spawn", "viscous", "--id", "a"}, 12, "DUPLICATE_ID");
+  ExpectRejected({"spawn", "hovercraft"}, 13, "UNKNOWN_MODEL");
+  ExpectRejected({"spawn", "viscous", "--init", "zeta=1"}, 15, "INVALID_STATE");
+  ExpectRejected({"goal", "c", "speed:v=0.2"}, 19, "NOT_ACTUATED");
+  ExpectRejected({"kill", "nobody"}, 11, "UNKNOWN_INSTANCE");
+  ExpectRejected({"step", "3"}, 20, "BAD_REQUEST");  // the world is running
+  ExpectRejected({"--timeout", "1", "--server", "nobody", "list"}, 22, "TIMEOUT");
+
+  // The fleet is as it was, and a still holds its torque.
+  const auto after = client.Catalogue();
+  ASSERT_EQ(after.size(), before.size());
+  for (size_t i = 0; i < after.size(); ++i) {
+    EXPECT_EQ(after[i].id, before[i].id);
+    EXPECT_EQ(after[i].mode, before[i].mode);
+    EXPECT_EQ(after[i].params, before[i].params);
+  }
+  const auto a = NextWhere<client::State>(*states, [](const client::State&) { return true; });
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->tau, 0.25);
+
+  // A NaN on the sleigh/torque topic is rejected the same way, reported as an event.
+  auto writer = client.MakeTorqueWriter("b");
+  writer->Send(std::nan(""));
+  const auto rejected = NextWhere<client::Event>(*events, [](const client::Event& e) {
+    return e.kind == client::EventKind::kCommandRejected && e.id == "b";
+  });
+  ASSERT_TRUE(rejected);
+  EXPECT_EQ(rejected->code, client::ErrorCode::kInvalidTorque);
+  EXPECT_EQ(client.Info("b", 1s)->mode, client::ControlMode::kNone);
+}
+
+}  // namespace
+}  // namespace sleigh::testing

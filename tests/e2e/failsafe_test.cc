@@ -1,0 +1,53 @@
+// kill -9 of an external torque controller: its writer's liveliness lapses and the instance
+// falls back to zero torque within the lease, with an event.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <thread>
+
+#include "e2e_support.h"
+
+namespace sleigh::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(FailSafe, KilledControllerFallsBackToZeroTorqueWithinItsLease) {
+  constexpr double kLease = 0.5;  // [s]
+  Sleighd server(R"({"name": "e2e", "fleet": [{"id": "a", "model": "viscous"}]})");
+  client::Client client(TestClientOptions());
+  auto events = client.SubscribeEvents();
+  auto states = client.SubscribeState("a", 64);
+  Process controller({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()), "--id", "a", "--goal",
+                      "speed:v=0.2", "--lease", "0.5"});
+  // The controller is driving: a non-zero torque in external mode.
+  ASSERT_TRUE(NextWhere<client::State>(*states, [](const client::State& s) {
+    return s.mode == client::ControlMode::kExternal && s.tau != 0.0;
+  }, 10s)) << controller.err();
+  std::this_thread::sleep_for(500ms);
+  while (states->Next(0ms)) {
+  }
+  controller.Signal(SIGKILL);
+  const auto killed = std::chrono::steady_clock::now();
+  ASSERT_EQ(controller.Wait(5s), 128 + SIGKILL);
+  const auto zero = NextWhere<client::State>(*states, [](const client::State& s) { return s.tau == 0.0; }, 5s);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  ASSERT_TRUE(zero);
+  // Within the lease, plus 0.25 s for the lease check of Cyclone's event thread, one tick and
+  // delivery to this process on a shared 2-core machine.
+  EXPECT_LT(elapsed, kLease + 0.25);
+  EXPECT_EQ(zero->mode, client::ControlMode::kExternal);
+  const auto lost = NextWhere<client::Event>(*events, [](const client::Event& e) {
+    return e.kind == client::EventKind::kTorqueWriterLost && e.id == "a";
+  }, 2s);
+  ASSERT_TRUE(lost);
+  EXPECT_EQ(lost->severity, client::Severity::kWarning);
+  // And it stays at zero.
+  const auto later = NextWhere<client::State>(*states, [](const client::State& s) { return s.t > 0.0; });
+  ASSERT_TRUE(later);
+  EXPECT_EQ(later->tau, 0.0);
+}
+
+}  // namespace
+}  // namespace sleigh::testing
