@@ -30,6 +30,7 @@ sleigh_add_test(control_test
     control/speed_heading_test.cc
     control/surrogate_fit_test.cc
     control/shooting_test.cc
+    control/well_switch_test.cc
   LIBS sleigh::models
   LABELS control)
 

@@ -93,6 +93,7 @@ void Validate(const Goal& goal) {
     RequirePositive("Kp", g->Kp);
     models::RequireNonNegative("Kd", g->Kd);
     RequirePositive("tolerance", g->tolerance);
+    if (IsSet(g->rate_tolerance)) RequirePositive("rate_tolerance", g->rate_tolerance);
     control::Validate(g->resume);
   }
 }

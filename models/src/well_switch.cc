@@ -14,7 +14,10 @@ double WellSwitchController::Torque(double t, const double* x) const {
 
 bool WellSwitchController::Update(double t, const double* x) {
   shape_ = x[wells_.shape_index];
-  if (switched_ || std::abs(shape_ - target_) >= goal_.tolerance) return false;
+  const double rate_tolerance = IsSet(goal_.rate_tolerance) ? goal_.rate_tolerance : goal_.tolerance;
+  if (switched_ || std::abs(shape_ - target_) >= goal_.tolerance ||
+      std::abs(x[wells_.rate_index]) >= rate_tolerance)
+    return false;
   switched_ = true;
   t_switch_ = t;
   return true;

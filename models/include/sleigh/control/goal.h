@@ -72,6 +72,10 @@ struct WellGoal {
   double Kp = 400.0;       // [N m/rad]
   double Kd = 400.0;       // [N m s/rad]
   double tolerance = 0.01; // [rad] e
+  // [rad/s] also wait until |shape rate| is below this (the text checks the angle only, but a
+  // shape that arrives fast overshoots out of a shallow well once the periodic input resumes).
+  // Unset: tolerance per second.
+  double rate_tolerance = kUnset;
   PeriodicTorque resume;   // input after the switch (A = 0: none)
 };
 

@@ -1,6 +1,7 @@
 // Switching the potential well of a bistable sleigh (Ch. 8.2.4), for any model with ShapeWells
 // (kresling: alpha; compliant: phi):
-//   while |s - s_d| > e:  tau = -K_p (s - s_d) - K_d s_dot        (PD on the shape angle s)
+//   while |s - s_d| > e (or |s_dot| > e_rate, our addition, see goal.h):
+//                         tau = -K_p (s - s_d) - K_d s_dot        (PD on the shape angle s)
 //   then:                 tau = the periodic input `resume`, phased from the switch time.
 // The text switches the periodic input off for the transition and back on after it; the switch
 // is checked at every Update (tick), where the law changes discontinuously.
