@@ -67,6 +67,15 @@ double PeriodMeter::Speed() const {
   return chord * arc_over_chord / period_;
 }
 
+double PeriodMeter::SignedSpeed() const {
+  const double v = Speed();
+  if (!std::isfinite(v)) return v;
+  const double heading = 0.5 * (last_.mean_theta + previous_.mean_theta);
+  const double along = (last_.mean_x - previous_.mean_x) * std::cos(heading) +
+                       (last_.mean_y - previous_.mean_y) * std::sin(heading);
+  return along >= 0.0 ? v : -v;
+}
+
 double PeriodMeter::ChordSpeed() const {
   if (completed_ < 2) return std::numeric_limits<double>::quiet_NaN();
   return std::hypot(last_.start_x - previous_.start_x, last_.start_y - previous_.start_y) / period_;

@@ -83,7 +83,7 @@ PeriodicOrbit FindPeriodicOrbit(const models::Model& model, const PeriodicTorque
     }
     meter.Add(t, integrator.state()[0], integrator.state()[1], integrator.state()[2]);
   }
-  orbit.speed = meter.Speed();
+  orbit.speed = meter.SignedSpeed();
   orbit.turn_rate = meter.HeadingRate();
   return orbit;
 }
@@ -107,10 +107,10 @@ ShootingSpeedPlan SolveSpeedByShooting(const models::Model& model, double speed,
     }
     return orbit->report.converged ? orbit->speed : NAN;
   };
-  // Bracket: v(lo) < speed <= v(hi), growing A by 1.6 from a small amplitude.
-  double lo = 0.0, v_lo = 0.0, hi = 0.05, v_hi = NAN;
+  // Bracket: v(lo) < speed <= v(hi), growing A by 1.6 from a small amplitude (up to ~1e6).
+  double lo = 0.0, v_lo = 0.0, hi = 0.05, v_hi = NAN, peak = 0.0;
   PeriodicOrbit orbit;
-  for (int k = 0; k < 40; ++k) {
+  for (int k = 0; k < 36; ++k) {
     v_hi = speed_at(hi, &orbit, k == 0 ? 60 : 20);
     if (std::isnan(v_hi)) {
       plan.report.message = "no periodic response at A = " + models::FormatValue(hi) + " before reaching " +
@@ -118,9 +118,11 @@ ShootingSpeedPlan SolveSpeedByShooting(const models::Model& model, double speed,
       return plan;
     }
     if (v_hi >= speed) break;
-    if (v_hi < v_lo) {
-      plan.report.message = "speed " + models::FormatValue(speed) + " m/s is beyond the branch's reach at Omega = " +
-                            models::FormatValue(Omega) + " (it peaks near " + models::FormatValue(v_lo) + " m/s)";
+    peak = std::max(peak, v_hi);
+    if (peak > 0.0 && v_hi < 0.5 * peak) {  // well past a forward maximum below the target
+      plan.report.message = "speed " + models::FormatValue(speed) + " m/s is beyond reach at Omega = " +
+                            models::FormatValue(Omega) + " (the forward speed peaks near " +
+                            models::FormatValue(peak) + " m/s)";
       return plan;
     }
     lo = hi, v_lo = v_hi;
@@ -130,37 +132,52 @@ ShootingSpeedPlan SolveSpeedByShooting(const models::Model& model, double speed,
     plan.report.message = "speed not reached within the amplitude search";
     return plan;
   }
-  // Illinois iteration on v(A) - speed (f_lo, f_hi may be halved; v_at_lo/hi stay true).
+  // Illinois iteration on v(A) - speed. f_lo, f_hi are the (possibly halved) values that place
+  // the next point; v_at_lo, v_at_hi are the true speeds, used to stop.
   double f_lo = v_lo - speed, f_hi = v_hi - speed, A = hi;
   double v_at_lo = v_lo, v_at_hi = v_hi;
+  const double tol = 1e-4 * speed;
   int side = 0, iterations = 0;
-  PeriodicOrbit best = orbit;
-  for (; iterations < 40 && std::abs(f_hi) > 1e-4 * speed && std::abs(f_lo) > 1e-4 * speed; ++iterations) {
+  PeriodicOrbit at_lo, at_hi = orbit;
+  for (; iterations < 60; ++iterations) {
+    if (std::abs(v_at_hi - speed) <= tol || std::abs(v_at_lo - speed) <= tol) break;
+    if (hi - lo <= 1e-9 * hi) {
+      plan.report.message = "the speed jumps from " + models::FormatValue(v_at_lo) + " to " +
+                            models::FormatValue(v_at_hi) + " m/s at A = " + models::FormatValue(hi) +
+                            " (a bifurcation of the forced response): " + models::FormatValue(speed) +
+                            " m/s is not attainable there";
+      return plan;
+    }
     A = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-    const double f = speed_at(A, &orbit, 10) - speed;
-    if (std::isnan(f)) {
+    const double v = speed_at(A, &orbit, 10);
+    if (std::isnan(v)) {
       plan.report.message = "no periodic response at A = " + models::FormatValue(A);
       return plan;
     }
-    best = orbit;
+    const double f = v - speed;
     if (f * f_hi > 0.0) {
-      hi = A, f_hi = f, v_at_hi = f + speed;
+      hi = A, f_hi = f, v_at_hi = v, at_hi = orbit;
       if (side == -1) f_lo *= 0.5;
       side = -1;
     } else {
-      lo = A, f_lo = f, v_at_lo = f + speed;
+      lo = A, f_lo = f, v_at_lo = v, at_lo = orbit;
       if (side == 1) f_hi *= 0.5;
       side = 1;
     }
   }
-  plan.A = std::abs(f_hi) <= std::abs(f_lo) ? hi : lo;
-  if (plan.A != A) speed_at(plan.A, &best, 10);
-  plan.orbit = best;
-  if (lo > 0.0 && v_at_lo > 0.0 && hi > lo) plan.log_slope = std::log(v_at_hi / v_at_lo) / std::log(hi / lo);
+  const bool use_hi = std::abs(v_at_hi - speed) <= std::abs(v_at_lo - speed);
+  plan.A = use_hi ? hi : lo;
+  plan.orbit = use_hi ? at_hi : at_lo;
+  if (!(std::abs(plan.orbit.speed - speed) <= tol)) {
+    plan.report.message = "the amplitude search did not reach " + models::FormatValue(speed) + " m/s";
+    return plan;
+  }
+  if (lo > 0.0 && v_at_lo > 0.0 && v_at_hi > 0.0 && hi > lo)
+    plan.log_slope = std::log(v_at_hi / v_at_lo) / std::log(hi / lo);
   if (!std::isfinite(plan.log_slope) || plan.log_slope <= 0.1) plan.log_slope = 2.0;
   plan.report.converged = true;
   plan.report.iterations = iterations;
-  plan.report.residual = std::abs(best.speed - speed);
+  plan.report.residual = std::abs(plan.orbit.speed - speed);
   return plan;
 }
 
@@ -183,7 +200,7 @@ double ShootingSpeedController::Torque(double t, const double*) const {
 bool ShootingSpeedController::Update(double t, const double* x) {
   if (!meter_.Add(t, x[0], x[1], x[2]) || !loop_.enabled || meter_.completed() < loop_.warmup_periods)
     return false;
-  const double v = meter_.Speed();
+  const double v = meter_.SignedSpeed();
   if (!std::isfinite(v)) return false;
   const double e = (v - goal_.speed) / goal_.speed;
   const double factor = std::clamp(1.0 - loop_.gain * e / plan_.log_slope, 0.8, 1.25);
@@ -203,7 +220,7 @@ ControllerStatus ShootingSpeedController::Status() const {
             {"orbit_turn_rate", plan_.orbit.turn_rate},
             {"log_slope", plan_.log_slope}};
   for (size_t i = 0; i < plan_.orbit.z.size(); ++i) s.plan.push_back({"z" + std::to_string(i), plan_.orbit.z[i]});
-  s.measured_speed = meter_.Speed();
+  s.measured_speed = meter_.SignedSpeed();
   if (meter_.completed() > 0) s.mean_heading = meter_.last().mean_theta;
   if (std::isfinite(s.measured_speed)) s.speed_error = (s.measured_speed - goal_.speed) / goal_.speed;
   s.converged = std::isfinite(s.speed_error) && std::abs(s.speed_error) < 0.02;

@@ -37,6 +37,9 @@ class PeriodMeter {
 
   // Between the last two windows; NaN until two windows completed.
   double Speed() const;       // phase independent, see header
+  // Speed with the sign of travel: + when the averaged motion points along the mean heading
+  // (forward), - when the sleigh backs (the compliant sleigh in its closed well, Fig. 8.4).
+  double SignedSpeed() const;
   double ChordSpeed() const;  // (4.8) from the window starts
   double HeadingRate() const; // [rad/s] change of mean heading per period / T
 

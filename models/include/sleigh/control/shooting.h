@@ -6,9 +6,11 @@
 // map z -> Phi_T(z) (CVODE over one forcing period from pose 0). We settle a transient first,
 // then solve Phi_T(z) - z = 0 with KINSOL (difference-quotient Jacobian, one period per column).
 // From the orbit: the phase-independent speed of the period-averaged position (period_meter.h)
-// and the mean turn rate. A speed goal searches the amplitude A of tau = A sin|cos(Omega t) on
-// the branch that starts at A = 0: bracketing upwards from a small amplitude, then the Illinois
-// (regula falsi) method on the speed.
+// and the mean turn rate. A speed goal (forward, > 0) searches the amplitude A of
+// tau = A sin|cos(Omega t) upwards from a small amplitude until the signed speed brackets the
+// target (a model may back first and go forward only at larger amplitudes, like the compliant
+// sleigh in its closed well), then refines with the Illinois (regula falsi) method. If the
+// forward speed peaks below the target the goal is refused with the peak.
 #pragma once
 
 #include <vector>
@@ -23,7 +25,8 @@ namespace sleigh::control {
 
 struct PeriodicOrbit {
   std::vector<double> z;   // reduced state at forcing phase 0: x[3..nx)
-  double speed = 0.0;      // [m/s] phase-independent speed of the averaged position
+  double speed = 0.0;      // [m/s] phase-independent speed of the averaged position, signed:
+                           // + forward along the mean heading, - backward
   double turn_rate = 0.0;  // [rad/s] mean heading change per second (0: straight on average)
   SolveReport report;
 };
