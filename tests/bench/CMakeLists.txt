@@ -1,5 +1,5 @@
 # Benchmarks print JSON; they are built with the project and run by tests/bench/run.sh and
-# tests/bench/run_fleet_bench.sh, never by ctest (speed is measured as ratios against a
+# tests/bench/run_fleet.sh, never by ctest (speed is measured as ratios against a
 # baseline run side by side, not as a test).
 add_executable(bench_integration bench_integration.cc)
 target_link_libraries(bench_integration PRIVATE sleigh::models nlohmann_json::nlohmann_json

@@ -1,4 +1,4 @@
-// Fleet benchmark (JSON on stdout; run by tests/bench/run_fleet_bench.sh, not by ctest).
+// Fleet benchmark (JSON on stdout; run by tests/bench/run_fleet.sh, not by ctest).
 //
 // For N viscous instances (open-loop periodic input) stepped at 100 Hz by a real sleighd
 // process, with every state published, this process subscribes to all of them and measures,

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the fleet benchmark on the loopback-only DDS config and writes build/bench/fleet.json.
-# Usage: tests/bench/run_fleet_bench.sh [extra sleigh-fleet-bench options, e.g. --window 5]
+# Usage: tests/bench/run_fleet.sh [extra sleigh-fleet-bench options, e.g. --window 5]
 # Takes a few minutes; run it on a quiet machine (it reports the load average it saw).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
