@@ -148,6 +148,7 @@ void TorqueWriter::Send(double tau, uint64_t answers) {
   c.answers = answers;
   const dds_return_t rc = dds_write(impl_->writer, &c);
   if (rc != DDS_RETCODE_OK) throw std::runtime_error("torque write failed: " + wire::DdsError(rc));
+  dds_write_flush(impl_->writer);  // in case the process turned write batching on
 }
 
 void TorqueWriter::AssertAlive() { dds_assert_liveliness(impl_->writer); }
@@ -202,6 +203,7 @@ struct Client::Impl {
     r.body = body;
     const dds_return_t rc = dds_write(request_writer, &r);
     if (rc != DDS_RETCODE_OK) throw RequestError(ErrorCode::kInternal, "request write failed: " + wire::DdsError(rc));
+    dds_write_flush(request_writer);  // in case the process turned write batching on
     return r.seq;
   }
 

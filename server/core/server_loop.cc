@@ -62,6 +62,7 @@ void ServerLoop::Run() {
       batch.swap(queue_);
     }
     for (const Envelope& e : batch) Dispatch(e, Now());
+    if (!batch.empty()) world_.transport().Flush();
     batch.clear();
 
     const double now = Now();
@@ -75,14 +76,17 @@ void ServerLoop::Run() {
       for (const auto& s : step_replies_)
         if (done(s)) world_.Reply(s.second, ReplyData{});
       step_replies_.erase(std::remove_if(step_replies_.begin(), step_replies_.end(), done), step_replies_.end());
+      world_.transport().Flush();
     }
     if (now >= next_info) {
       PublishServerInfo(now);
+      world_.transport().Flush();
       next_info = now + kServerInfoPeriod;
     }
   }
   world_.Emit(Severity::kInfo, EventKind::kServerStopping, ErrorCode::kOk, "", world_.config().name + " stopping",
               Now());
+  world_.transport().Flush();
 }
 
 void ServerLoop::Dispatch(const Envelope& envelope, double now) {

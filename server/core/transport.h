@@ -22,6 +22,9 @@ class Transport {
   virtual void PublishEvent(const EventRecord& event) = 0;
   virtual void PublishServerInfo(const ServerSnapshot& info) = 0;
   virtual void Reply(const RequestOrigin& origin, const ReplyData& reply) = 0;
+  // Everything published since the last call must go out now (the loop calls this after each
+  // batch of commands and after each tick; a transport may hold samples until then).
+  virtual void Flush() {}
 };
 
 }  // namespace sleigh::server

@@ -39,6 +39,7 @@ Sample KeyOnly(const std::string& id) {
 }  // namespace
 
 DdsTransport::DdsTransport(dds_entity_t participant, std::string server_name) : server_(std::move(server_name)) {
+  dds_write_set_batch(true);
   publisher_ = dds_create_publisher(participant, nullptr, nullptr);
   if (publisher_ < 0) throw std::runtime_error("cannot create publisher: " + wire::DdsError(publisher_));
   state_ = MakeWriter(participant, publisher_, Topic::kState, &sleigh_State_desc);
@@ -117,6 +118,10 @@ void DdsTransport::Reply(const RequestOrigin& origin, const ReplyData& reply) {
   Check(dds_write(reply_, &reply_buffer_.reply), "reply");
   spdlog::debug("reply seq {} op {}: {} {}", origin.seq, origin.op, protocol::ToString(reply.result.code),
                 reply.result.message);
+}
+
+void DdsTransport::Flush() {
+  for (dds_entity_t w : {state_, clock_, controller_, instances_, events_, servers_, reply_}) dds_write_flush(w);
 }
 
 }  // namespace sleigh::server::dds

@@ -1,5 +1,10 @@
 // The core's Transport on Cyclone DDS: one writer per published topic (QoS from
 // sleigh::wire::MakeQos), samples translated by translate.h. Events are also logged.
+//
+// Write batching: the process's writers pack samples into as few datagrams as fit and send
+// them on Flush (once per tick and after each batch of commands), instead of one datagram
+// (one sendmsg) per sample. It makes the state of a large fleet cheap to publish; the DDS
+// adapter turns it on for sleighd only (dds_write_set_batch is process-wide).
 #pragma once
 
 #include <dds/dds.h>
@@ -28,6 +33,7 @@ class DdsTransport final : public Transport {
   void PublishEvent(const EventRecord& event) override;
   void PublishServerInfo(const ServerSnapshot& info) override;
   void Reply(const RequestOrigin& origin, const ReplyData& reply) override;
+  void Flush() override;
 
   uint64_t write_failures() const { return write_failures_; }
 
