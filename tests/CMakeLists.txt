@@ -74,6 +74,8 @@ set_tests_properties(cli.analyze PROPERTIES LABELS cli)
 add_test(NAME cli.sleighctl COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sleighctl_cli_test.sh
          $<TARGET_FILE:sleighctl> $<TARGET_FILE:sleigh-analyze>)
 set_tests_properties(cli.sleighctl PROPERTIES LABELS cli TIMEOUT 60)
+add_test(NAME cli.sleighd COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sleighd_cli_test.sh $<TARGET_FILE:sleighd>)
+set_tests_properties(cli.sleighd PROPERTIES LABELS cli TIMEOUT 60)
 
 sleigh_add_test(server_core_test
   SOURCES server/world_test.cc server/scheduler_test.cc server/server_loop_test.cc

@@ -167,6 +167,7 @@ struct Client::Impl {
     clock_topic = MakeTopic(pp, Topic::kClock, &sleigh_Clock_desc);
     controller_topic = MakeTopic(pp, Topic::kController, &sleigh_ControllerStatus_desc);
     servers_topic = MakeTopic(pp, Topic::kServers, &sleigh_ServerInfo_desc);
+    goal_topic = MakeTopic(pp, Topic::kGoal, &sleigh_Goal_desc);
 
     auto wqos = wire::MakeQos(Topic::kRequest, Endpoint::kWriter);
     request_writer = dds_create_writer(pp, request_topic, wqos.get(), nullptr);
@@ -295,7 +296,8 @@ struct Client::Impl {
   ClientOptions options;
   wire::Participant participant;
   dds_entity_t request_topic = 0, reply_topic = 0, state_topic = 0, instances_topic = 0, torque_topic = 0,
-               events_topic = 0, clock_topic = 0, controller_topic = 0, servers_topic = 0;
+               events_topic = 0, clock_topic = 0, controller_topic = 0, servers_topic = 0, goal_topic = 0;
+  dds_entity_t goal_writer = 0;  // made on first SendGoal
   dds_entity_t request_writer = 0, reply_reader = 0, reply_waitset = 0, catalogue_reader = 0, servers_reader = 0;
   std::array<uint8_t, 16> guid{};
   std::mutex mu;
@@ -376,6 +378,39 @@ void Client::SetGoal(const std::string& id, const control::Goal& goal) {
   wire::CopyBounded(b._u.goal.id, id);
   b._u.goal.goal = w.spec;
   impl_->Call(b);
+}
+
+void Client::SendGoal(const std::string& id, const control::Goal& goal) {
+  Fits("id", id, 63);
+  wire::WireGoal w;
+  try {
+    wire::ToWire(goal, &w);
+  } catch (const std::invalid_argument& e) {
+    throw RequestError(ErrorCode::kInvalidGoal, e.what());
+  }
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  if (impl_->goal_writer == 0) {
+    auto qos = wire::MakeQos(Topic::kGoal, Endpoint::kWriter);
+    const dds_entity_t w = dds_create_writer(impl_->participant.handle(), impl_->goal_topic, qos.get(), nullptr);
+    if (w < 0) throw std::runtime_error("cannot create the goal writer: " + wire::DdsError(w));
+    impl_->goal_writer = w;
+    // Volatile: wait (within the timeout) for the server's goal reader, or the first goal is lost.
+    const auto deadline = Clock_::now() + impl_->options.timeout;
+    for (;;) {
+      dds_publication_matched_status_t st;
+      dds_get_publication_matched_status(w, &st);
+      if (st.current_count > 0) break;
+      if (Clock_::now() >= deadline)
+        throw RequestError(ErrorCode::kTimeout, "no sleighd goal reader matched within " + Impl::Seconds(impl_->options.timeout));
+      std::this_thread::sleep_for(milliseconds(5));
+    }
+  }
+  sleigh_Goal g{};
+  wire::CopyBounded(g.id, id);
+  g.spec = w.spec;
+  const dds_return_t rc = dds_write(impl_->goal_writer, &g);
+  if (rc != DDS_RETCODE_OK) throw std::runtime_error("goal write failed: " + wire::DdsError(rc));
+  dds_write_flush(impl_->goal_writer);
 }
 
 void Client::Torque(const std::string& id, double tau) {

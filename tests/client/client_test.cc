@@ -137,6 +137,22 @@ TEST_F(ClientTest, TorqueWriterAndItsFailSafe) {
   EXPECT_TRUE(NextWhere<State>(*states, [](const State& s) { return s.tau == 0.0; }));
 }
 
+// Goals on the sleigh/goal topic: no reply; a bad one is an event, a good one changes the mode.
+TEST_F(ClientTest, GoalsOnTheTopic) {
+  auto events = client_.SubscribeEvents();
+  control::SpeedHeadingGoal bad;
+  bad.speed = -1.0;
+  client_.SendGoal("v", bad);
+  const auto rejected = NextWhere<Event>(*events, [](const Event& e) {
+    return e.kind == EventKind::kCommandRejected && e.id == "v";
+  });
+  ASSERT_TRUE(rejected);
+  EXPECT_EQ(rejected->code, ErrorCode::kInvalidGoal);
+  client_.SendGoal("v", control::PeriodicGoal{{1.0, 2.0}});
+  ASSERT_TRUE(NextWhere<Event>(*events, [](const Event& e) { return e.kind == EventKind::kGoalSet && e.id == "v"; }));
+  EXPECT_EQ(client_.Info("v", 1000ms)->mode, ControlMode::kPeriodic);
+}
+
 TEST_F(ClientTest, PauseStepResume) {
   client_.Pause();
   const uint64_t at = client_.Step(5);

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
+
 #include <map>
 #include <set>
 #include <thread>
@@ -82,6 +84,14 @@ TEST(Fleet, SpawnThreeModelsStreamAtTheRateKillAndJoinLate) {
   while (std::chrono::steady_clock::now() - t1 < 300ms)
     if (auto s = states->Next(50ms)) after.insert(s->id);
   EXPECT_EQ(after, (std::set<std::string>{"c1", "k1"}));
+
+  // SIGTERM: a clean shutdown, and the fleet leaves the catalogue with the server.
+  server.process().Signal(SIGTERM);
+  EXPECT_EQ(server.process().Wait(5s), 0) << server.process().err();
+  EXPECT_NE(server.process().err().find("stopped cleanly"), std::string::npos);
+  const auto deadline = std::chrono::steady_clock::now() + 3s;
+  while (client.Info("c1", 0ms) && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(20ms);
+  EXPECT_FALSE(client.Info("c1", 0ms));
 }
 
 }  // namespace

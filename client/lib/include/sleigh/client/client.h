@@ -116,6 +116,9 @@ class Client {
   void Reset(const std::string& id, const models::ParamMap& init = {});
   void SetParams(const std::string& id, const models::ParamMap& params);
   void SetGoal(const std::string& id, const control::Goal& goal);
+  // The same on the sleigh/goal topic, without a reply: a rejected goal shows only as an
+  // EV_COMMAND_REJECTED event (for streaming goals, e.g. a moving heading reference).
+  void SendGoal(const std::string& id, const control::Goal& goal);
   void Torque(const std::string& id, double tau);  // held until changed (zero-order hold)
   std::vector<std::string> List();                 // ids in the server's order
   void Pause();

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# sleighd as a user starts it, up to the point where DDS would start: --help, bad options and bad
+# configs exit 2 with one line naming the field; --print-config shows the effective fleet.
+# Nothing here starts DDS (the errors come first; --print-config exits before).
+set -u
+sleighd="$1"
+fail=0
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+expect_error() {  # expect_error NAME EXPECTED_SUBSTRING args...
+  local name="$1" want="$2"; shift 2
+  env -u CYCLONEDDS_URI "$sleighd" "$@" > "$dir/out" 2> "$dir/err"; status=$?
+  [ "$status" -eq 2 ] || { echo "FAIL $name: status $status, want 2 ($(cat "$dir/err"))"; fail=1; }
+  [ "$(wc -l < "$dir/err")" -eq 1 ] || { echo "FAIL $name: not one line: $(cat "$dir/err")"; fail=1; }
+  grep -qF -- "$want" "$dir/err" || { echo "FAIL $name: '$want' not in: $(cat "$dir/err")"; fail=1; }
+}
+expect_error unknown-option "unknown option '--frobnicate'" --frobnicate
+expect_error bad-domain "--domain" --domain 500
+expect_error bad-level "--log-level" --log-level loud
+expect_error missing-file "cannot be read" --config "$dir/nope.json"
+echo '{"fleet": [{"model": "viscous"}, {"model": "viscous", "params": {"m": -1}}]}' > "$dir/bad.json"
+expect_error bad-param "fleet[1].params.m: must be > 0, got -1" --config "$dir/bad.json"
+echo '{"rate_hz": 100, "fleet": [{"model": "viscous", "goal": "speed:v=fast"}]}' > "$dir/goal.json"
+expect_error bad-goal "fleet[0].goal:" --config "$dir/goal.json"
+echo '{"rtf": 2, "fleet": [{"id": "a", "model": "chaplygin"}]}' > "$dir/ok.json"
+out=$(env -u CYCLONEDDS_URI "$sleighd" --config "$dir/ok.json" --print-config 2>&1) || { echo "FAIL print-config: $out"; fail=1; }
+echo "$out" | grep -q "rtf 2" || { echo "FAIL print-config rtf: $out"; fail=1; }
+echo "$out" | grep -q "a .*chaplygin" || { echo "FAIL print-config fleet: $out"; fail=1; }
+out=$(env -u CYCLONEDDS_URI "$sleighd" --print-config 2>/dev/null)
+for id in cruiser circler tumbler; do
+  echo "$out" | grep -q "$id" || { echo "FAIL default fleet lacks $id: $out"; fail=1; }
+done
+"$sleighd" --help | grep -q "SIGTERM" || { echo "FAIL help"; fail=1; }
+exit $fail
