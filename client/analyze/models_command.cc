@@ -1,4 +1,6 @@
 // sleigh-analyze models: the catalogue as JSON (ids, parameters with defaults and units, states).
+// "scaled_params" lists a model's alternative (scaled) parameter set, empty for most models;
+// "scaled_note" says how it maps to "params".
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -21,10 +23,13 @@ std::string ModelsCommand(cli::ArgScanner& args) {
   if (!args.done()) throw cli::UsageError("models takes no arguments, got '" + args.Next() + "'");
   nlohmann::json models = nlohmann::json::array();
   for (const models::ModelInfo& info : models::Catalogue()) {
-    nlohmann::json params = nlohmann::json::array();
-    for (const auto& p : info.params)
-      params.push_back({{"name", p.name}, {"unit", p.unit}, {"default", p.default_value},
-                        {"description", p.description}});
+    auto specs_json = [](const std::vector<models::ParamSpec>& specs) {
+      nlohmann::json out = nlohmann::json::array();
+      for (const auto& p : specs)
+        out.push_back({{"name", p.name}, {"unit", p.unit}, {"default", p.default_value},
+                       {"description", p.description}});
+      return out;
+    };
     nlohmann::json state = CoordinatesJson(info.q, "coordinate");
     for (auto& v : CoordinatesJson(info.v, "velocity")) state.push_back(v);
     models.push_back({{"id", info.id},
@@ -32,7 +37,10 @@ std::string ModelsCommand(cli::ArgScanner& args) {
                       {"reference", info.reference},
                       {"closed_form", info.has_closed_form},
                       {"input", info.input.empty() ? nlohmann::json(nullptr) : nlohmann::json(info.input)},
-                      {"params", params},
+                      {"params", specs_json(info.params)},
+                      {"scaled_params", specs_json(info.scaled_params)},
+                      {"scaled_note", info.scaled_note.empty() ? nlohmann::json(nullptr)
+                                                               : nlohmann::json(info.scaled_note)},
                       {"state", state}});
   }
   return nlohmann::json{{"models", models}}.dump(2) + "\n";

@@ -18,6 +18,7 @@ check() {  # check NAME EXPECTED_STATUS -- command...
 
 check models 0 -- "$bin" models
 echo "$LAST_OUT" | grep -q '"id": "viscous"' || { echo "FAIL models: viscous missing"; fail=1; }
+echo "$LAST_OUT" | grep -q '"scaled_params"' || { echo "FAIL models: scaled_params missing"; fail=1; }
 
 check simulate 0 -- "$bin" simulate viscous --torque periodic:A=2,Omega=1 --t-end 2 --dt 0.5
 [ "$(echo "$LAST_OUT" | head -1)" = "t,x,y,theta,u,omega,tau,lambda,energy" ] || { echo "FAIL simulate header: $(echo "$LAST_OUT" | head -1)"; fail=1; }

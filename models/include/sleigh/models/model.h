@@ -34,6 +34,11 @@ struct ModelInfo {
   std::vector<Coordinate> v;  // reduced velocities
   std::string input;          // what the torque tau drives; empty if the model has no actuator
   bool has_closed_form = false;
+  // Optional alternative parameter set (e.g. the dissertation's scaled eps, K form). A user gives
+  // either `params` or these (plus any of `params` the note says are shared); mixing the two sets
+  // is a ParameterError. Empty for most models.
+  std::vector<ParamSpec> scaled_params;
+  std::string scaled_note;  // one line: how the scaled set maps to `params`
 };
 
 // Which implementation evaluates the reduced equations.
