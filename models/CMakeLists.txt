@@ -4,6 +4,7 @@ add_library(sleigh_models
   src/catalogue.cc
   src/chaplygin.cc
   src/viscous.cc
+  src/passive_rotor.cc
   src/integrator.cc
   src/controller.cc
 )

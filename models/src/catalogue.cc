@@ -2,6 +2,7 @@
 
 #include "factories.h"
 #include "sleigh/models/chaplygin.h"
+#include "sleigh/models/passive_rotor.h"
 #include "sleigh/models/viscous.h"
 
 namespace sleigh::models {
@@ -11,6 +12,7 @@ const std::vector<CatalogueEntry>& Entries() {
   static const std::vector<CatalogueEntry> entries{
       {&ChaplyginSystem::Info, &MakeSystemModel<ChaplyginSystem>},
       {&ViscousSystem::Info, &MakeSystemModel<ViscousSystem>},
+      {&PassiveRotorSystem::Info, &MakeScaledSystemModel<PassiveRotorSystem>},
   };
   return entries;
 }

@@ -20,6 +20,10 @@ check models 0 -- "$bin" models
 echo "$LAST_OUT" | grep -q '"id": "viscous"' || { echo "FAIL models: viscous missing"; fail=1; }
 echo "$LAST_OUT" | grep -q '"scaled_params"' || { echo "FAIL models: scaled_params missing"; fail=1; }
 
+check scaled 0 -- "$bin" simulate passive_rotor --param eps=0.2,K=1.1 --t-end 1 --dt 1
+check mixed-sets 2 -- "$bin" simulate passive_rotor --param eps=0.2,m_c=1
+echo "$LAST_ERR" | grep -q "'m_c'" || { echo "FAIL mixed-sets message: $LAST_ERR"; fail=1; }
+
 check simulate 0 -- "$bin" simulate viscous --torque periodic:A=2,Omega=1 --t-end 2 --dt 0.5
 [ "$(echo "$LAST_OUT" | head -1)" = "t,x,y,theta,u,omega,tau,lambda,energy" ] || { echo "FAIL simulate header: $(echo "$LAST_OUT" | head -1)"; fail=1; }
 [ "$(echo "$LAST_OUT" | wc -l)" -eq 6 ] || { echo "FAIL simulate rows"; fail=1; }

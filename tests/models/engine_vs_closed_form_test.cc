@@ -10,11 +10,10 @@
 namespace sleigh {
 namespace {
 
-class EngineVsClosedForm : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(EngineVsClosedForm, AgreeOnRandomStates) {
-  const auto fast = models::MakeModel(GetParam(), {}, models::EvalPath::kClosedForm);
-  const auto engine = models::MakeModel(GetParam(), {}, models::EvalPath::kEngine);
+// Random states (angles and coordinates in [-3, 3], velocities in [-2, 2], torques in [-5, 5]).
+void ExpectAgreement(const std::string& id, const models::ParamMap& params) {
+  const auto fast = models::MakeModel(id, params, models::EvalPath::kClosedForm);
+  const auto engine = models::MakeModel(id, params, models::EvalPath::kEngine);
   const int n = fast->nx();
   std::mt19937 rng(20261214);
   std::uniform_real_distribution<double> coordinate(-3.0, 3.0), velocity(-2.0, 2.0),
@@ -31,13 +30,26 @@ TEST_P(EngineVsClosedForm, AgreeOnRandomStates) {
     double scale = 1.0;
     for (int i = 0; i < n; ++i) scale = std::max(scale, std::abs(a[i]));
     for (int i = 0; i < n; ++i)
-      EXPECT_NEAR(a[i], b[i], 1e-9 * scale) << fast->StateNames()[i] << " trial " << trial;
-    EXPECT_NEAR(la, lb, 1e-9 * std::max(1.0, std::abs(la))) << "lambda, trial " << trial;
+      EXPECT_NEAR(a[i], b[i], 1e-9 * scale)
+          << id << " " << fast->StateNames()[i] << " trial " << trial;
+    EXPECT_NEAR(la, lb, 1e-9 * std::max(1.0, std::abs(la))) << id << " lambda, trial " << trial;
   }
 }
 
+class EngineVsClosedForm : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EngineVsClosedForm, AgreeOnRandomStates) { ExpectAgreement(GetParam(), {}); }
+
+// Parameters the defaults leave at zero or at special values (dissipation, quartic spring,
+// negative k1, gamma != 1/12, large eps).
+TEST(EngineVsClosedFormParams, AgreeWithOtherParameters) {
+  ExpectAgreement(
+      "passive_rotor",
+      {{"m_c", 2.0}, {"I_c", 0.3}, {"m_r", 0.7}, {"I_r", 0.05}, {"a", 0.6}, {"b", 0.8}});
+}
+
 INSTANTIATE_TEST_SUITE_P(PrintedModels, EngineVsClosedForm,
-                         ::testing::Values("chaplygin", "viscous"));
+                         ::testing::Values("chaplygin", "viscous", "passive_rotor"));
 
 }  // namespace
 }  // namespace sleigh
