@@ -5,6 +5,7 @@ add_library(sleigh_models
   src/chaplygin.cc
   src/viscous.cc
   src/passive_rotor.cc
+  src/elastic_rotor.cc
   src/integrator.cc
   src/controller.cc
 )

@@ -2,6 +2,7 @@
 
 #include "factories.h"
 #include "sleigh/models/chaplygin.h"
+#include "sleigh/models/elastic_rotor.h"
 #include "sleigh/models/passive_rotor.h"
 #include "sleigh/models/viscous.h"
 
@@ -13,6 +14,7 @@ const std::vector<CatalogueEntry>& Entries() {
       {&ChaplyginSystem::Info, &MakeSystemModel<ChaplyginSystem>},
       {&ViscousSystem::Info, &MakeSystemModel<ViscousSystem>},
       {&PassiveRotorSystem::Info, &MakeScaledSystemModel<PassiveRotorSystem>},
+      {&ElasticRotorSystem::Info, &MakeScaledSystemModel<ElasticRotorSystem>},
   };
   return entries;
 }

@@ -46,10 +46,18 @@ TEST(EngineVsClosedFormParams, AgreeWithOtherParameters) {
   ExpectAgreement(
       "passive_rotor",
       {{"m_c", 2.0}, {"I_c", 0.3}, {"m_r", 0.7}, {"I_r", 0.05}, {"a", 0.6}, {"b", 0.8}});
+  ExpectAgreement("elastic_rotor", {{"eps", 0.6},
+                                    {"K", 0.7},
+                                    {"k1", -2.0},
+                                    {"k2", 0.5},
+                                    {"c_u", 0.3},
+                                    {"c_omega", 0.2},
+                                    {"c_delta", 0.1}});
 }
 
 INSTANTIATE_TEST_SUITE_P(PrintedModels, EngineVsClosedForm,
-                         ::testing::Values("chaplygin", "viscous", "passive_rotor"));
+                         ::testing::Values("chaplygin", "viscous", "passive_rotor",
+                                           "elastic_rotor"));
 
 }  // namespace
 }  // namespace sleigh
