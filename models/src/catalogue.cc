@@ -3,6 +3,7 @@
 #include "factories.h"
 #include "sleigh/models/chaplygin.h"
 #include "sleigh/models/elastic_rotor.h"
+#include "sleigh/models/one_link.h"
 #include "sleigh/models/passive_rotor.h"
 #include "sleigh/models/viscous.h"
 
@@ -15,6 +16,7 @@ const std::vector<CatalogueEntry>& Entries() {
       {&ViscousSystem::Info, &MakeSystemModel<ViscousSystem>},
       {&PassiveRotorSystem::Info, &MakeScaledSystemModel<PassiveRotorSystem>},
       {&ElasticRotorSystem::Info, &MakeScaledSystemModel<ElasticRotorSystem>},
+      {&OneLinkSystem::Info, &MakeSystemModel<OneLinkSystem>},
   };
   return entries;
 }

@@ -53,11 +53,12 @@ TEST(EngineVsClosedFormParams, AgreeWithOtherParameters) {
                                     {"c_u", 0.3},
                                     {"c_omega", 0.2},
                                     {"c_delta", 0.1}});
+  ExpectAgreement("one_link", {{"gamma", 0.3}, {"c_u", 2.0}, {"c_omega", 0.1}});
 }
 
 INSTANTIATE_TEST_SUITE_P(PrintedModels, EngineVsClosedForm,
-                         ::testing::Values("chaplygin", "viscous", "passive_rotor",
-                                           "elastic_rotor"));
+                         ::testing::Values("chaplygin", "viscous", "passive_rotor", "elastic_rotor",
+                                           "one_link"));
 
 }  // namespace
 }  // namespace sleigh
