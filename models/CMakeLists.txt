@@ -6,6 +6,7 @@ add_library(sleigh_models
   src/viscous.cc
   src/passive_rotor.cc
   src/elastic_rotor.cc
+  src/two_link.cc
   src/one_link.cc
   src/integrator.cc
   src/controller.cc

@@ -17,6 +17,7 @@ sleigh_add_test(models_test
     models/viscous_test.cc
     models/passive_rotor_test.cc
     models/elastic_rotor_test.cc
+    models/two_link_test.cc
     models/one_link_test.cc
     models/engine_vs_closed_form_test.cc
     models/validation_test.cc

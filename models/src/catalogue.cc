@@ -5,6 +5,7 @@
 #include "sleigh/models/elastic_rotor.h"
 #include "sleigh/models/one_link.h"
 #include "sleigh/models/passive_rotor.h"
+#include "sleigh/models/two_link.h"
 #include "sleigh/models/viscous.h"
 
 namespace sleigh::models {
@@ -16,6 +17,7 @@ const std::vector<CatalogueEntry>& Entries() {
       {&ViscousSystem::Info, &MakeSystemModel<ViscousSystem>},
       {&PassiveRotorSystem::Info, &MakeScaledSystemModel<PassiveRotorSystem>},
       {&ElasticRotorSystem::Info, &MakeScaledSystemModel<ElasticRotorSystem>},
+      {&TwoLinkSystem::Info, &MakeSystemModel<TwoLinkSystem>},
       {&OneLinkSystem::Info, &MakeSystemModel<OneLinkSystem>},
   };
   return entries;

@@ -53,12 +53,15 @@ TEST(EngineVsClosedFormParams, AgreeWithOtherParameters) {
                                     {"c_u", 0.3},
                                     {"c_omega", 0.2},
                                     {"c_delta", 0.1}});
+  ExpectAgreement(
+      "two_link",
+      {{"eps", 0.7}, {"gamma", 0.2}, {"K", 2.5}, {"c_u", 0.1}, {"c_omega", 0.4}, {"c_delta", 3.0}});
   ExpectAgreement("one_link", {{"gamma", 0.3}, {"c_u", 2.0}, {"c_omega", 0.1}});
 }
 
 INSTANTIATE_TEST_SUITE_P(PrintedModels, EngineVsClosedForm,
                          ::testing::Values("chaplygin", "viscous", "passive_rotor", "elastic_rotor",
-                                           "one_link"));
+                                           "two_link", "one_link"));
 
 }  // namespace
 }  // namespace sleigh
