@@ -4,6 +4,10 @@ add_library(sleigh_models
   src/catalogue.cc
   src/chaplygin.cc
   src/viscous.cc
+  src/passive_rotor.cc
+  src/elastic_rotor.cc
+  src/two_link.cc
+  src/one_link.cc
   src/compliant.cc
   src/kresling.cc
   src/integrator.cc

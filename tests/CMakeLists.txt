@@ -15,6 +15,10 @@ sleigh_add_test(models_test
   SOURCES
     models/chaplygin_test.cc
     models/viscous_test.cc
+    models/passive_rotor_test.cc
+    models/elastic_rotor_test.cc
+    models/two_link_test.cc
+    models/one_link_test.cc
     models/compliant_test.cc
     models/kresling_test.cc
     models/engine_vs_closed_form_test.cc
