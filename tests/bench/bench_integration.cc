@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -25,7 +27,7 @@ namespace {
 
 constexpr double kHorizon = 200.0;  // [s] simulated per run
 constexpr double kTick = 0.01;      // [s] output/stop-time interval
-constexpr int kRepeats = 5;
+constexpr int kRepeats = 7;  // rounds; each runs the compared variants back to back
 
 // The input each model is benchmarked under (the dissertation's figure inputs).
 control::PeriodicTorque InputFor(const std::string& id) {
@@ -46,7 +48,7 @@ sim::IntegratorOptions Options() {
 
 // Our adapter: Model (virtual) + Integrator (stop time per tick) + FunctionRef torque.
 double AdapterSeconds(const models::Model& model, const control::PeriodicTorque& input) {
-  return bench::MedianSeconds(kRepeats, [&] {
+  return bench::MedianSeconds(1, [&] {
     sim::Integrator integrator(model, Options());
     integrator.Reset(0.0, model.DefaultInitialState());
     auto tau = [&input](double t, const double*) { return input(t); };
@@ -78,7 +80,7 @@ struct Bare {
   }
 
   double Seconds(const std::vector<double>& x0) {
-    return bench::MedianSeconds(kRepeats, [&] {
+    return bench::MedianSeconds(1, [&] {
       SUNContext ctx;
       SUNContext_Create(nullptr, &ctx);
       const int n = System::kNq + System::kNv;
@@ -152,24 +154,41 @@ int main() {
   for (const auto& info : models::Catalogue()) {
     const auto input = InputFor(info.id);
     nlohmann::json entry{{"id", info.id}, {"A", input.A}, {"Omega", input.Omega}};
-    double closed = NAN;
-    if (info.has_closed_form) {
-      const auto model = models::MakeModel(info.id, {}, models::EvalPath::kClosedForm);
-      closed = kHorizon / AdapterSeconds(*model, input);
-      entry["closed_form_sim_s_per_wall_s"] = closed;
-      entry["closed_form_rhs_ns"] = RhsNanoseconds(*model);
-      const auto bare = bare_loops.find(info.id);
-      if (bare != bare_loops.end()) {
-        const double bare_speed = kHorizon / bare->second(*model, input);
-        entry["bare_cvode_sim_s_per_wall_s"] = bare_speed;
-        entry["adapter_over_bare"] = closed / bare_speed;
+    // Rounds interleave the variants so that load changes hit them alike; medians per variant,
+    // and the spread of the per-round ratio says how much to trust the figure.
+    const auto engine = models::MakeModel(info.id, {}, models::EvalPath::kEngine);
+    std::unique_ptr<models::Model> closed_model;
+    if (info.has_closed_form) closed_model = models::MakeModel(info.id, {}, models::EvalPath::kClosedForm);
+    const auto bare = bare_loops.find(info.id);
+    std::vector<double> t_closed, t_bare, t_engine, r_bare, r_engine;
+    for (int round = 0; round < kRepeats; ++round) {
+      t_engine.push_back(AdapterSeconds(*engine, input));
+      if (closed_model) {
+        t_closed.push_back(AdapterSeconds(*closed_model, input));
+        r_engine.push_back(t_closed.back() / t_engine.back());
+        if (bare != bare_loops.end()) {
+          t_bare.push_back(bare->second(*closed_model, input));
+          r_bare.push_back(t_bare.back() / t_closed.back());
+        }
       }
     }
-    const auto engine = models::MakeModel(info.id, {}, models::EvalPath::kEngine);
-    const double engine_speed = kHorizon / AdapterSeconds(*engine, input);
-    entry["engine_sim_s_per_wall_s"] = engine_speed;
+    auto spread = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return nlohmann::json{{"min", v.front()}, {"max", v.back()}};
+    };
+    entry["engine_sim_s_per_wall_s"] = kHorizon / bench::Median(t_engine);
     entry["engine_rhs_ns"] = RhsNanoseconds(*engine);
-    if (std::isfinite(closed)) entry["engine_over_closed_form"] = engine_speed / closed;
+    if (closed_model) {
+      entry["closed_form_sim_s_per_wall_s"] = kHorizon / bench::Median(t_closed);
+      entry["closed_form_rhs_ns"] = RhsNanoseconds(*closed_model);
+      entry["engine_over_closed_form"] = bench::Median(r_engine);
+      entry["engine_over_closed_form_spread"] = spread(r_engine);
+      if (!t_bare.empty()) {
+        entry["bare_cvode_sim_s_per_wall_s"] = kHorizon / bench::Median(t_bare);
+        entry["adapter_over_bare"] = bench::Median(r_bare);
+        entry["adapter_over_bare_spread"] = spread(r_bare);
+      }
+    }
     out["models"].push_back(entry);
   }
   std::printf("%s\n", out.dump(2).c_str());
