@@ -20,6 +20,7 @@ commands:
       --t-end T               end time [s] (default 100)
       --dt DT                 output interval [s] (default 0.1)
       --rtol R --atol A       CVODE tolerances (default 1e-8, 1e-10)
+      --max-steps N           CVODE steps allowed per output interval (default 100000)
       --engine                evaluate with the generic engine instead of the closed form
       --bdf                   BDF instead of Adams
       --format csv|jsonl|table  (default csv)

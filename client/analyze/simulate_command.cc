@@ -29,6 +29,7 @@ std::string SimulateCommand(cli::ArgScanner& args) {
     else if (arg == "--dt") dt = cli::ParseNumber(arg, args.Value(arg));
     else if (arg == "--rtol") options.rtol = cli::ParseNumber(arg, args.Value(arg));
     else if (arg == "--atol") options.atol = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--max-steps") options.max_steps_per_call = cli::ParseCount(arg, args.Value(arg));
     else if (arg == "--format") format = cli::ParseFormat(args.Value(arg));
     else if (arg == "--engine") path = models::EvalPath::kEngine;
     else if (arg == "--bdf") options.method = sim::Method::kBdf;
