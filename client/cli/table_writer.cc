@@ -21,8 +21,9 @@ std::string FormatNumber(double value, Format format) {
 }
 
 namespace {
+// Right-aligned in `width`, always at least one space before it.
 std::string Pad(const std::string& s, size_t width) {
-  return s.size() >= width ? s : std::string(width - s.size(), ' ') + s;
+  return s.size() + 1 >= width ? " " + s : std::string(width - s.size(), ' ') + s;
 }
 constexpr size_t kTableWidth = 11;
 size_t Width(const std::string& column) { return std::max(kTableWidth, column.size() + 2); }
