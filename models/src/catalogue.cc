@@ -2,6 +2,10 @@
 
 #include "factories.h"
 #include "sleigh/models/chaplygin.h"
+#include "sleigh/models/elastic_rotor.h"
+#include "sleigh/models/one_link.h"
+#include "sleigh/models/passive_rotor.h"
+#include "sleigh/models/two_link.h"
 #include "sleigh/models/compliant.h"
 #include "sleigh/models/kresling.h"
 #include "sleigh/models/viscous.h"
@@ -13,6 +17,10 @@ const std::vector<CatalogueEntry>& Entries() {
   static const std::vector<CatalogueEntry> entries{
       {&ChaplyginSystem::Info, &MakeSystemModel<ChaplyginSystem>},
       {&ViscousSystem::Info, &MakeSystemModel<ViscousSystem>},
+      {&PassiveRotorSystem::Info, &MakeScaledSystemModel<PassiveRotorSystem>},
+      {&ElasticRotorSystem::Info, &MakeScaledSystemModel<ElasticRotorSystem>},
+      {&TwoLinkSystem::Info, &MakeSystemModel<TwoLinkSystem>},
+      {&OneLinkSystem::Info, &MakeSystemModel<OneLinkSystem>},
       {&CompliantSystem::Info, &MakeSystemModel<CompliantSystem>,
        &SystemWells<CompliantSystem>},
       {&KreslingSystem::Info, &MakeSystemModel<KreslingSystem>, &SystemWells<KreslingSystem>},
