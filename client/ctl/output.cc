@@ -174,7 +174,7 @@ std::string ControllerJson(const client::ControllerReport& r) {
 
 std::string WatchHeader() {
   char line[256];
-  std::snprintf(line, sizeof line, "%-12s %-10s %-13s %9s %9s %9s %7s %9s %8s %9s", "ID", "MODEL", "MODE", "t [s]", "x [m]",
+  std::snprintf(line, sizeof line, "%-12s %-14s %-13s %9s %9s %9s %7s %9s %8s %9s", "ID", "MODEL", "MODE", "t [s]", "x [m]",
                 "y [m]", "theta", "v1", "tau", "energy");
   return line;
 }
@@ -183,7 +183,7 @@ std::string WatchHeader() {
 std::string WatchRow(const client::State& s, const client::InstanceInfo& info) {
   char line[256];
   const double v1 = s.x.size() > s.nq ? s.x[s.nq] : 0.0;
-  std::snprintf(line, sizeof line, "%-12s %-10s %-13s %9.2f %9.3f %9.3f %7.3f %9.4f %8.3f %9.4f\n", s.id.c_str(),
+  std::snprintf(line, sizeof line, "%-12s %-14s %-13s %9.2f %9.3f %9.3f %7.3f %9.4f %8.3f %9.4f\n", s.id.c_str(),
                 info.model.c_str(), protocol::ToString(s.mode), s.t, s.x[0], s.x[1], models::WrapAngle(s.x[2]), v1, s.tau,
                 s.energy);
   return line;
