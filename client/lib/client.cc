@@ -534,7 +534,11 @@ std::optional<ServerInfo> Client::Server(milliseconds wait) {
     void* buf[16] = {nullptr};
     dds_sample_info_t info[16];
     const int n = dds_read(impl_->servers_reader, buf, info, 16, 16);
-    const std::string want = !impl_->options.server.empty() ? impl_->options.server : impl_->answering_server;
+    std::string want = impl_->options.server;
+    if (want.empty()) {
+      std::lock_guard<std::mutex> lock(impl_->mu);  // written by Call on another thread
+      want = impl_->answering_server;
+    }
     for (int i = 0; i < n; ++i) {
       if (!info[i].valid_data) continue;
       ServerInfo s = detail::FromWire(*static_cast<const sleigh_ServerInfo*>(buf[i]));

@@ -49,5 +49,44 @@ TEST(FailSafe, KilledControllerFallsBackToZeroTorqueWithinItsLease) {
   EXPECT_EQ(later->tau, 0.0);
 }
 
+// An instance whose integration fails goes to FAULT with CVODE's reason; the others keep
+// stepping at the full rate. (max_steps 1: CVODE cannot cover a 10 ms tick in one step.)
+TEST(FailSafe, AFaultyInstanceDoesNotStopTheOthers) {
+  Sleighd server(R"({"name": "e2e", "paused": true, "fleet": [
+    {"id": "bad", "model": "viscous", "goal": "periodic:A=2,Omega=1", "max_steps": 1},
+    {"id": "good", "model": "viscous", "goal": "periodic:A=2,Omega=1"}]})");
+  client::Client client(TestClientOptions());
+  auto events = client.SubscribeEvents();
+  auto states = client.SubscribeState("good", 64);
+  ASSERT_EQ(Ctl({"resume"}).status, 0);
+  const auto fault = NextWhere<client::Event>(*events, [](const client::Event& e) {
+    return e.kind == client::EventKind::kFault && e.id == "bad";
+  });
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->code, client::ErrorCode::kFaulted);
+  EXPECT_NE(fault->text.find("CV_TOO_MUCH_WORK"), std::string::npos) << fault->text;
+  const auto info = client.Info("bad", 1s);
+  ASSERT_TRUE(info);
+  // The catalogue entry may still be the spawn-time one for a moment.
+  const auto deadline = std::chrono::steady_clock::now() + 2s;
+  auto bad = info;
+  while (bad->status != client::InstanceStatus::kFault && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(20ms);
+    bad = client.Info("bad", 1s);
+  }
+  EXPECT_EQ(bad->status, client::InstanceStatus::kFault);
+  EXPECT_NE(bad->status_reason.find("CV_TOO_MUCH_WORK"), std::string::npos);
+  // good: one second of consecutive ticks after the fault.
+  while (states->Next(0ms)) {
+  }
+  std::vector<client::State> got;
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < 1s)
+    if (auto s = states->Next(100ms)) got.push_back(*s);
+  ASSERT_GT(got.size(), 80u);  // 100 Hz less what a loaded machine skips (see Fleet)
+  EXPECT_EQ(got.back().status, client::InstanceStatus::kRunning);
+  EXPECT_EQ(Ctl({"torque", "bad", "0.1"}).status, 21);  // FAULTED
+}
+
 }  // namespace
 }  // namespace sleigh::testing
