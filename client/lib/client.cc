@@ -192,6 +192,7 @@ struct Client::Impl {
     if (!connected) Connect(deadline);
     const uint64_t seq = Send(body);
     if (auto r = Await(seq, deadline)) return *r;
+    connected = false;  // the server may have been replaced: handshake again next time
     throw RequestError(ErrorCode::kTimeout, "no reply from sleighd within " + Seconds(options.timeout) +
                                                 " (DDS domain " + std::to_string(options.domain) + ")");
   }
