@@ -35,7 +35,7 @@ commands:
                               v_bar, theta_bar, e_v, heading_error, cross_track; last line: summary JSON
       GOAL: none | periodic:A=2,Omega=1 | speed:v=0.2[,heading=1.57][,law=integral]
             | path:line:X0,Y0,DIR[,v=0.2,L=2] | path:circle:CX,CY,R[,v=0.2,L=1.5]
-            | path:waypoints:X1,Y1;X2,Y2;...[,end=stop|hold] | well:to=0|1[,Kp=400,Kd=400,A=100]
+            | path:waypoints:X1,Y1;X2,Y2;...[,end=stop|hold] | well:to=0|1[,Kp,Kd,e,e_rate,A=100,Omega]
       --param, --init, --t-end T (200), --dt DT (0.1), --update U (0.01), --format csv|jsonl|table
   fit --A A --Omega W --harmonics u_c=..,A_u=..,B_u=..,A_w=..,B_w=.. [--wave sin|cos]
                               surrogate sleigh (m b, m, c, alpha) by non-negative least squares (3.13)

@@ -110,6 +110,7 @@ control::Goal ParseWell(const std::string& rest) {
     } else if (key == "Kp") goal.Kp = Number(what, key, value);
     else if (key == "Kd") goal.Kd = Number(what, key, value);
     else if (key == "e") goal.tolerance = Number(what, key, value);
+    else if (key == "e_rate") goal.rate_tolerance = Number(what, key, value);
     else if (key == "A") goal.resume.A = Number(what, key, value);
     else if (key == "Omega") goal.resume.Omega = Number(what, key, value);
     else if (key == "tau0") goal.resume.tau0 = Number(what, key, value);
@@ -118,7 +119,7 @@ control::Goal ParseWell(const std::string& rest) {
       else if (value == "cos") goal.resume.wave = control::Wave::kCos;
       else throw UsageError(what + " phase: '" + value + "', expected sin or cos");
     } else {
-      Unknown(what, key, "to, Kp, Kd, e, A, Omega, tau0, phase");
+      Unknown(what, key, "to, Kp, Kd, e, e_rate, A, Omega, tau0, phase");
     }
   }
   if (!has_target) throw UsageError(what + ": needs to=0|1 (the target well)");

@@ -5,7 +5,7 @@
 //   path:line:X0,Y0,DIR[,v=0.2][,L=2][,Omega=1][,K=-1]
 //   path:circle:CX,CY,R[,v=0.2][,L=1.5][,Omega=1][,K=-1][,cw=1]
 //   path:waypoints:X1,Y1;X2,Y2;...[,v=0.2][,L=2][,Omega=1][,K=-1][,end=stop|hold]
-//   well:to=0|1[,Kp=400][,Kd=400][,e=0.01][,A=100][,Omega=1][,tau0=0][,phase=sin|cos]
+//   well:to=0|1[,Kp=..][,Kd=..][,e=0.01][,e_rate=..][,A=100][,Omega=1][,tau0=0][,phase=sin|cos]
 // Positional numbers are coordinates; name=value tokens are options, anywhere after the kind.
 #pragma once
 

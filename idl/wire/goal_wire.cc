@@ -79,6 +79,7 @@ void ToWire(const control::Goal& goal, WireGoal* out) {
     w.Kd = g->Kd;
     w.tolerance = g->tolerance;
     w.resume = ToWire(g->resume);
+    w.rate_tolerance = g->rate_tolerance;
   }
 }
 
@@ -134,6 +135,7 @@ control::Goal FromWire(const sleigh_GoalSpec& s) {
       g.Kd = w.Kd;
       g.tolerance = w.tolerance;
       g.resume = FromWire(w.resume);
+      g.rate_tolerance = w.rate_tolerance;
       return g;
     }
   }

@@ -90,8 +90,8 @@ void Validate(const Goal& goal) {
     RequireFinite("gain", g->gain);
   } else if (const auto* g = std::get_if<WellGoal>(&goal)) {
     if (g->well != 0 && g->well != 1) throw ParameterError("well", "must be 0 or 1");
-    RequirePositive("Kp", g->Kp);
-    models::RequireNonNegative("Kd", g->Kd);
+    if (IsSet(g->Kp)) RequirePositive("Kp", g->Kp);
+    if (IsSet(g->Kd)) models::RequireNonNegative("Kd", g->Kd);
     RequirePositive("tolerance", g->tolerance);
     if (IsSet(g->rate_tolerance)) RequirePositive("rate_tolerance", g->rate_tolerance);
     control::Validate(g->resume);
@@ -118,7 +118,11 @@ std::unique_ptr<Controller> MakeController(const models::Model& model, const Goa
   if (const auto* g = std::get_if<WellGoal>(&goal)) {
     const auto wells = models::ShapeWells(model);
     if (!wells) throw ParameterError("goal", "well goals need a bistable model (compliant, kresling); '" + id + "' is not");
-    return std::make_unique<WellSwitchController>(*wells, *g, t0);
+    WellGoal with_gains = *g;
+    const bool kresling = id == "kresling";
+    if (!IsSet(with_gains.Kp)) with_gains.Kp = kresling ? 400.0 : 2.0;
+    if (!IsSet(with_gains.Kd)) with_gains.Kd = kresling ? 400.0 : 0.5;
+    return std::make_unique<WellSwitchController>(*wells, with_gains, t0);
   }
   if (const auto* g = std::get_if<SpeedHeadingGoal>(&goal))
     return std::make_unique<ShootingSpeedController>(model, *g, t0);

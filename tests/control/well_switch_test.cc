@@ -39,8 +39,7 @@ SwitchRun Switch(const std::string& id, const control::WellGoal& goal, double t_
 // magnitude, as the text says (it shows no number).
 TEST(WellSwitch, KreslingGoesFromContractedToExtendedWithinFiveSeconds) {
   control::WellGoal goal;
-  goal.well = 0;  // alpha_e < alpha_c
-  goal.Kp = goal.Kd = 400.0;
+  goal.well = 0;  // alpha_e < alpha_c; gains: the Kresling default K_p = K_d = 400
   goal.tolerance = 0.07;  // 4 degrees: inside the extended well's basin
   goal.resume.A = 100.0;
   goal.resume.Omega = 1.0;
@@ -60,9 +59,7 @@ TEST(WellSwitch, KreslingGoesFromContractedToExtendedWithinFiveSeconds) {
 // sleigh then stays in the open well under Fig. 8.4's input 1.5 cos(1.5 t).
 TEST(WellSwitch, CompliantOpensFromTheClosedWell) {
   control::WellGoal goal;
-  goal.well = 1;  // phi2, open
-  goal.Kp = 2.0;
-  goal.Kd = 0.5;
+  goal.well = 1;  // phi2, open; gains: the compliant default K_p = 2, K_d = 0.5
   goal.tolerance = 0.1;  // and |phi_dot| < 0.1 rad/s
   goal.resume.A = 1.5;
   goal.resume.Omega = 1.5;
@@ -70,6 +67,7 @@ TEST(WellSwitch, CompliantOpensFromTheClosedWell) {
   const SwitchRun run = Switch("compliant", goal, 120.0);
   ASSERT_FALSE(std::isnan(run.switch_time));
   EXPECT_LT(run.switch_time, 40.0);
+  EXPECT_LT(run.max_pd_torque, 5.0);
   const auto wells = models::ShapeWells(*models::MakeModel("compliant"));
   EXPECT_LT(std::abs(run.final_shape - wells->upper), std::abs(run.final_shape - wells->lower));
 }

@@ -1,6 +1,8 @@
 // control::Goal survives the trip through the IDL GoalSpec union unchanged, for every kind.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "sleigh/wire/goal_wire.h"
 
 namespace sleigh::wire {
@@ -60,9 +62,13 @@ TEST(GoalWire, EveryKindRoundTrips) {
   control::WellGoal well;
   well.well = 0;
   well.resume.A = 50.0;
+  well.Kp = 300.0;
+  well.rate_tolerance = 0.2;
   const auto wg = std::get<control::WellGoal>(RoundTrip(well));
   EXPECT_EQ(wg.well, 0);
-  EXPECT_EQ(wg.Kp, 400.0);
+  EXPECT_EQ(wg.Kp, 300.0);
+  EXPECT_TRUE(std::isnan(wg.Kd));  // unset travels as NaN: the model's default applies
+  EXPECT_EQ(wg.rate_tolerance, 0.2);
   EXPECT_EQ(wg.resume.A, 50.0);
 }
 
