@@ -1,6 +1,7 @@
 #include "sleigh/models/elastic_rotor.h"
 
 #include "factories.h"
+#include "rotor_body.h"
 
 namespace sleigh::models {
 
@@ -58,23 +59,11 @@ const ModelInfo& ElasticRotorSystem::Info() {
 
 void ElasticRotorSystem::Validate(const Params& p) {
   RequireAllFinite(Table(), p);
-  RequireNonNegative("m_c", p.m_c);
-  RequireNonNegative("I_c", p.I_c);
-  RequireNonNegative("m_r", p.m_r);
-  RequireNonNegative("I_r", p.I_r);
-  RequireNonNegative("a", p.a);
-  RequireNonNegative("b", p.b);
+  internal::ValidateRotorBody(p.m_c, p.I_c, p.m_r, p.I_r, p.a, p.b);
   RequireNonNegative("k2", p.k2);
   RequireNonNegative("c_u", p.c_u);
   RequireNonNegative("c_omega", p.c_omega);
   RequireNonNegative("c_delta", p.c_delta);
-  const double m = p.m_c + p.m_r;
-  if (!(m > 0.0)) throw ParameterError("m_c", "total mass m_c + m_r must be > 0");
-  // Locked inertia (6.2) positive definite for every delta (header comment).
-  if (!(p.I_c + m * p.b * p.b > 0.0))
-    throw ParameterError("I_c", "I_c + m b^2 must be > 0 (the sleigh needs rotational inertia)");
-  if (!(p.I_r + p.m_r * p.m_c * p.a * p.a / m > 0.0))
-    throw ParameterError("I_r", "I_r + m_r m_c a^2 / m must be > 0 (the rotor needs inertia)");
 }
 
 void ElasticRotorSystem::ValidateScaled(const ScaledParams& s) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "numerics.h"
 #include "simulation.h"
 #include "sleigh/models/compliant.h"
 
@@ -228,33 +229,7 @@ TEST(Compliant, EnergyRateIsInputPowerMinusTwiceRayleigh) {
 TEST(Compliant, LambdaIsTheLateralForceOnTheCentreOfMass) {
   CompliantParams p;
   p.c1 = p.c2 = p.c3 = p.c4 = 0.0;
-  const auto model = models::MakeModel("compliant", CompliantSystem::Table().ToMap(p));
-  const double m = p.m1 + p.m2 + 2 * p.m3;
-  // World velocity of the centre of mass: (1/m) sum m_i J_i q_dot.
-  auto cm_velocity = [&](const double* x) {
-    double f[7];
-    model->Derivatives(x, 0.0, f, nullptr);
-    const models::Vec<double, 4> q(x[0], x[1], x[2], x[3]);
-    const models::Vec<double, 4> q_dot(f[0], f[1], f[2], f[3]);
-    const auto M = CompliantSystem::MassMatrix<double>(p, q);
-    return models::Vec<double, 2>((M.row(0) * q_dot)(0) / m, (M.row(1) * q_dot)(0) / m);
-  };
-  std::mt19937 rng(95);
-  std::uniform_real_distribution<double> pose(-2.0, 2.0), shape(0.4, kPi - 0.4), vel(-1.0, 1.0);
-  for (int trial = 0; trial < 40; ++trial) {
-    double x[7] = {pose(rng), pose(rng), pose(rng), shape(rng), vel(rng), vel(rng), vel(rng)};
-    const double tau = 2.0 * vel(rng);
-    double f[7], lambda = 0.0;
-    ASSERT_TRUE(model->Derivatives(x, tau, f, &lambda));
-    // The torque changes the path, so the acceleration is taken along the forced field.
-    const double h = 1e-6;
-    double xp[7], xm[7];
-    for (int i = 0; i < 7; ++i) xp[i] = x[i] + h * f[i], xm[i] = x[i] - h * f[i];
-    // cm_velocity evaluates q_dot = S v, which does not depend on tau.
-    const models::Vec<double, 2> a = (cm_velocity(xp) - cm_velocity(xm)) / (2 * h);
-    const double lateral = -std::sin(x[2]) * a(0) + std::cos(x[2]) * a(1);
-    EXPECT_NEAR(lambda, m * lateral, 1e-6 * (1.0 + std::abs(lambda))) << trial;
-  }
+  testing::ExpectLambdaIsLateralForceOnCentreOfMass<CompliantSystem>(p, 0.4, kPi - 0.4, 2.0, 95);
 }
 
 // Fig. 8.4/8.5 (tau = A cos(1.5 t), c1..c4 = 0.05): from the closed well A = 1.5 drives the sleigh

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <random>
 
+#include "numerics.h"
 #include "simulation.h"
 #include "sleigh/models/kresling.h"
 
@@ -148,32 +149,8 @@ TEST(Kresling, EnergyRateIsInputPowerMinusTwiceRayleigh) {
 TEST(Kresling, LambdaIsTheLateralForceOnTheCentreOfMass) {
   KreslingParams p;
   p.c_u = p.c_k = 0.0;
-  const auto model = models::MakeModel("kresling", KreslingSystem::Table().ToMap(p));
   const kresling::Geometry g = kresling::MakeGeometry(p);
-  const double m = p.m_c + p.m_k;
-  auto cm_velocity = [&](const double* x) {
-    double f[7];
-    model->Derivatives(x, 0.0, f, nullptr);  // q_dot = S v does not depend on tau
-    const models::Vec<double, 4> q(x[0], x[1], x[2], x[3]);
-    const models::Vec<double, 4> q_dot(f[0], f[1], f[2], f[3]);
-    const auto M = KreslingSystem::MassMatrix<double>(p, q);
-    return models::Vec<double, 2>((M.row(0) * q_dot)(0) / m, (M.row(1) * q_dot)(0) / m);
-  };
-  std::mt19937 rng(816);
-  std::uniform_real_distribution<double> pose(-2.0, 2.0), shape(g.alpha_e, g.alpha_c),
-      vel(-1.0, 1.0);
-  for (int trial = 0; trial < 40; ++trial) {
-    double x[7] = {pose(rng), pose(rng), pose(rng), shape(rng), vel(rng), vel(rng), vel(rng)};
-    const double tau = 100.0 * vel(rng);
-    double f[7], lambda = 0.0;
-    ASSERT_TRUE(model->Derivatives(x, tau, f, &lambda));
-    const double h = 1e-6;
-    double xp[7], xm[7];
-    for (int i = 0; i < 7; ++i) xp[i] = x[i] + h * f[i], xm[i] = x[i] - h * f[i];
-    const models::Vec<double, 2> a = (cm_velocity(xp) - cm_velocity(xm)) / (2 * h);
-    const double lateral = -std::sin(x[2]) * a(0) + std::cos(x[2]) * a(1);
-    EXPECT_NEAR(lambda, m * lateral, 1e-6 * (1.0 + std::abs(lambda))) << trial;
-  }
+  testing::ExpectLambdaIsLateralForceOnCentreOfMass<KreslingSystem>(p, g.alpha_e, g.alpha_c, 100.0, 816);
 }
 
 // Where l^2 <= 0 the segment does not exist: Derivatives reports a non-finite derivative

@@ -20,7 +20,7 @@
 //
 // Coordinates q = (x, y, theta, phi), (x, y) = P = the position of m1 (the text's (x1, y1)).
 // Lagrangian (8.1): L = 1/2 q_dot^T M(q) q_dot - V(phi), M = sum_i m_i J_i^T J_i with J_i the
-// Jacobian of mass i's world position (point_mass.h).
+// Jacobian of mass i's world position (planar_body.h).
 // Potential (8.2): V(phi) = 1/2 k1 (2 phi - pi)^2 + 2 k2 phi*^2.
 // Bistability (8.3): V''(pi/2) = 4 k1 - 4 k2 l1 asin(l1/l2) / sqrt(l2^2 - l1^2), so V has two
 // minima phi1 < pi/2 < phi2 (and a maximum at pi/2) iff
@@ -61,7 +61,7 @@
 #include <cmath>
 #include <optional>
 
-#include "sleigh/models/point_mass.h"
+#include "sleigh/models/planar_body.h"
 #include "sleigh/models/system_model.h"
 
 namespace sleigh::models {

@@ -79,7 +79,7 @@
 #include <cmath>
 #include <optional>
 
-#include "sleigh/models/point_mass.h"
+#include "sleigh/models/planar_body.h"
 #include "sleigh/models/system_model.h"
 
 namespace sleigh::models {
