@@ -52,42 +52,42 @@ void ParseAssignments(const std::string& what, const std::string& text, models::
   }
 }
 
-control::PeriodicTorque ParseTorque(const std::string& text) {
+control::PeriodicTorque ParseTorque(const std::string& text, const std::string& option) {
   control::PeriodicTorque torque;
   if (text == "none") return torque;
   const size_t colon = text.find(':');
   const std::string kind = text.substr(0, colon);
   const std::string rest = colon == std::string::npos ? "" : text.substr(colon + 1);
   if (kind != "periodic" && kind != "constant")
-    throw UsageError("--torque: unknown kind '" + kind + "', expected periodic:..., constant:tau=V or none");
+    throw UsageError(option + ": unknown kind '" + kind + "', expected periodic:..., constant:tau=V or none");
   for (const std::string& item : Split(rest, ',')) {
     if (item.empty()) continue;
     const size_t eq = item.find('=');
-    if (eq == std::string::npos) throw UsageError("--torque: '" + item + "' is not name=value");
+    if (eq == std::string::npos) throw UsageError(option + ": '" + item + "' is not name=value");
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
     if (kind == "constant") {
-      if (key != "tau") throw UsageError("--torque constant: unknown field '" + key + "', expected tau");
-      torque.tau0 = ParseNumber("--torque tau", value);
+      if (key != "tau") throw UsageError(option + " constant: unknown field '" + key + "', expected tau");
+      torque.tau0 = ParseNumber(option + " tau", value);
     } else if (key == "A") {
-      torque.A = ParseNumber("--torque A", value);
+      torque.A = ParseNumber(option + " A", value);
     } else if (key == "Omega") {
-      torque.Omega = ParseNumber("--torque Omega", value);
+      torque.Omega = ParseNumber(option + " Omega", value);
     } else if (key == "tau0") {
-      torque.tau0 = ParseNumber("--torque tau0", value);
+      torque.tau0 = ParseNumber(option + " tau0", value);
     } else if (key == "phi") {
-      torque.phi = ParseNumber("--torque phi", value);
+      torque.phi = ParseNumber(option + " phi", value);
     } else if (key == "phase") {
       if (value == "sin") torque.wave = control::Wave::kSin;
       else if (value == "cos") torque.wave = control::Wave::kCos;
-      else throw UsageError("--torque phase: '" + value + "', expected sin or cos");
+      else throw UsageError(option + " phase: '" + value + "', expected sin or cos");
     } else {
-      throw UsageError("--torque: unknown field '" + key + "', expected A, Omega, tau0, phi, phase");
+      throw UsageError(option + ": unknown field '" + key + "', expected A, Omega, tau0, phi, phase");
     }
   }
   try {
     control::Validate(torque);
   } catch (const models::ParameterError& e) {
-    throw UsageError(std::string("--torque: ") + e.what());
+    throw UsageError(std::string(option + ": ") + e.what());
   }
   return torque;
 }

@@ -27,7 +27,8 @@ void ParseAssignments(const std::string& what, const std::string& text, models::
 std::vector<std::string> Split(const std::string& text, char separator);
 
 // periodic:A=2,Omega=1[,tau0=0][,phi=0][,phase=sin|cos]  |  constant:tau=0.5  |  none
-control::PeriodicTorque ParseTorque(const std::string& text);
+// `option` prefixes every message (e.g. "--torque", "--goal", "fleet[0].goal").
+control::PeriodicTorque ParseTorque(const std::string& text, const std::string& option = "--torque");
 
 // Walks argv[first..argc).
 class ArgScanner {

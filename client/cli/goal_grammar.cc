@@ -33,8 +33,8 @@ double Number(const std::string& what, const std::string& key, const std::string
 }
 
 
-control::Goal ParsePath(const std::string& rest) {
-  const std::string what = "--goal path";
+control::Goal ParsePath(const std::string& option, const std::string& rest) {
+  const std::string what = option + " path";
   const size_t colon = rest.find(':');
   const std::string shape = rest.substr(0, colon);
   const std::string args = colon == std::string::npos ? "" : rest.substr(colon + 1);
@@ -73,8 +73,8 @@ control::Goal ParsePath(const std::string& rest) {
   return goal;
 }
 
-control::Goal ParseSpeed(const std::string& rest) {
-  const std::string what = "--goal speed";
+control::Goal ParseSpeed(const std::string& option, const std::string& rest) {
+  const std::string what = option + " speed";
   Tokens t = Tokenize(what, rest, '\0');
   if (!t.numbers.empty()) throw UsageError(what + ": expected name=value options, e.g. v=0.2,heading=1.57");
   control::SpeedHeadingGoal goal;
@@ -96,8 +96,8 @@ control::Goal ParseSpeed(const std::string& rest) {
   return goal;
 }
 
-control::Goal ParseWell(const std::string& rest) {
-  const std::string what = "--goal well";
+control::Goal ParseWell(const std::string& option, const std::string& rest) {
+  const std::string what = option + " well";
   Tokens t = Tokenize(what, rest, '\0');
   control::WellGoal goal;
   bool has_target = false;
@@ -128,21 +128,21 @@ control::Goal ParseWell(const std::string& rest) {
 
 }  // namespace
 
-control::Goal ParseGoal(const std::string& text) {
+control::Goal ParseGoal(const std::string& text, const std::string& option) {
   const size_t colon = text.find(':');
   const std::string kind = text.substr(0, colon);
   const std::string rest = colon == std::string::npos ? "" : text.substr(colon + 1);
   control::Goal goal;
   if (kind == "none") goal = control::NoGoal{};
-  else if (kind == "periodic") goal = control::PeriodicGoal{ParseTorque(text)};
-  else if (kind == "speed") goal = ParseSpeed(rest);
-  else if (kind == "path") goal = ParsePath(rest);
-  else if (kind == "well") goal = ParseWell(rest);
-  else throw UsageError("--goal: unknown kind '" + kind + "', expected none, periodic, speed, path or well");
+  else if (kind == "periodic") goal = control::PeriodicGoal{ParseTorque(text, option)};
+  else if (kind == "speed") goal = ParseSpeed(option, rest);
+  else if (kind == "path") goal = ParsePath(option, rest);
+  else if (kind == "well") goal = ParseWell(option, rest);
+  else throw UsageError(option + ": unknown kind '" + kind + "', expected none, periodic, speed, path or well");
   try {
     control::Validate(goal);
   } catch (const models::ParameterError& e) {
-    throw UsageError(std::string("--goal: ") + e.what());
+    throw UsageError(option + ": " + e.what());
   }
   return goal;
 }

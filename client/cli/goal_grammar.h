@@ -16,7 +16,8 @@
 
 namespace sleigh::cli {
 
-// Throws UsageError naming the bad token; the result also passes control::Validate.
-control::Goal ParseGoal(const std::string& text);
+// Throws UsageError naming the bad token, prefixed with `option` (the command-line option or
+// config field the text came from); the result also passes control::Validate.
+control::Goal ParseGoal(const std::string& text, const std::string& option = "--goal");
 
 }  // namespace sleigh::cli

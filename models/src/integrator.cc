@@ -60,21 +60,29 @@ struct Integrator::Cvode {
     if (context != nullptr) SUNContext_Free(&context);
   }
 
-  // CVRhsFn: x_dot = f(t, x) with tau from the current torque program.
-  static int Rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
-    auto* self = static_cast<Integrator*>(user);
-    const double* x = N_VGetArrayPointer(y);
-    double* xdot = N_VGetArrayPointer(ydot);
-    const double tau = (*self->torque_)(t, x);
-    if (!std::isfinite(tau)) return 1;  // recoverable: CVODE retries with a smaller step
-    return self->model_.Derivatives(x, tau, xdot, nullptr) ? 0 : 1;
+  // CVRhsFn: x_dot = f(t, x) with tau from the current torque program. A C frame: torque
+  // programs must not throw, but if one does the step fails (-1) instead of unwinding CVODE.
+  static int Rhs(realtype t, N_Vector y, N_Vector ydot, void* user) noexcept {
+    try {
+      auto* self = static_cast<Integrator*>(user);
+      const double* x = N_VGetArrayPointer(y);
+      double* xdot = N_VGetArrayPointer(ydot);
+      const double tau = (*self->torque_)(t, x);
+      if (!std::isfinite(tau)) return 1;  // recoverable: CVODE retries with a smaller step
+      return self->model_.Derivatives(x, tau, xdot, nullptr) ? 0 : 1;
+    } catch (...) {
+      return -1;
+    }
   }
 
   // Keeps CVODE's message for the status instead of printing it.
   static void OnError(int /*code*/, const char* /*module*/, const char* function, char* msg,
-                      void* user) {
-    auto* self = static_cast<Integrator*>(user);
-    self->last_error_ = std::string(function) + ": " + msg;
+                      void* user) noexcept {
+    try {
+      auto* self = static_cast<Integrator*>(user);
+      self->last_error_ = std::string(function) + ": " + msg;
+    } catch (...) {
+    }
   }
 };
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <vector>
 
 namespace sleigh::sim {
 namespace {
@@ -25,6 +26,7 @@ struct Kinsol {
   void* mem = nullptr;
   const ResidualFn* residual = nullptr;
   int n = 0;
+  std::vector<double> jacobian;  // scratch for the Jacobian callback
   std::string last_error;
 
   ~Kinsol() {
@@ -36,29 +38,42 @@ struct Kinsol {
     if (context != nullptr) SUNContext_Free(&context);
   }
 
-  static int Residual(N_Vector z, N_Vector f, void* user) {
-    auto* self = static_cast<Kinsol*>(user);
-    double* fv = N_VGetArrayPointer(f);
-    if (!(*self->residual)(N_VGetArrayPointer(z), fv, nullptr)) return 1;  // recoverable
-    for (int i = 0; i < self->n; ++i)
-      if (!std::isfinite(fv[i])) return 1;
-    return 0;
+  // KINSOL callbacks: C frames, so no exception may cross them (-1: unrecoverable).
+  static int Residual(N_Vector z, N_Vector f, void* user) noexcept {
+    try {
+      auto* self = static_cast<Kinsol*>(user);
+      double* fv = N_VGetArrayPointer(f);
+      if (!(*self->residual)(N_VGetArrayPointer(z), fv, nullptr)) return 1;  // recoverable
+      for (int i = 0; i < self->n; ++i)
+        if (!std::isfinite(fv[i])) return 1;
+      return 0;
+    } catch (...) {
+      return -1;
+    }
   }
 
   static int Jacobian(N_Vector z, N_Vector /*f*/, SUNMatrix J, void* user, N_Vector tmp1,
-                      N_Vector /*tmp2*/) {
-    auto* self = static_cast<Kinsol*>(user);
-    std::vector<double> jac(static_cast<size_t>(self->n) * self->n);
-    if (!(*self->residual)(N_VGetArrayPointer(z), N_VGetArrayPointer(tmp1), jac.data())) return 1;
-    for (int j = 0; j < self->n; ++j) {
-      double* column = SUNDenseMatrix_Column(J, j);
-      for (int i = 0; i < self->n; ++i) column[i] = jac[i + self->n * j];
+                      N_Vector /*tmp2*/) noexcept {
+    try {
+      auto* self = static_cast<Kinsol*>(user);
+      self->jacobian.resize(static_cast<size_t>(self->n) * self->n);
+      if (!(*self->residual)(N_VGetArrayPointer(z), N_VGetArrayPointer(tmp1), self->jacobian.data()))
+        return 1;
+      for (int j = 0; j < self->n; ++j) {
+        double* column = SUNDenseMatrix_Column(J, j);
+        for (int i = 0; i < self->n; ++i) column[i] = self->jacobian[i + self->n * j];
+      }
+      return 0;
+    } catch (...) {
+      return -1;
     }
-    return 0;
   }
 
-  static void OnError(int, const char*, const char* function, char* msg, void* user) {
-    static_cast<Kinsol*>(user)->last_error = std::string(function) + ": " + msg;
+  static void OnError(int, const char*, const char* function, char* msg, void* user) noexcept {
+    try {
+      static_cast<Kinsol*>(user)->last_error = std::string(function) + ": " + msg;
+    } catch (...) {
+    }
   }
 };
 

@@ -23,6 +23,8 @@ sim::IntegratorOptions ShootingTolerances() {
 bool PeriodMap(sim::Integrator* integrator, const PeriodicTorque& torque, const double* z,
                double* out) {
   const int nx = integrator->size();
+  for (int i = 0; i < nx - 3; ++i)
+    if (!std::isfinite(z[i])) return false;  // Reset would throw; Newton shortens the step
   std::vector<double> x(nx, 0.0);
   std::copy(z, z + nx - 3, x.begin() + 3);
   integrator->Reset(0.0, x);

@@ -53,7 +53,13 @@ double SpeedHeadingController::Torque(double t, const double* x) const {
     const double feedback = K_ != 0.0 ? K_ * std::sin(x[2] - goal_.heading) : 0.0;
     return proportional_.tau0 + proportional_.A * std::cos(phase) + feedback;
   }
-  return integral_.A * std::sin(phase) + tau_I_;
+  return integral_.A * std::sin(phase) + TauI(t);
+}
+
+double SpeedHeadingController::TauI(double t) const {
+  if (!(t_to_ > t_from_) || t >= t_to_) return tau_I_to_;
+  if (t <= t_from_) return tau_I_from_;
+  return tau_I_from_ + (tau_I_to_ - tau_I_from_) * (t - t_from_) / (t_to_ - t_from_);
 }
 
 bool SpeedHeadingController::Update(double t, const double* x) {
@@ -66,8 +72,14 @@ bool SpeedHeadingController::Update(double t, const double* x) {
     double integral = 0.0;
     for (size_t i = 1; i < window_.size(); ++i)
       integral += 0.5 * (window_[i].first - window_[i - 1].first) * (window_[i].second + window_[i - 1].second);
-    tau_I_ = -K_ * integral;
+    // Ramp to the new value over one update interval, starting from the value applied now.
+    const double interval = IsSet(last_update_) && t > last_update_ ? t - last_update_ : 0.0;
+    tau_I_from_ = TauI(t);
+    tau_I_to_ = -K_ * integral;
+    t_from_ = t;
+    t_to_ = t + interval;
   }
+  last_update_ = t;
   if (meter_.Add(t, x[0], x[1], x[2]) && loop_.enabled && meter_.completed() >= loop_.warmup_periods) {
     const double v = meter_.Speed();
     if (std::isfinite(v)) {
@@ -95,10 +107,10 @@ ControllerStatus SpeedHeadingController::Status() const {
   } else {
     s.method = "harmonic_balance_ch3";
     s.A = integral_.A;
-    s.tau0 = tau_I_;
+    s.tau0 = tau_I_to_;
     const SinCycle& c = integral_.cycle;
     s.plan = {{"u_c", c.u_c}, {"A_u", c.A_u}, {"B_u", c.B_u}, {"A_w", c.A_w},
-              {"B_w", c.B_w}, {"K_I", K_},    {"tau_I", tau_I_}, {"v_cmd", v_cmd_}};
+              {"B_w", c.B_w}, {"K_I", K_},    {"tau_I", tau_I_to_}, {"v_cmd", v_cmd_}};
   }
   s.message = message_;
   s.measured_speed = meter_.Speed();

@@ -62,6 +62,40 @@ TEST(SpeedHeading, IntegralLawTurnsNinetyDegrees) {
   EXPECT_EQ(r.after.method, "harmonic_balance_ch3");
 }
 
+// Controller contract: Update returns true only for discontinuous changes (here: the outer
+// loop's re-plan once per period). The integral term changes at every update, so it ramps over
+// the next interval instead of jumping: at every other update the torque just before and just
+// after is the same.
+TEST(SpeedHeading, IntegralLawTorqueIsContinuousAcrossUpdates) {
+  const auto model = models::MakeModel("viscous");
+  control::SpeedHeadingGoal goal;
+  goal.speed = 0.2;
+  goal.heading = 1.0;
+  goal.law = control::HeadingLaw::kIntegral;
+  auto controller = control::MakeController(*model, goal, 0.0);
+  sim::Integrator integrator(*model);
+  integrator.Reset(0.0, model->DefaultInitialState());
+  auto torque = [&controller](double t, const double* x) { return controller->Torque(t, x); };
+  double tau_I_min = 1e9, tau_I_max = -1e9;
+  int replans = 0;
+  for (int k = 0; k <= 3000; ++k) {
+    const double t = 0.01 * k;
+    if (k > 0) {
+      ASSERT_TRUE(integrator.AdvanceTo(t, torque).ok());
+    }
+    const double before = controller->Torque(t, integrator.state());
+    if (controller->Update(t, integrator.state())) {
+      ++replans;
+    } else {
+      EXPECT_NEAR(controller->Torque(t, integrator.state()), before, 1e-12) << t;
+    }
+    tau_I_min = std::min(tau_I_min, controller->Status().tau0);
+    tau_I_max = std::max(tau_I_max, controller->Status().tau0);
+  }
+  EXPECT_GT(tau_I_max - tau_I_min, 1e-3);  // the integral term did move
+  EXPECT_LE(replans, 5);                     // 30 s: at most one re-plan per 2 pi s period
+}
+
 TEST(SpeedHeading, RejectsBadGoalsWithMessages) {
   const auto model = models::MakeModel("viscous");
   control::SpeedHeadingGoal goal;

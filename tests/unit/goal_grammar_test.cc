@@ -46,6 +46,12 @@ TEST(GoalGrammar, RejectsBadGoalsWithMessages) {
                           "speed:v=0.2,frob=1"}) {
     EXPECT_THROW(ParseGoal(bad), UsageError) << bad;
   }
+  try {  // messages carry the caller's option or config field, not another option's name
+    ParseGoal("periodic:A=x", "fleet[0].goal");
+    ADD_FAILURE();
+  } catch (const UsageError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("fleet[0].goal A:", 0), 0u) << e.what();
+  }
   try {
     ParseGoal("path:circle:0,0,-3");
   } catch (const UsageError& e) {

@@ -7,7 +7,9 @@
 // Integral law (3.11)-(3.12) (Ch. 3):
 //   tau = A sin(Omega (t - t0)) + tau_I,  tau_I = -K_I int_{t-T}^{t} (theta - theta_r) dt,
 // with A from the speed inverse (3.6) + (3.10). The moving-window integral is evaluated from the
-// Update samples (trapezoid) and held between them: a zero-order hold at the update rate. The
+// Update samples (trapezoid); between two updates tau_I ramps linearly from its current value to
+// the new one over one update interval, so the torque stays continuous (no integrator restart
+// every tick) and lags the window by one interval. The
 // text gives no K_I; the default m b u_c / (2 T^2) is derived in the constructor (K_I = 0.05
 // already oscillates for Fig. 3.1's sleigh at 0.2 m/s).
 // Outer speed loop (not in the text, on by default): once per forcing period the measured
@@ -50,7 +52,10 @@ class SpeedHeadingController final : public Controller {
   double v_cmd_;
   TrackingPlan proportional_;  // kProportional
   SpeedSolution integral_;     // kIntegral
-  double tau_I_ = 0.0;
+  // tau_I(t): a ramp from tau_I_from_ at t_from_ to tau_I_to_ at t_to_, then held.
+  double TauI(double t) const;
+  double tau_I_from_ = 0.0, tau_I_to_ = 0.0, t_from_ = 0.0, t_to_ = 0.0;
+  double last_update_ = kUnset;
   std::deque<std::pair<double, double>> window_;  // (t, theta - theta_r) over the last period
   PeriodMeter meter_;
   std::string message_;
