@@ -53,6 +53,13 @@ void Scheduler::Resume(double now) {
   k_ = 0;
 }
 
+void Scheduler::Start(double now) {
+  base_ = now;
+  k_ = 0;
+  load_since_ = now;
+  busy_ = 0.0;
+}
+
 void Scheduler::AddSteps(uint64_t ticks) { pending_steps_ += ticks; }
 
 void Scheduler::SetRate(double rate_hz, double now) {

@@ -8,7 +8,7 @@
 // shows the lag). Lateness = start - deadline of each executed real-time tick.
 // As fast as possible: a tick is always due; nothing is late or missed.
 // Paused: no tick is due, except the ticks requested by Step, which run back to back.
-// Resume, a rate change and leaving as-fast-as-possible restart the deadline grid at `now`.
+// Start, Resume, a rate change and leaving as-fast-as-possible restart the deadline grid at `now`.
 #pragma once
 
 #include <cstddef>
@@ -30,6 +30,9 @@ class Scheduler {
 
   void Pause();
   void Resume(double now);
+  // The deadline grid (and the load window) start at `now`: the owner calls this when it starts
+  // ticking, so that the time between construction and the first tick is not counted as missed.
+  void Start(double now);
   void AddSteps(uint64_t ticks);  // while paused
   void SetRate(double rate_hz, double now);
   void SetRtf(double rtf) { rtf_ = rtf; }

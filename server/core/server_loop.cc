@@ -42,6 +42,9 @@ void ServerLoop::Stop() {
 }
 
 void ServerLoop::Run() {
+  // Deadlines count from now, not from construction: spawning the fleet and starting DDS in
+  // between are not missed ticks.
+  scheduler_.Start(Now());
   world_.Emit(Severity::kInfo, EventKind::kServerStarted, ErrorCode::kOk, "",
               world_.config().name + " started with " + std::to_string(world_.fleet().size()) + " instances",
               Now());

@@ -49,6 +49,17 @@ TEST(Scheduler, PausedRunsOnlyRequestedSteps) {
   EXPECT_NEAR(s.NextTickAt(), 7.01, kEps);
 }
 
+// The owner starts the grid when it starts ticking; the time since construction is not missed.
+TEST(Scheduler, StartRestartsTheGrid) {
+  Scheduler s(100.0, 1.0, false, false, 0.0);
+  s.Start(0.5);
+  EXPECT_NEAR(s.NextTickAt(), 0.5, kEps);
+  s.BeginTick(0.501);
+  EXPECT_EQ(s.missed_ticks(), 0u);
+  EXPECT_NEAR(s.last_lateness(), 0.001, kEps);
+  EXPECT_NEAR(s.NextTickAt(), 0.51, kEps);
+}
+
 TEST(Scheduler, AsFastAsPossibleIsAlwaysDueAndNeverLate) {
   Scheduler s(100.0, 1.0, true, false, 0.0);
   for (int i = 0; i < 10; ++i) {

@@ -113,5 +113,20 @@ TEST(ServerLoop, PauseStepResumeAndStop) {
   EXPECT_LT(std::chrono::steady_clock::now() - stop_asked, 500ms);
 }
 
+// Deadlines count from Run, not from construction: sleighd spawns its fleet and starts DDS in
+// between. Before the fix the 300 ms gap alone counted as 29 missed ticks.
+TEST(ServerLoop, TimeBeforeRunIsNotMissed) {
+  ServerConfig config;
+  LockedTransport transport;
+  ServerLoop loop(config, transport);
+  std::this_thread::sleep_for(300ms);
+  std::thread sim([&] { loop.Run(); });
+  ASSERT_TRUE(WaitFor([&] { return transport.Clock().tick >= 20; }));
+  loop.Stop();
+  sim.join();
+  // A loaded 2-core machine may make the loop miss a real deadline or two; 29 would be the gap.
+  EXPECT_LE(transport.Clock().missed_ticks, 3u);
+}
+
 }  // namespace
 }  // namespace sleigh::server
