@@ -65,7 +65,7 @@ class Instance {
   // Fail-safes at tick boundaries; each returns true when it zeroed the torque just now.
   bool ExpireCommand(double wall_now);
   bool LoseTorqueWriter();
-  // The world resumes after a pause: the watchdog counts from now.
+  // The world moves again after a pause (resume or step): the watchdog counts from now.
   void RestartWatchdog(double wall_now) { last_command_wall_ = wall_now; }
 
   // Integrates to t_to (Controller::Update first). False when the integration failed just now:

@@ -117,6 +117,9 @@ void ServerLoop::WorldControl(const Envelope& envelope, double now) {
                     {ErrorCode::kBadRequest, "step: ticks must be in 1.." + std::to_string(kMaxStep)}, now);
       return;
     }
+    // Paused time does not count for the command watchdogs: the world starts moving again now
+    // (steps already pending: it is moving, and the watchdogs count on).
+    if (scheduler_.pending_steps() == 0) world_.RestartWatchdogs(now);
     const uint64_t target = world_.tick() + scheduler_.pending_steps() + c->ticks;
     scheduler_.AddSteps(c->ticks);
     if (envelope.origin) step_replies_.emplace_back(target, *envelope.origin);

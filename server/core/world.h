@@ -42,7 +42,7 @@ class World {
   void Reject(const std::optional<RequestOrigin>& origin, const std::string& id, const Result& result,
               double wall_now);
 
-  // After a pause: watchdogs count from now.
+  // When the world moves again after a pause (resume, or a step): watchdogs count from now.
   void RestartWatchdogs(double wall_now);
 
   uint64_t tick() const { return tick_; }

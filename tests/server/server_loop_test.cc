@@ -113,6 +113,36 @@ TEST(ServerLoop, PauseStepResumeAndStop) {
   EXPECT_LT(std::chrono::steady_clock::now() - stop_asked, 500ms);
 }
 
+// The command watchdog counts wall time only while the world moves: a pause longer than the
+// command timeout followed by a step does not fire it; running that long does.
+TEST(ServerLoop, PausedTimeDoesNotCountForTheCommandTimeoutWhenStepping) {
+  ServerConfig config;
+  config.fleet.push_back({});
+  config.fleet[0].id = "a";
+  config.fleet[0].model = "viscous";
+  config.fleet[0].command_timeout = 0.2;
+  LockedTransport transport;
+  ServerLoop loop(config, transport);
+  loop.world().SpawnFleet(0.0);
+  std::thread sim([&] { loop.Run(); });
+  auto timeouts = [&] {
+    std::lock_guard<std::mutex> l(transport.mu);
+    return transport.EventsOf(EventKind::kCommandTimeout).size();
+  };
+  loop.Post({TorqueCommand{"a", 0.5, TorqueSource::kRequest}, RequestOrigin{}});
+  loop.Post({PauseCommand{}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 2; }));
+  std::this_thread::sleep_for(400ms);  // paused for twice the timeout
+  loop.Post({StepCommand{5}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 3; }));
+  EXPECT_EQ(timeouts(), 0u);
+  // Running: the watchdog fires after 0.2 s without a command.
+  loop.Post({ResumeCommand{}, RequestOrigin{}});
+  EXPECT_TRUE(WaitFor([&] { return timeouts() == 1; }));
+  loop.Stop();
+  sim.join();
+}
+
 // Deadlines count from Run, not from construction: sleighd spawns its fleet and starts DDS in
 // between. Before the fix the 300 ms gap alone counted as 29 missed ticks.
 TEST(ServerLoop, TimeBeforeRunIsNotMissed) {
