@@ -31,7 +31,10 @@ class FakeTransport : public Transport {
     states.push_back({*s.id, s.seq, s.t, std::vector<double>(s.x, s.x + s.nq + s.nv), s.tau, s.lambda,
                       s.energy, s.mode, s.status});
   }
-  void PublishInstance(const InstanceSnapshot& i) override { catalogue[i.id] = i; }
+  void PublishInstance(const InstanceSnapshot& i) override {
+    catalogue[i.id] = i;
+    ++instance_publishes;
+  }
   void RemoveInstance(const std::string& id) override {
     catalogue.erase(id);
     removed.push_back(id);
@@ -60,7 +63,8 @@ class FakeTransport : public Transport {
   }
 
   std::vector<StateCopy> states;
-  std::map<std::string, InstanceSnapshot> catalogue;
+  std::map<std::string, InstanceSnapshot> catalogue;  // the newest entry of each id
+  size_t instance_publishes = 0;                       // PublishInstance calls (catalogue changes)
   std::vector<std::string> removed;
   std::vector<std::string> controller_status;
   std::vector<ClockSample> clocks;

@@ -82,7 +82,7 @@ TEST_F(WorldTest, BadSpawnsGetTypedErrorsAndChangeNothing) {
   ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());
   Ticks(3);
   const std::vector<double> before = StateOf("a");
-  const size_t catalogue_changes = transport_.catalogue.size();
+  const size_t catalogue_changes = transport_.instance_publishes;
 
   auto expect = [&](InstanceSpec spec, ErrorCode code, const std::string& names) {
     const ReplyData r = Request(SpawnCommand{std::move(spec)});
@@ -122,7 +122,7 @@ TEST_F(WorldTest, BadSpawnsGetTypedErrorsAndChangeNothing) {
   expect(strong_goal, ErrorCode::kTorqueLimit, "limit");
 
   EXPECT_EQ(world_.fleet().Ids(), std::vector<std::string>{"a"});
-  EXPECT_EQ(transport_.catalogue.size(), catalogue_changes);
+  EXPECT_EQ(transport_.instance_publishes, catalogue_changes);  // not one entry re-published
   EXPECT_EQ(StateOf("a"), before);
   EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 13u);
 }
