@@ -29,7 +29,8 @@ commands:
   goal ID SPEC                   server-side goal, e.g. speed:v=0.3 or path:circle:0,0,10
                                  (grammar: none | periodic:... | speed:... | path:line|circle|waypoints:... | well:...)
   reset ID [--init k=v[,k=v]]
-  set ID --param k=v[,k=v]       change parameters at run time
+  set ID --param k=v[,k=v]       change parameters at run time (physical names; a scaled
+                                 set such as eps,K is taken by spawn only)
   pause | resume | step N        world control (step: paused only; prints the tick reached)
   rate [--hz HZ] [--rtf R] [--realtime|--afap]
   events [--count N] [--duration S]   the last 64 events, then new ones

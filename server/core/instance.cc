@@ -28,6 +28,27 @@ void RequireKnownModel(const std::string& id) {
 // The largest |tau| an open-loop input reaches.
 double PeakTorque(const control::PeriodicTorque& p) { return std::abs(p.tau0) + std::abs(p.A); }
 
+bool Named(const std::vector<models::ParamSpec>& specs, const std::string& name) {
+  for (const auto& spec : specs)
+    if (spec.name == name) return true;
+  return false;
+}
+
+// SetParams merges into the current (physical) parameter set, so a name of the scaled set only
+// cannot be merged: it would be "combined" with every physical value already there. Rejected
+// with what set does take.
+void RequirePhysicalNames(const models::ModelInfo& info, const models::ParamMap& params) {
+  std::string scaled_only, physical;
+  for (const auto& spec : info.scaled_params)
+    if (!Named(info.params, spec.name)) scaled_only += (scaled_only.empty() ? "" : ", ") + spec.name;
+  for (const auto& spec : info.params) physical += (physical.empty() ? "" : ", ") + spec.name;
+  for (const auto& [name, value] : params)
+    if (Named(info.scaled_params, name) && !Named(info.params, name))
+      throw CommandError(ErrorCode::kInvalidParameter,
+                         "params." + name + ": scaled parameters (" + scaled_only +
+                             ") are accepted at spawn only; set takes the physical names " + physical);
+}
+
 }  // namespace
 
 ControlMode ModeOf(const control::Goal& goal) { return std::visit(ModeVisitor{}, goal); }
@@ -151,6 +172,7 @@ void Instance::Reset(const models::ParamMap& init, double t) {
 void Instance::SetParams(const models::ParamMap& params, double t) {
   if (status_ == InstanceStatus::kFault)
     throw CommandError(ErrorCode::kFaulted, "instance is in FAULT (" + fault_reason_ + "); reset it first");
+  RequirePhysicalNames(model_->info(), params);
   models::ParamMap merged = params_;
   for (const auto& [name, value] : params) merged[name] = value;
   std::unique_ptr<models::Model> model;

@@ -59,7 +59,8 @@ class Instance {
   // Back to the model's initial state overridden by `init`, at time t; keeps the goal (its
   // controller restarts), zeroes a held external torque, clears FAULT.
   void Reset(const models::ParamMap& init, double t);
-  // Merges `params` into the current ones and continues from the current state.
+  // Merges `params` into the current ones and continues from the current state. Only the
+  // physical names: a model's scaled set (passive_rotor's eps, K, m) is taken at spawn only.
   void SetParams(const models::ParamMap& params, double t);
 
   // Fail-safes at tick boundaries; each returns true when it zeroed the torque just now.

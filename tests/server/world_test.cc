@@ -316,6 +316,35 @@ TEST_F(WorldTest, SetParamsValidatesAndKeepsTheState) {
   EXPECT_NEAR(Get("a").time(), 11 * kDt, 1e-12);
 }
 
+// The scaled set (eps, K, ...) can be given at spawn; set merges into the physical set the
+// instance holds, so a scaled name there is refused with a message that says what set takes
+// (it used to fail with "params.I_c: cannot be combined with the scaled parameter 'eps'").
+TEST_F(WorldTest, SetParamsRefusesScaledNamesAndSaysWhy) {
+  InstanceSpec scaled = Spec("r", "passive_rotor");
+  scaled.params = {{"eps", 0.2}, {"K", 1.1}};
+  ASSERT_TRUE(Request(SpawnCommand{scaled}).result.ok());
+  const models::ParamMap spawned = transport_.catalogue["r"].params;
+  EXPECT_NEAR(spawned.at("m_r"), 0.2, 1e-12);  // eps m, m = 1
+  for (const models::ParamMap& p : {models::ParamMap{{"eps", 0.3}}, models::ParamMap{{"K", 1.2}, {"b", 1.0}}}) {
+    const ReplyData r = Request(SetParamsCommand{"r", p});
+    EXPECT_EQ(r.result.code, ErrorCode::kInvalidParameter);
+    EXPECT_NE(r.result.message.find("scaled parameters (eps, K, m) are accepted at spawn only; set takes the "
+                                    "physical names m_c, I_c, m_r, I_r, a, b"),
+              std::string::npos)
+        << r.result.message;
+  }
+  EXPECT_EQ(transport_.catalogue["r"].params, spawned);
+  // The physical names work, b (in both sets) too.
+  ASSERT_TRUE(Request(SetParamsCommand{"r", {{"m_r", 0.3}, {"b", 1.5}}}).result.ok());
+  EXPECT_EQ(transport_.catalogue["r"].params.at("m_r"), 0.3);
+  EXPECT_EQ(transport_.catalogue["r"].params.at("b"), 1.5);
+  // elastic_rotor's scaled set has a name of its own (l).
+  ASSERT_TRUE(Request(SpawnCommand{Spec("e", "elastic_rotor")}).result.ok());
+  const ReplyData l = Request(SetParamsCommand{"e", {{"l", 0.5}}});
+  EXPECT_EQ(l.result.code, ErrorCode::kInvalidParameter);
+  EXPECT_EQ(l.result.message.rfind("params.l: scaled parameters (eps, K, m, l)", 0), 0u) << l.result.message;
+}
+
 TEST_F(WorldTest, ResetReturnsToTheInitialState) {
   InstanceSpec spec = Spec("a", "chaplygin");
   ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
