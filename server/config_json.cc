@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -37,9 +39,29 @@ double Number(const json& j, const std::string& field) {
   if (!j.is_number()) Fail(field, "must be a number");
   return j.get<double>();
 }
-long Integer(const json& j, const std::string& field) {
+// An integer in [lo, hi], range-checked before any narrowing (4294967297 must not become 1).
+// nlohmann keeps non-negative integers as unsigned 64-bit, negative ones as signed.
+long Integer(const json& j, const std::string& field, long lo = std::numeric_limits<long>::min(),
+             long hi = std::numeric_limits<long>::max()) {
   if (!j.is_number_integer()) Fail(field, "must be an integer");
-  return j.get<long>();
+  bool in_range = false;
+  long value = 0;
+  if (j.is_number_unsigned()) {
+    const uint64_t u = j.get<uint64_t>();
+    in_range = hi >= 0 && u <= static_cast<uint64_t>(hi) && (lo <= 0 || u >= static_cast<uint64_t>(lo));
+    if (in_range) value = static_cast<long>(u);
+  } else {
+    const int64_t i = j.get<int64_t>();
+    in_range = i >= lo && i <= hi;
+    if (in_range) value = static_cast<long>(i);
+  }
+  if (!in_range)
+    Fail(field, "must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + j.dump());
+  return value;
+}
+// An integer that fits an int (the range check of the field's meaning comes later, in Validate).
+int Int(const json& j, const std::string& field) {
+  return static_cast<int>(Integer(j, field, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
 }
 bool Boolean(const json& j, const std::string& field) {
   if (!j.is_boolean()) Fail(field, "must be true or false");
@@ -103,9 +125,9 @@ ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
   If(j, "", "rtf", [&](const json& v, const std::string& f) { c.rtf = Number(v, f); });
   If(j, "", "as_fast_as_possible", [&](const json& v, const std::string& f) { c.as_fast_as_possible = Boolean(v, f); });
   If(j, "", "paused", [&](const json& v, const std::string& f) { c.start_paused = Boolean(v, f); });
-  If(j, "", "state_decimation", [&](const json& v, const std::string& f) { c.state_decimation = static_cast<int>(Integer(v, f)); });
-  If(j, "", "status_decimation", [&](const json& v, const std::string& f) { c.status_decimation = static_cast<int>(Integer(v, f)); });
-  If(j, "", "capacity", [&](const json& v, const std::string& f) { c.capacity = static_cast<int>(Integer(v, f)); });
+  If(j, "", "state_decimation", [&](const json& v, const std::string& f) { c.state_decimation = Int(v, f); });
+  If(j, "", "status_decimation", [&](const json& v, const std::string& f) { c.status_decimation = Int(v, f); });
+  If(j, "", "capacity", [&](const json& v, const std::string& f) { c.capacity = Int(v, f); });
   If(j, "", "defaults", [&](const json& d, const std::string& f) {
     RequireObject(d, f, {"torque_limit", "command_timeout", "rtol", "atol", "max_steps"});
     If(d, f, "torque_limit", [&](const json& v, const std::string& g) { c.defaults.torque_limit = Number(v, g); });
@@ -116,7 +138,7 @@ ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
   });
   If(j, "", "dds", [&](const json& d, const std::string& f) {
     RequireObject(d, f, {"domain", "config"});
-    If(d, f, "domain", [&](const json& v, const std::string& g) { c.domain = static_cast<int>(Integer(v, g)); });
+    If(d, f, "domain", [&](const json& v, const std::string& g) { c.domain = Int(v, g); });
     If(d, f, "config", [&](const json& v, const std::string& g) {
       c.dds_config = String(v, g);
       if (!c.dds_config.empty() && c.dds_config[0] != '/' && c.dds_config.rfind("file://", 0) != 0 &&

@@ -67,5 +67,22 @@ TEST(ConfigJson, ErrorsNameTheField) {
   EXPECT_EQ(ErrorOf("{").rfind("not valid JSON", 0), 0u);
 }
 
+// Integers are range-checked before they are narrowed: 2^32 + 1 used to become 1 (a valid
+// decimation) and 2^32 + 7 domain 7.
+TEST(ConfigJson, IntegersOutOfRangeNameTheField) {
+  EXPECT_EQ(ErrorOf(R"({"state_decimation": 4294967297})"),
+            "state_decimation: must be an integer in -2147483648..2147483647, got 4294967297");
+  EXPECT_EQ(ErrorOf(R"({"status_decimation": -4294967295})"),
+            "status_decimation: must be an integer in -2147483648..2147483647, got -4294967295");
+  EXPECT_EQ(ErrorOf(R"({"capacity": 4294967296})").rfind("capacity: must be an integer in", 0), 0u);
+  EXPECT_EQ(ErrorOf(R"({"dds": {"domain": 4294967303}})").rfind("dds.domain: must be an integer in", 0), 0u);
+  EXPECT_EQ(ErrorOf(R"({"defaults": {"max_steps": 18446744073709551615}})"),
+            "defaults.max_steps: must be an integer in -9223372036854775808..9223372036854775807, got "
+            "18446744073709551615");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "max_steps": 1.5}]})"), "fleet[0].max_steps: must be an integer");
+  // In range for the type, out of range for the field: Validate's message.
+  EXPECT_EQ(ErrorOf(R"({"state_decimation": 0})"), "state_decimation: must be >= 1");
+}
+
 }  // namespace
 }  // namespace sleigh::server
