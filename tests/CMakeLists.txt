@@ -88,6 +88,12 @@ sleigh_add_test(server_core_test
   LABELS server)
 target_include_directories(server_core_test PRIVATE server)
 
+# The DDS adapter's translation, on plain samples (no DDS entities, no domain).
+sleigh_add_test(translate_test
+  SOURCES server/translate_test.cc
+  LIBS sleigh_server_dds
+  LABELS unit)
+
 sleigh_add_test(goal_wire_test
   SOURCES wire/goal_wire_test.cc
   LIBS sleigh::wire

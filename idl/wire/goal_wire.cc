@@ -154,11 +154,11 @@ std::vector<sleigh_NamedValue> ToWire(const models::ParamMap& values) {
   return out;
 }
 
-models::ParamMap FromWire(const sleigh_NamedValues& values) {
+models::ParamMap FromWire(const sleigh_NamedValues& values, const std::string& list) {
   models::ParamMap out;
   for (uint32_t i = 0; i < values._length; ++i) {
     if (!out.emplace(values._buffer[i].name, values._buffer[i].value).second)
-      throw std::invalid_argument(std::string("'") + values._buffer[i].name + "' is given twice");
+      throw std::invalid_argument(list + "." + values._buffer[i].name + ": given twice");
   }
   return out;
 }

@@ -42,8 +42,8 @@ Command Translate(const sleigh_RequestBody& body) {
       InstanceSpec spec;
       spec.id = a.id;
       spec.model = a.model;
-      spec.params = wire::FromWire(a.params);
-      spec.init = wire::FromWire(a.init);
+      spec.params = wire::FromWire(a.params, "params");
+      spec.init = wire::FromWire(a.init, "init");
       spec.torque_limit = Optional(a.torque_limit);
       spec.command_timeout = Optional(a.command_timeout);
       spec.rtol = Optional(a.rtol);
@@ -52,9 +52,9 @@ Command Translate(const sleigh_RequestBody& body) {
       return SpawnCommand{spec};
     }
     case sleigh_OP_KILL: return KillCommand{body._u.kill};
-    case sleigh_OP_RESET: return ResetCommand{body._u.reset.id, wire::FromWire(body._u.reset.init)};
+    case sleigh_OP_RESET: return ResetCommand{body._u.reset.id, wire::FromWire(body._u.reset.init, "init")};
     case sleigh_OP_SET_PARAMS:
-      return SetParamsCommand{body._u.set_params.id, wire::FromWire(body._u.set_params.params)};
+      return SetParamsCommand{body._u.set_params.id, wire::FromWire(body._u.set_params.params, "params")};
     case sleigh_OP_PAUSE: return PauseCommand{};
     case sleigh_OP_RESUME: return ResumeCommand{};
     case sleigh_OP_STEP: return StepCommand{body._u.step};

@@ -86,9 +86,15 @@ TEST(GoalWire, NamedValuesRefuseDuplicates) {
   std::strcpy(v[0].name, "m");
   std::strcpy(v[1].name, "m");
   sleigh_NamedValues seq{2, 2, v, false};
-  EXPECT_THROW(FromWire(seq), std::invalid_argument);
+  // The message names the list, so a spawn with params and init says which one.
+  try {
+    FromWire(seq, "init");
+    ADD_FAILURE() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "init.m: given twice");
+  }
   seq._length = 1;
-  EXPECT_EQ(FromWire(seq).at("m"), 0.0);
+  EXPECT_EQ(FromWire(seq, "params").at("m"), 0.0);
 }
 
 }  // namespace

@@ -39,9 +39,10 @@ void CopyBounded(char (&out)[N], const std::string& text) {
 }
 
 // Name-value pairs: a ParamMap to storage for a NamedValues sequence (at most 32 entries are
-// sent; the caller checks the size), and back (a name given twice throws std::invalid_argument).
+// sent; the caller checks the size), and back. A name given twice throws std::invalid_argument
+// naming the list and the name ("params.m: given twice"); `list` is the request field.
 std::vector<sleigh_NamedValue> ToWire(const models::ParamMap& values);
-models::ParamMap FromWire(const sleigh_NamedValues& values);
+models::ParamMap FromWire(const sleigh_NamedValues& values, const std::string& list);
 inline sleigh_NamedValues View(std::vector<sleigh_NamedValue>& storage) {
   return {static_cast<uint32_t>(storage.size()), static_cast<uint32_t>(storage.size()), storage.data(), false};
 }
