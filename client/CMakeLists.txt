@@ -25,10 +25,14 @@ target_link_libraries(sleigh_client PUBLIC sleigh::models sleigh::protocol Threa
                       PRIVATE sleigh::wire sleigh::idl sleigh::warnings)
 
 # sleighctl: command-line client of sleighd. `models` prints what sleigh-analyze models prints.
-add_executable(sleighctl ctl/main.cc ctl/fleet_commands.cc ctl/stream_commands.cc ctl/output.cc
-               analyze/models_command.cc)
+# Its printers are a library of their own, for the tests.
+add_library(sleigh_ctl_output STATIC ctl/output.cc)
+target_include_directories(sleigh_ctl_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ctl)
+target_link_libraries(sleigh_ctl_output PUBLIC sleigh::client PRIVATE nlohmann_json::nlohmann_json sleigh::warnings)
+add_executable(sleighctl ctl/main.cc ctl/fleet_commands.cc ctl/stream_commands.cc analyze/models_command.cc)
 target_include_directories(sleighctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sleighctl PRIVATE sleigh::client sleigh::cli nlohmann_json::nlohmann_json sleigh::warnings)
+target_link_libraries(sleighctl PRIVATE sleigh_ctl_output sleigh::client sleigh::cli nlohmann_json::nlohmann_json
+                      sleigh::warnings)
 
 # Examples: an external speed + heading controller in its own process.
 add_executable(sleigh-speed-controller examples/speed_heading_controller.cc)

@@ -30,4 +30,4 @@ add_library(sleigh_wire STATIC wire/topics.cc wire/participant.cc wire/goal_wire
             ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cc)
 add_library(sleigh::wire ALIAS sleigh_wire)
 target_include_directories(sleigh_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sleigh_wire PUBLIC sleigh::idl sleigh::models CycloneDDS::ddsc PRIVATE sleigh::warnings)
+target_link_libraries(sleigh_wire PUBLIC sleigh::idl sleigh::models sleigh::protocol CycloneDDS::ddsc PRIVATE sleigh::warnings)

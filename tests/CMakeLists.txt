@@ -88,6 +88,11 @@ sleigh_add_test(server_core_test
   LABELS server)
 target_include_directories(server_core_test PRIVATE server)
 
+sleigh_add_test(ctl_output_test
+  SOURCES client/ctl_output_test.cc
+  LIBS sleigh_ctl_output nlohmann_json::nlohmann_json
+  LABELS unit)
+
 # The DDS adapter's translation, on plain samples (no DDS entities, no domain).
 sleigh_add_test(translate_test
   SOURCES server/translate_test.cc

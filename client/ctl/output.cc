@@ -22,6 +22,10 @@ std::string Num(double v) {
 // Rounded to 10 significant digits, printed by nlohmann as the shortest text for that value.
 ordered_json JsonNum(double v) { return std::isfinite(v) ? ordered_json(std::strtod(Num(v).c_str(), nullptr)) : ordered_json(nullptr); }
 
+// One line of JSON. Text from the wire (event texts, messages, names) may hold invalid UTF-8 (a
+// server of another version, a foreign writer): replaced by U+FFFD instead of throwing.
+std::string Dump(const ordered_json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
 // Which state entries are periodic angles, from the model catalogue.
 std::vector<bool> Periodic(const client::InstanceInfo& info) {
   std::vector<bool> out;
@@ -62,7 +66,7 @@ std::string StateJson(const client::State& s, const client::InstanceInfo& info) 
   for (size_t i = 0; i < cols.size() && i < vals.size(); ++i) j[cols[i]] = JsonNum(vals[i]);
   j["mode"] = protocol::ToString(s.mode);
   j["status"] = protocol::ToString(s.status);
-  return j.dump();
+  return Dump(j);
 }
 
 std::string StateCsvRow(const client::State& s, const client::InstanceInfo& info) {
@@ -96,7 +100,7 @@ std::string InstanceJson(const client::InstanceInfo& i) {
   j["torque_limit"] = JsonNum(i.torque_limit);
   j["command_timeout"] = JsonNum(i.command_timeout);
   j["spawned_at"] = JsonNum(i.spawned_at);
-  return j.dump();
+  return Dump(j);
 }
 
 std::string InstanceTable(const std::vector<client::InstanceInfo>& fleet) {
@@ -125,7 +129,7 @@ std::string EventJson(const client::Event& e) {
   j["code"] = protocol::ToString(e.code);
   j["id"] = e.id;
   j["text"] = e.text;
-  return j.dump();
+  return Dump(j);
 }
 
 std::string ServerJson(const client::ServerInfo& s) {
@@ -144,7 +148,7 @@ std::string ServerJson(const client::ServerInfo& s) {
   j["lateness_p99"] = JsonNum(s.lateness_p99);
   j["load"] = JsonNum(s.load);
   j["models"] = s.models;
-  return j.dump();
+  return Dump(j);
 }
 
 std::string ControllerJson(const client::ControllerReport& r) {
@@ -169,7 +173,7 @@ std::string ControllerJson(const client::ControllerReport& r) {
   j["heading_error"] = JsonNum(s.heading_error);
   j["cross_track"] = JsonNum(s.cross_track);
   j["plan"] = plan;
-  return j.dump();
+  return Dump(j);
 }
 
 std::string WatchHeader() {

@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "sleigh/protocol/text.h"
+
 namespace sleigh::server {
 namespace {
 
@@ -48,7 +50,9 @@ void World::Emit(Severity severity, EventKind kind, ErrorCode code, const std::s
   e.kind = kind;
   e.code = code;
   e.id = id;
-  e.text = text.size() > 255 ? text.substr(0, 252) + "..." : text;
+  // Event.text is string<255>: cut on a character boundary (a half UTF-8 character would make
+  // every JSON printer of the event refuse it).
+  e.text = text.size() > 255 ? text.substr(0, protocol::Utf8PrefixLength(text, 252)) + "..." : text;
   transport_.PublishEvent(e);
 }
 

@@ -381,6 +381,33 @@ TEST_F(WorldTest, GoalNoneStopsTheController) {
   EXPECT_EQ(Request(GoalCommand{"nobody", control::NoGoal{}}).result.code, ErrorCode::kUnknownInstance);
 }
 
+// True when `s` is well-formed UTF-8 (no cut sequence).
+bool ValidUtf8(const std::string& s) {
+  for (size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return false;
+    for (size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return false;
+    i += n;
+  }
+  return true;
+}
+
+// Event texts are cut to the IDL bound (255 bytes) on a character boundary. Here the cut at
+// byte 252 falls inside a two-byte character: "BAD_REQUEST: " (13) + 238 'a' ends at 251.
+TEST_F(WorldTest, LongEventTextsAreCutOnACharacterBoundary) {
+  std::string message(238, 'a');
+  for (int i = 0; i < 20; ++i) message += "\xc3\xa9";  // U+00E9
+  world_.Handle({InvalidCommand{ErrorCode::kBadRequest, message}, std::nullopt}, wall_);
+  const auto rejected = transport_.EventsOf(EventKind::kCommandRejected);
+  ASSERT_EQ(rejected.size(), 1u);
+  const std::string& text = rejected[0].text;
+  EXPECT_LE(text.size(), 255u);
+  EXPECT_TRUE(ValidUtf8(text)) << text;
+  EXPECT_EQ(text, "BAD_REQUEST: " + std::string(238, 'a') + "...");
+}
+
 TEST_F(WorldTest, SpawnFleetNamesTheBadEntry) {
   config_.fleet = {Spec("a", "viscous"), Spec("b", "viscous")};
   config_.fleet[1].params["m"] = 0.0;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "sleigh/wire/goal_wire.h"
 
@@ -95,6 +96,21 @@ TEST(GoalWire, NamedValuesRefuseDuplicates) {
   }
   seq._length = 1;
   EXPECT_EQ(FromWire(seq, "params").at("m"), 0.0);
+}
+
+// Bounded strings are cut on a UTF-8 character boundary (a cut inside one leaves invalid text).
+TEST(GoalWire, CopyBoundedCutsOnCharacterBoundaries) {
+  char out[8];  // string<7>
+  CopyBounded(out, "abcdef\xc3\xa9");  // the 2-byte character would end at byte 8: left out
+  EXPECT_STREQ(out, "abcdef");
+  CopyBounded(out, "ab\xe2\x82\xac\xe2\x82\xac");  // "ab" + two 3-byte euro signs: one fits
+  EXPECT_STREQ(out, "ab\xe2\x82\xac");
+  CopyBounded(out, "\xf0\x9f\x9b\xb7\xf0\x9f\x9b\xb7");  // two 4-byte characters: one fits
+  EXPECT_STREQ(out, "\xf0\x9f\x9b\xb7");
+  CopyBounded(out, "1234567890");  // ASCII: the first 7
+  EXPECT_STREQ(out, "1234567");
+  CopyBounded(out, "short");
+  EXPECT_STREQ(out, "short");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "sleigh.h"
 #include "sleigh/control/goal.h"
 #include "sleigh/models/params.h"
+#include "sleigh/protocol/text.h"
 
 namespace sleigh::wire {
 
@@ -27,9 +28,9 @@ void ToWire(const control::Goal& goal, WireGoal* out);
 control::Goal FromWire(const sleigh_GoalSpec& spec);
 
 // NUL-terminated copy into a bounded IDL string of `capacity` bytes (the bound + 1); longer
-// text is cut.
+// text is cut on a UTF-8 character boundary.
 inline void CopyBounded(char* out, size_t capacity, const std::string& text) {
-  const size_t n = text.size() < capacity - 1 ? text.size() : capacity - 1;
+  const size_t n = protocol::Utf8PrefixLength(text, capacity - 1);
   std::memcpy(out, text.data(), n);
   out[n] = '\0';
 }
