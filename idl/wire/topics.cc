@@ -37,8 +37,11 @@ QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease) {
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   };
   switch (topic) {
+    // Written by the simulation thread every tick (or every status_decimation ticks) for every
+    // instance: best-effort, so that no reader (stopped, slow, far) can make a write block.
     case Topic::kState:
     case Topic::kClock:
+    case Topic::kController:
       best_effort();
       keep_last(1);
       break;
@@ -62,7 +65,6 @@ QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease) {
       }
       break;
     case Topic::kGoal:
-    case Topic::kController:
       reliable();
       keep_last(1);
       break;

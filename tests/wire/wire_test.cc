@@ -95,6 +95,26 @@ TEST_F(WireTest, EveryTopicsReaderMatchesItsWriter) {
   }
 }
 
+// What the simulation thread writes every tick for every instance is best-effort on both sides:
+// a reliable writer blocks (up to max_blocking) when a reader stops acknowledging, and the whole
+// fleet would wait for it. (sleigh/controller was reliable.)
+TEST(Qos, PerTickTopicsAreBestEffort) {
+  for (Topic t : {Topic::kState, Topic::kClock, Topic::kController}) {
+    for (Endpoint e : {Endpoint::kReader, Endpoint::kWriter}) {
+      const QosPtr q = MakeQos(t, e);
+      dds_reliability_kind_t kind{};
+      dds_duration_t blocking = 0;
+      ASSERT_TRUE(dds_qget_reliability(q.get(), &kind, &blocking)) << TopicName(t);
+      EXPECT_EQ(kind, DDS_RELIABILITY_BEST_EFFORT) << TopicName(t);
+      dds_history_kind_t history{};
+      int32_t depth = 0;
+      ASSERT_TRUE(dds_qget_history(q.get(), &history, &depth)) << TopicName(t);
+      EXPECT_EQ(history, DDS_HISTORY_KEEP_LAST) << TopicName(t);
+      EXPECT_EQ(depth, 1) << TopicName(t);
+    }
+  }
+}
+
 TEST_F(WireTest, StateRoundTripsWithItsSequences) {
   const dds_entity_t topic = MakeTopic(Topic::kState, &sleigh_State_desc);
   const dds_entity_t w = MakeWriter(Topic::kState, topic);

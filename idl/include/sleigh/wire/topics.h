@@ -9,7 +9,7 @@
 //  sleigh/request     reliable     volatile         keep-all       keyed by client GUID (guide §5)
 //  sleigh/reply       reliable     volatile         keep-all
 //  sleigh/clock       best-effort  volatile         keep-last 1
-//  sleigh/controller  reliable     volatile         keep-last 1
+//  sleigh/controller  best-effort  volatile         keep-last 1    like state: the sim thread never blocks
 //  sleigh/events      reliable     transient-local  keep-last 64   durability service depth 64 (guide §3.1)
 //  sleigh/servers     reliable     transient-local  keep-last 1
 //
