@@ -8,6 +8,7 @@ namespace {
 static_assert(static_cast<int>(ErrorCode::kInternal) == sleigh_ERR_INTERNAL);
 static_assert(static_cast<int>(ControlMode::kWell) == sleigh_MODE_WELL);
 static_assert(static_cast<int>(EventKind::kWorldChanged) == sleigh_EV_WORLD_CHANGED);
+static_assert(static_cast<int>(EventKind::kTorqueSaturated) == sleigh_EV_TORQUE_SATURATED);
 
 std::vector<std::string> Names(const dds_sequence_sleigh_BoundedName& seq) {
   std::vector<std::string> out;

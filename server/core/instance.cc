@@ -148,6 +148,7 @@ void Instance::SetGoal(const control::Goal& goal, double t) {
   if (status_ == InstanceStatus::kFault)
     throw CommandError(ErrorCode::kFaulted, "instance is in FAULT (" + fault_reason_ + "); reset it first");
   controller_ = MakeControllerFor(*model_, goal, t);
+  NewController();
   goal_ = goal;
   mode_ = ModeOf(goal);
   held_torque_ = 0.0;
@@ -164,6 +165,7 @@ void Instance::Reset(const models::ParamMap& init, double t) {
   auto controller = MakeControllerFor(*model_, goal_, t);
   integrator_->Reset(t, x0);
   controller_ = std::move(controller);
+  NewController();
   held_torque_ = 0.0;
   status_ = InstanceStatus::kRunning;
   fault_reason_.clear();
@@ -186,6 +188,7 @@ void Instance::SetParams(const models::ParamMap& params, double t) {
   integrator->Reset(t, integrator_->state());
   // Old controller and integrator go before the model they refer to.
   controller_ = std::move(controller);
+  NewController();
   integrator_ = std::move(integrator);
   model_ = std::move(model);
   params_ = model_->Params();
@@ -210,8 +213,26 @@ bool Instance::LoseTorqueWriter() {
 }
 
 double Instance::TorqueAt(double t, const double* x) const {
-  if (controller_ != nullptr) return controller_->Torque(t, x);
+  if (controller_ != nullptr) {
+    // A closed-loop law (a PD well switch, a speed plan) can ask for more than the actuator
+    // gives; the instance's limit applies to it as to external commands.
+    const double tau = controller_->Torque(t, x);
+    if (!(std::abs(tau) > torque_limit_)) return tau;  // NaN passes: the integrator reports it
+    saturated_ = true;
+    return std::copysign(torque_limit_, tau);
+  }
   return mode_ == ControlMode::kExternal ? held_torque_ : 0.0;
+}
+
+bool Instance::TakeSaturation() {
+  if (!saturated_ || saturation_reported_) return false;
+  saturation_reported_ = true;
+  return true;
+}
+
+void Instance::NewController() {
+  saturated_ = false;
+  saturation_reported_ = false;
 }
 
 bool Instance::Advance(double t_to) {

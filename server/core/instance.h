@@ -6,8 +6,9 @@
 //   external  tau = the last accepted torque command, held constant (zero-order hold) from the
 //             tick after it arrived; the integrator restarts its history when it changes
 //   periodic, speed_heading, path, well
-//             tau = Controller::Torque(t, x) inside the right-hand side; Controller::Update at
-//             every tick boundary (before the interval it governs)
+//             tau = Controller::Torque(t, x) inside the right-hand side, saturated at
+//             +-torque_limit (the applied, saturated value is what State.tau shows);
+//             Controller::Update at every tick boundary (before the interval it governs)
 // A torque command switches to external and drops the controller (the caller reports it).
 //
 // Fail-safes (zero torque, mode stays external until the next command):
@@ -51,6 +52,7 @@ class Instance {
   double time() const { return integrator_->time(); }
   const double* state() const { return integrator_->state(); }
   double held_torque() const { return held_torque_; }
+  double torque_limit() const { return torque_limit_; }  // [N m]
 
   // Commands; each throws CommandError and changes nothing when rejected.
   // Torque: returns true when this command cancelled a server-side goal.
@@ -62,6 +64,10 @@ class Instance {
   // Merges `params` into the current ones and continues from the current state. Only the
   // physical names: a model's scaled set (passive_rotor's eps, K, m) is taken at spawn only.
   void SetParams(const models::ParamMap& params, double t);
+
+  // True once per controller (goal set, reset, parameters changed): the first time after a tick
+  // in which the controller asked for more than +-torque_limit and got the limit instead.
+  bool TakeSaturation();
 
   // Fail-safes at tick boundaries; each returns true when it zeroed the torque just now.
   bool ExpireCommand(double wall_now);
@@ -80,6 +86,7 @@ class Instance {
 
  private:
   double TorqueAt(double t, const double* x) const;
+  void NewController();  // re-arms the saturation report
   // The controller for `goal` on `model`; nullptr for NoGoal. Throws CommandError.
   std::unique_ptr<control::Controller> MakeControllerFor(const models::Model& model,
                                                          const control::Goal& goal, double t) const;
@@ -96,7 +103,7 @@ class Instance {
   ControlMode mode_ = ControlMode::kNone;
   InstanceStatus status_ = InstanceStatus::kRunning;
   std::string fault_reason_;
-  double torque_limit_ = 0.0;     // [N m]
+  double torque_limit_ = 0.0;     // [N m] external commands above it are rejected, controllers saturated
   double command_timeout_ = 0.0;  // [s] wall, 0 = off
   double held_torque_ = 0.0;      // [N m] external mode
   TorqueSource torque_source_ = TorqueSource::kRequest;
@@ -105,6 +112,10 @@ class Instance {
   bool writer_lost_ = false;        // the fail-safe already fired for the last topic command
   double spawned_at_ = 0.0;
   std::vector<double> xdot_;        // scratch for lambda
+  // Set inside the right-hand side when the controller's torque was clipped (a flag, no
+  // allocation); reported once per controller.
+  mutable bool saturated_ = false;
+  bool saturation_reported_ = false;
 };
 
 }  // namespace sleigh::server

@@ -164,7 +164,13 @@ void World::Tick(double dt, double wall_now) {
     if (instance->ExpireCommand(wall_now))
       Emit(Severity::kWarning, EventKind::kCommandTimeout, ErrorCode::kOk, instance->id(),
            "no torque command within the command timeout: zero torque", wall_now);
-    if (!instance->Advance(t_to)) {
+    const bool advanced = instance->Advance(t_to);
+    if (instance->TakeSaturation())
+      Emit(Severity::kWarning, EventKind::kTorqueSaturated, ErrorCode::kOk, instance->id(),
+           std::string("the ") + protocol::ToString(instance->mode()) + " controller asked for more than the torque limit " +
+               models::FormatValue(instance->torque_limit()) + " N m: saturated (reported once per goal)",
+           wall_now);
+    if (!advanced) {
       Emit(Severity::kError, EventKind::kFault, ErrorCode::kFaulted, instance->id(),
            "integration failed at t = " + models::FormatValue(instance->time()) + ": " + instance->fault_reason(),
            wall_now);

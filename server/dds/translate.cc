@@ -19,6 +19,7 @@ static_assert(static_cast<int>(ControlMode::kWell) == sleigh_MODE_WELL);
 static_assert(static_cast<int>(ControlMode::kExternal) == sleigh_MODE_EXTERNAL);
 static_assert(static_cast<int>(InstanceStatus::kFault) == sleigh_STATUS_FAULT);
 static_assert(static_cast<int>(EventKind::kWorldChanged) == sleigh_EV_WORLD_CHANGED);
+static_assert(static_cast<int>(EventKind::kTorqueSaturated) == sleigh_EV_TORQUE_SATURATED);
 static_assert(static_cast<int>(EventKind::kTorqueWriterLost) == sleigh_EV_TORQUE_WRITER_LOST);
 static_assert(static_cast<int>(Severity::kError) == sleigh_SEV_ERROR);
 static_assert(static_cast<int>(TimeMode::kAsFastAsPossible) == sleigh_TIME_AS_FAST_AS_POSSIBLE);

@@ -3,6 +3,7 @@
 // fail-safes, fault isolation, catalogue changes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -214,6 +215,50 @@ TEST_F(WorldTest, ServerSideControllerRunsInsideTheRightHandSide) {
   for (int i = 0; i < model->nx(); ++i) EXPECT_NEAR(got[i], offline.state()[i], 1e-12) << i;
   EXPECT_NEAR(transport_.StatesOf("a").back().tau, 2.0 * std::sin(1.0), 1e-12);
   EXPECT_EQ(transport_.controller_status.size(), 10u);  // every status_decimation = 10 ticks
+}
+
+// The instance's torque limit holds for server-side closed-loop controllers too: the Kresling
+// well switch's PD law (K_p = 400) asks for 565 N m from the default state. The applied torque
+// is saturated inside the right-hand side, State.tau shows the applied value and one
+// torque_saturated event says so. Under the default 100 N m the saturated PD cannot push the
+// shape over the barrier (it stalls at alpha ~ 1.8, well 1 is 1.88, the target 0.47; measured:
+// it needs about 240 N m); with a limit of 300 N m it switches in about 3 s, as unsaturated.
+TEST_F(WorldTest, ClosedLoopTorqueIsSaturatedAtTheLimit) {
+  control::WellGoal well;
+  well.well = 0;
+  // min_at_limit: published states at the limit (the stalled one sits there, the strong one
+  // crosses it in a few ticks).
+  auto run = [&](const std::string& id, std::optional<double> limit, size_t min_at_limit) {
+    InstanceSpec spec = Spec(id, "kresling");
+    spec.goal = well;
+    spec.torque_limit = limit;
+    EXPECT_TRUE(Request(SpawnCommand{spec}).result.ok());
+    double peak = 0.0;
+    size_t at_limit = 0;
+    for (int k = 0; k < 1000 && !Get(id).ControllerStatus().converged; ++k) {  // 10 s
+      Ticks(1);
+      const double tau = transport_.StatesOf(id).back().tau;
+      peak = std::max(peak, std::abs(tau));
+      at_limit += std::abs(tau) == Get(id).torque_limit();
+    }
+    EXPECT_EQ(peak, Get(id).torque_limit()) << id;  // exactly the limit, never above
+    EXPECT_GE(at_limit, min_at_limit) << id;
+    return Get(id).ControllerStatus().converged;
+  };
+  EXPECT_FALSE(run("weak", std::nullopt, 900));  // default limit 100 N m: stalled at the limit
+  EXPECT_EQ(Get("weak").status(), InstanceStatus::kRunning);
+  EXPECT_TRUE(run("strong", 300.0, 1));
+  const auto saturated = transport_.EventsOf(EventKind::kTorqueSaturated);
+  ASSERT_EQ(saturated.size(), 2u);  // once per instance, not once per tick
+  EXPECT_EQ(saturated[0].id, "weak");
+  EXPECT_EQ(saturated[0].severity, Severity::kWarning);
+  EXPECT_NE(saturated[0].text.find("100 N m"), std::string::npos) << saturated[0].text;
+  EXPECT_EQ(saturated[1].id, "strong");
+  // A new goal re-arms the report: back to well 1 saturates again.
+  well.well = 1;
+  ASSERT_TRUE(Request(GoalCommand{"strong", well}).result.ok());
+  Ticks(100);
+  EXPECT_EQ(transport_.EventsOf(EventKind::kTorqueSaturated).size(), 3u);
 }
 
 // One instance that cannot integrate goes to FAULT with CVODE's reason; the other steps on

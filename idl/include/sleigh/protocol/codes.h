@@ -66,14 +66,15 @@ enum class EventKind : int {
   kCommandTimeout,
   kFault,
   kWorldChanged,
+  kTorqueSaturated,  // a server-side controller's torque was clipped to the limit (once per controller)
 };
 inline const char* ToString(EventKind kind) {
   static const char* const kNames[] = {
       "server_started",  "server_stopping", "spawned",   "killed",         "reset",
       "params_changed",  "goal_set",        "goal_cancelled", "command_rejected",
-      "torque_writer_lost", "command_timeout", "fault",  "world_changed"};
+      "torque_writer_lost", "command_timeout", "fault",  "world_changed", "torque_saturated"};
   const int i = static_cast<int>(kind);
-  return i >= 0 && i <= static_cast<int>(EventKind::kWorldChanged) ? kNames[i] : "unknown";
+  return i >= 0 && i <= static_cast<int>(EventKind::kTorqueSaturated) ? kNames[i] : "unknown";
 }
 
 // How the world's time advances.
