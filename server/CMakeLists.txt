@@ -6,6 +6,7 @@
 add_library(sleigh_server_core STATIC
   core/config.cc
   core/instance.cc
+  core/planner.cc
   core/fleet.cc
   core/world.cc
   core/scheduler.cc

@@ -184,6 +184,7 @@ void CheckFleet(const ServerConfig& config) {
         if (!ids.insert(spec.id).second) Fail(field + ".id", "'" + spec.id + "' appears twice in the fleet");
       }
       Instance probe(spec.id.empty() ? "probe" : spec.id, spec, config.defaults, 0.0, 0.0);
+      probe.SetGoal(spec.goal, 0.0);
     } catch (const CommandError& e) {
       throw ConfigError(field + "." + e.what());
     }

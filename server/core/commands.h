@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -39,9 +40,14 @@ struct SetRateCommand {
 // A request the transport could not translate: replied to and logged as an event.
 struct InvalidCommand { ErrorCode code = ErrorCode::kBadRequest; std::string message; };
 
+// A plan the world submitted to its Planner is done (posted by ServerLoop from the planner's
+// thread). Shared, because commands are copied; the world takes the plan out.
+struct PlanOutcome;
+struct PlanDone { std::shared_ptr<PlanOutcome> outcome; };
+
 using Command = std::variant<SpawnCommand, KillCommand, ResetCommand, SetParamsCommand, ListCommand,
                              TorqueCommand, GoalCommand, TorqueWriterLost, PauseCommand, ResumeCommand,
-                             StepCommand, SetRateCommand, InvalidCommand>;
+                             StepCommand, SetRateCommand, InvalidCommand, PlanDone>;
 
 // A command and, for requests, where the reply goes.
 struct Envelope {

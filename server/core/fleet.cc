@@ -37,13 +37,6 @@ bool Fleet::Remove(const std::string& id) {
   return true;
 }
 
-std::string Fleet::FreeId(const std::string& model) const {
-  for (size_t n = 1;; ++n) {
-    std::string id = model + "-" + std::to_string(n);
-    if (by_id_.count(id) == 0) return id;
-  }
-}
-
 std::vector<std::string> Fleet::Ids() const {
   std::vector<std::string> ids;
   ids.reserve(order_.size());

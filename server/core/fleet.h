@@ -23,8 +23,6 @@ class Fleet {
   Instance& Add(std::unique_ptr<Instance> instance);
   // False when there is no such id.
   bool Remove(const std::string& id);
-  // "<model>-<n>", the smallest n >= 1 not in use.
-  std::string FreeId(const std::string& model) const;
 
   size_t size() const { return order_.size(); }
   std::vector<std::string> Ids() const;

@@ -25,9 +25,6 @@ void RequireKnownModel(const std::string& id) {
   throw CommandError(ErrorCode::kUnknownModel, "model: unknown model '" + id + "'; known models are " + known);
 }
 
-// The largest |tau| an open-loop input reaches.
-double PeakTorque(const control::PeriodicTorque& p) { return std::abs(p.tau0) + std::abs(p.A); }
-
 bool Named(const std::vector<models::ParamSpec>& specs, const std::string& name) {
   for (const auto& spec : specs)
     if (spec.name == name) return true;
@@ -76,48 +73,39 @@ Instance::Instance(std::string id, const InstanceSpec& spec, const InstanceDefau
   } catch (const ParameterError& e) {
     throw FieldError(ErrorCode::kInvalidParameter, "", e);
   }
-  std::vector<double> x0;
   try {
-    x0 = models::InitialState(*model_, spec.init);
+    x0_ = models::InitialState(*model_, spec.init);
   } catch (const ParameterError& e) {
     throw FieldError(ErrorCode::kInvalidState, "init.", e);
   }
-  controller_ = MakeControllerFor(*model_, spec.goal, t0);
   integrator_ = std::make_unique<sim::Integrator>(*model_, integrator_options_);
-  integrator_->Reset(t0, x0);
-  goal_ = spec.goal;
-  mode_ = ModeOf(goal_);
-  spawned_at_ = t0;
-  last_command_wall_ = wall_now;
   xdot_.resize(model_->nx());
+  StartAt(t0, wall_now);
 }
 
 Instance::~Instance() = default;
 
-std::unique_ptr<control::Controller> Instance::MakeControllerFor(const models::Model& model,
-                                                                 const control::Goal& goal,
-                                                                 double t) const {
-  if (std::holds_alternative<control::NoGoal>(goal)) return nullptr;
-  if (!model.actuated())
-    throw CommandError(ErrorCode::kNotActuated,
-                       "goal: model '" + model.info().id + "' has no actuator");
-  const control::PeriodicTorque* open_loop = nullptr;
-  if (const auto* p = std::get_if<control::PeriodicGoal>(&goal)) open_loop = &p->torque;
-  if (const auto* w = std::get_if<control::WellGoal>(&goal)) open_loop = &w->resume;
-  if (open_loop != nullptr && std::isfinite(PeakTorque(*open_loop)) &&
-      PeakTorque(*open_loop) > torque_limit_)
-    throw CommandError(ErrorCode::kTorqueLimit,
-                       "goal: |tau0| + |A| = " + models::FormatValue(PeakTorque(*open_loop)) +
-                           " N m exceeds the instance's torque limit " +
-                           models::FormatValue(torque_limit_) + " N m");
-  try {
-    return control::MakeController(model, goal, t);
-  } catch (const ParameterError& e) {
-    if (e.name() == "goal") throw CommandError(ErrorCode::kInvalidGoal, "goal: " + Reason(e));
-    throw FieldError(ErrorCode::kInvalidGoal, "goal.", e);
-  } catch (const std::exception& e) {
-    throw CommandError(ErrorCode::kInvalidGoal, std::string("goal: ") + e.what());
-  }
+void Instance::StartAt(double t, double wall_now) {
+  integrator_->Reset(t, x0_);
+  spawned_at_ = t;
+  last_command_wall_ = wall_now;
+}
+
+void Instance::RequireNotFaulted() const {
+  if (status_ == InstanceStatus::kFault)
+    throw CommandError(ErrorCode::kFaulted, "instance is in FAULT (" + fault_reason_ + "); reset it first");
+}
+
+void Instance::InstallController(Plan plan) {
+  // The old controller goes before the model it was built on.
+  controller_.reset();
+  shooting_as_planned_.reset();
+  controller_model_ = std::move(plan.model);
+  controller_ = std::move(plan.controller);
+  if (const auto* shooting = dynamic_cast<const control::ShootingSpeedController*>(controller_.get()))
+    shooting_as_planned_ = std::make_unique<control::ShootingSpeedController>(*shooting);
+  saturated_ = false;
+  saturation_reported_ = false;
 }
 
 bool Instance::CommandTorque(double tau, TorqueSource source, double wall_now) {
@@ -129,10 +117,9 @@ bool Instance::CommandTorque(double tau, TorqueSource source, double wall_now) {
     throw CommandError(ErrorCode::kTorqueLimit, "tau: |" + models::FormatValue(tau) +
                                                     "| N m exceeds the instance's limit " +
                                                     models::FormatValue(torque_limit_) + " N m");
-  if (status_ == InstanceStatus::kFault)
-    throw CommandError(ErrorCode::kFaulted, "instance is in FAULT (" + fault_reason_ + "); reset it first");
+  RequireNotFaulted();
   const bool cancelled = controller_ != nullptr;
-  controller_.reset();
+  InstallController(Plan{});
   goal_ = control::NoGoal{};
   if (mode_ != ControlMode::kExternal || tau != held_torque_) integrator_->MarkDiscontinuity();
   mode_ = ControlMode::kExternal;
@@ -144,15 +131,31 @@ bool Instance::CommandTorque(double tau, TorqueSource source, double wall_now) {
   return cancelled;
 }
 
-void Instance::SetGoal(const control::Goal& goal, double t) {
-  if (status_ == InstanceStatus::kFault)
-    throw CommandError(ErrorCode::kFaulted, "instance is in FAULT (" + fault_reason_ + "); reset it first");
-  controller_ = MakeControllerFor(*model_, goal, t);
-  NewController();
+PlanRequest Instance::RequestFor(const control::Goal& goal, double t) const { return RequestFor(goal, t, *model_); }
+
+PlanRequest Instance::RequestFor(const control::Goal& goal, double t, const models::Model& model) const {
+  RequireNotFaulted();
+  PlanRequest r;
+  r.model = model_id_;
+  r.params = model.Params();
+  r.goal = goal;
+  r.t0 = t;
+  r.torque_limit = torque_limit_;
+  return r;
+}
+
+void Instance::ApplyGoal(const control::Goal& goal, Plan plan) {
+  RequireNotFaulted();
+  InstallController(std::move(plan));
   goal_ = goal;
   mode_ = ModeOf(goal);
   held_torque_ = 0.0;
   integrator_->MarkDiscontinuity();
+}
+
+void Instance::SetGoal(const control::Goal& goal, double t) {
+  const bool none = std::holds_alternative<control::NoGoal>(goal);
+  ApplyGoal(goal, none ? Plan{} : MakePlan(RequestFor(goal, t)));
 }
 
 void Instance::Reset(const models::ParamMap& init, double t) {
@@ -162,36 +165,60 @@ void Instance::Reset(const models::ParamMap& init, double t) {
   } catch (const ParameterError& e) {
     throw FieldError(ErrorCode::kInvalidState, "init.", e);
   }
-  auto controller = MakeControllerFor(*model_, goal_, t);
+  std::unique_ptr<control::Controller> restarted;
+  if (shooting_as_planned_ != nullptr) {
+    restarted = std::make_unique<control::ShootingSpeedController>(*shooting_as_planned_);
+  } else if (!std::holds_alternative<control::NoGoal>(goal_)) {
+    // Not a shooting plan: harmonic balance (< 1 ms), open loop or well switching; re-made at
+    // t, on the instance's own model, as at spawn.
+    PlanRequest r;
+    r.model = model_id_;
+    r.params = params_;
+    r.goal = goal_;
+    r.t0 = t;
+    r.torque_limit = torque_limit_;
+    Plan plan = MakePlan(r);
+    restarted = std::move(plan.controller);
+    controller_.reset();
+    controller_model_ = std::move(plan.model);
+  }
   integrator_->Reset(t, x0);
-  controller_ = std::move(controller);
-  NewController();
+  controller_ = std::move(restarted);
+  saturated_ = false;
+  saturation_reported_ = false;
   held_torque_ = 0.0;
   status_ = InstanceStatus::kRunning;
   fault_reason_.clear();
 }
 
-void Instance::SetParams(const models::ParamMap& params, double t) {
-  if (status_ == InstanceStatus::kFault)
-    throw CommandError(ErrorCode::kFaulted, "instance is in FAULT (" + fault_reason_ + "); reset it first");
+std::unique_ptr<models::Model> Instance::PrepareParams(const models::ParamMap& params) const {
+  RequireNotFaulted();
   RequirePhysicalNames(model_->info(), params);
   models::ParamMap merged = params_;
   for (const auto& [name, value] : params) merged[name] = value;
-  std::unique_ptr<models::Model> model;
   try {
-    model = models::MakeModel(model_id_, merged);  // an unknown name in `params` throws here
+    return models::MakeModel(model_id_, merged);  // an unknown name in `params` throws here
   } catch (const ParameterError& e) {
     throw FieldError(ErrorCode::kInvalidParameter, "params.", e);
   }
-  auto controller = MakeControllerFor(*model, goal_, t);
+}
+
+void Instance::ApplyParams(std::unique_ptr<models::Model> model, Plan plan, double t) {
+  RequireNotFaulted();
   auto integrator = std::make_unique<sim::Integrator>(*model, integrator_options_);
   integrator->Reset(t, integrator_->state());
   // Old controller and integrator go before the model they refer to.
-  controller_ = std::move(controller);
-  NewController();
+  InstallController(std::move(plan));
   integrator_ = std::move(integrator);
   model_ = std::move(model);
   params_ = model_->Params();
+}
+
+void Instance::SetParams(const models::ParamMap& params, double t) {
+  auto model = PrepareParams(params);
+  const bool none = std::holds_alternative<control::NoGoal>(goal_);
+  Plan plan = none ? Plan{} : MakePlan(RequestFor(goal_, t, *model));
+  ApplyParams(std::move(model), std::move(plan), t);
 }
 
 bool Instance::ExpireCommand(double wall_now) {
@@ -228,11 +255,6 @@ bool Instance::TakeSaturation() {
   if (!saturated_ || saturation_reported_) return false;
   saturation_reported_ = true;
   return true;
-}
-
-void Instance::NewController() {
-  saturated_ = false;
-  saturation_reported_ = false;
 }
 
 bool Instance::Advance(double t_to) {

@@ -19,7 +19,12 @@ bool IsWorldControl(const Command& c) {
 ServerLoop::ServerLoop(const ServerConfig& config, Transport& transport)
     : start_(std::chrono::steady_clock::now()),
       world_(config, transport),
-      scheduler_(config.rate_hz, config.rtf, config.as_fast_as_possible, config.start_paused, 0.0) {}
+      scheduler_(config.rate_hz, config.rtf, config.as_fast_as_possible, config.start_paused, 0.0),
+      planner_([this](PlanOutcome outcome) {
+        Post({PlanDone{std::make_shared<PlanOutcome>(std::move(outcome))}, std::nullopt});
+      }) {
+  world_.SetPlanner(&planner_);
+}
 
 double ServerLoop::Now() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

@@ -1,7 +1,9 @@
 // The simulation thread of sleighd: owns the World and the Scheduler, and is the only thread
 // that touches them. Other threads (DDS readers, the signal thread) only Post commands or Stop;
 // both wake the loop at once. Commands that arrive before a tick starts apply to that tick's
-// interval (so an external torque takes effect from the tick after its arrival).
+// interval (so an external torque takes effect from the tick after its arrival). Controllers
+// are planned on the loop's planner thread (planner.h): a goal that takes a second to plan
+// does not hold up the fleet's ticks; its command is applied when the plan is back.
 #pragma once
 
 #include <chrono>
@@ -14,6 +16,7 @@
 
 #include "commands.h"
 #include "config.h"
+#include "planner.h"
 #include "scheduler.h"
 #include "transport.h"
 #include "world.h"
@@ -50,6 +53,9 @@ class ServerLoop {
   std::condition_variable wake_;
   std::deque<Envelope> queue_;
   bool stop_ = false;
+  // Controllers are built here, off this thread; finished plans come back through Post.
+  // Declared last: destroyed (joined) first, while the queue it posts to still exists.
+  ThreadPlanner planner_;
 };
 
 }  // namespace sleigh::server

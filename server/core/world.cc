@@ -33,7 +33,7 @@ World::World(const ServerConfig& config, Transport& transport) : config_(config)
 void World::SpawnFleet(double wall_now) {
   for (size_t i = 0; i < config_.fleet.size(); ++i) {
     try {
-      Spawn(config_.fleet[i], wall_now);
+      Spawn(config_.fleet[i], std::nullopt, wall_now, /*in_place=*/true);
     } catch (const CommandError& e) {
       throw CommandError(e.code(), "fleet[" + std::to_string(i) + "]." + e.what());
     }
@@ -84,78 +84,235 @@ void World::Publish(Instance& instance) {
   transport_.PublishState(instance.View(tick_));
 }
 
-ReplyData World::Spawn(const InstanceSpec& spec, double wall_now) {
-  if (static_cast<int>(fleet_.size()) >= config_.capacity)
+std::optional<ReplyData> World::Spawn(const InstanceSpec& spec, const std::optional<RequestOrigin>& origin,
+                                      double wall_now, bool in_place) {
+  size_t spawning = 0;
+  for (const auto& [ticket, p] : pending_) spawning += p.kind == Pending::Kind::kSpawn;
+  if (static_cast<int>(fleet_.size() + spawning) >= config_.capacity)
     throw CommandError(ErrorCode::kCapacity,
                        "the fleet is full (capacity " + std::to_string(config_.capacity) + ")");
-  const std::string id = spec.id.empty() ? fleet_.FreeId(spec.model) : spec.id;
+  std::string id = spec.id;
+  if (id.empty()) {
+    // "<model>-<n>": the smallest n free in the fleet and not reserved by a spawn being planned.
+    for (size_t n = 1; id.empty() || fleet_.Find(id) != nullptr || waiting_.count(id) > 0; ++n)
+      id = spec.model + "-" + std::to_string(n);
+  }
   ValidateId(id);
   if (fleet_.Find(id) != nullptr) throw CommandError(ErrorCode::kDuplicateId, "id: '" + id + "' is already in the fleet");
-  Instance& instance = fleet_.Add(std::make_unique<Instance>(id, spec, config_.defaults, sim_time_, wall_now));
-  Publish(instance);
-  Emit(Severity::kInfo, EventKind::kSpawned, ErrorCode::kOk, id,
-       spec.model + " (" + Describe(spec.params) + "), mode " + protocol::ToString(instance.mode()), wall_now);
+  auto instance = std::make_unique<Instance>(id, spec, config_.defaults, sim_time_, wall_now);
+  if (!std::holds_alternative<control::NoGoal>(spec.goal)) {
+    if (in_place || planner_ == nullptr) {
+      instance->SetGoal(spec.goal, sim_time_);
+    } else {
+      Pending p;
+      p.kind = Pending::Kind::kSpawn;
+      p.id = id;
+      p.origin = origin;
+      p.goal = spec.goal;
+      p.asked = spec.params;
+      PlanRequest request = instance->RequestFor(spec.goal, sim_time_);
+      p.staged = std::move(instance);
+      Submit(std::move(request), std::move(p));
+      return std::nullopt;
+    }
+  }
+  return Added(std::move(instance), spec.params, wall_now);
+}
+
+ReplyData World::Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked, double wall_now) {
+  Instance& added = fleet_.Add(std::move(instance));
+  Publish(added);
+  Emit(Severity::kInfo, EventKind::kSpawned, ErrorCode::kOk, added.id(),
+       added.Snapshot().model + " (" + Describe(asked) + "), mode " + protocol::ToString(added.mode()), wall_now);
   ReplyData reply;
-  reply.id = id;
+  reply.id = added.id();
   return reply;
 }
 
-void World::Handle(const Envelope& envelope, double wall_now) {
-  ReplyData reply;
+std::optional<ReplyData> World::SetGoal(Instance& instance, const control::Goal& goal,
+                                        const std::optional<RequestOrigin>& origin) {
+  if (std::holds_alternative<control::NoGoal>(goal)) {
+    instance.ApplyGoal(goal, Plan{});
+    return ReplyData{};
+  }
+  if (planner_ == nullptr) {
+    instance.SetGoal(goal, sim_time_);
+    return ReplyData{};
+  }
+  Pending p;
+  p.kind = Pending::Kind::kGoal;
+  p.id = instance.id();
+  p.origin = origin;
+  p.goal = goal;
+  Submit(instance.RequestFor(goal, sim_time_), std::move(p));
+  return std::nullopt;
+}
+
+std::optional<ReplyData> World::SetParams(Instance& instance, const models::ParamMap& params,
+                                          const std::optional<RequestOrigin>& origin, double wall_now) {
+  auto model = instance.PrepareParams(params);
+  const control::Goal& goal = instance.goal();
+  if (std::holds_alternative<control::NoGoal>(goal) || planner_ == nullptr) {
+    Plan plan = std::holds_alternative<control::NoGoal>(goal) ? Plan{} : MakePlan(instance.RequestFor(goal, sim_time_, *model));
+    instance.ApplyParams(std::move(model), std::move(plan), sim_time_);
+    Publish(instance);
+    Emit(Severity::kInfo, EventKind::kParamsChanged, ErrorCode::kOk, instance.id(), Describe(params), wall_now);
+    return ReplyData{};
+  }
+  Pending p;
+  p.kind = Pending::Kind::kParams;
+  p.id = instance.id();
+  p.origin = origin;
+  p.goal = goal;
+  p.asked = params;
+  PlanRequest request = instance.RequestFor(goal, sim_time_, *model);
+  p.model = std::move(model);
+  Submit(std::move(request), std::move(p));
+  return std::nullopt;
+}
+
+void World::GoalSet(Instance& instance, double wall_now) {
+  transport_.PublishInstance(instance.Snapshot());
+  if (instance.has_controller())
+    transport_.PublishControllerStatus(instance.id(), sim_time_, instance.ControllerStatus());
+  Emit(Severity::kInfo, EventKind::kGoalSet, ErrorCode::kOk, instance.id(), control::GoalKind(instance.goal()),
+       wall_now);
+}
+
+void World::Submit(PlanRequest request, Pending pending) {
+  const uint64_t ticket = ++next_ticket_;
+  waiting_[pending.id];  // later commands for this id wait behind the plan
+  pending_.emplace(ticket, std::move(pending));
+  planner_->Submit(ticket, std::move(request));
+}
+
+void World::Finish(PlanOutcome& outcome, double wall_now) {
+  const auto it = pending_.find(outcome.ticket);
+  if (it == pending_.end()) return;  // not ours
+  Pending p = std::move(it->second);
+  pending_.erase(it);
   try {
-    const Command& command = envelope.command;
-    if (const auto* c = std::get_if<SpawnCommand>(&command)) {
-      reply = Spawn(c->spec, wall_now);
-    } else if (const auto* c = std::get_if<KillCommand>(&command)) {
-      Require(c->id);
-      fleet_.Remove(c->id);
-      transport_.RemoveInstance(c->id);
-      Emit(Severity::kInfo, EventKind::kKilled, ErrorCode::kOk, c->id, "killed", wall_now);
-    } else if (const auto* c = std::get_if<ResetCommand>(&command)) {
-      Instance& instance = Require(c->id);
-      instance.Reset(c->init, sim_time_);
-      Publish(instance);
-      Emit(Severity::kInfo, EventKind::kReset, ErrorCode::kOk, c->id, "reset (" + Describe(c->init) + ")", wall_now);
-    } else if (const auto* c = std::get_if<SetParamsCommand>(&command)) {
-      Instance& instance = Require(c->id);
-      instance.SetParams(c->params, sim_time_);
-      Publish(instance);
-      Emit(Severity::kInfo, EventKind::kParamsChanged, ErrorCode::kOk, c->id, Describe(c->params), wall_now);
-    } else if (std::holds_alternative<ListCommand>(command)) {
-      reply.ids = fleet_.Ids();
-    } else if (const auto* c = std::get_if<TorqueCommand>(&command)) {
-      Instance& instance = Require(c->id);
-      const ControlMode before = instance.mode();
-      if (instance.CommandTorque(c->tau, c->source, wall_now))
-        Emit(Severity::kInfo, EventKind::kGoalCancelled, ErrorCode::kOk, c->id,
-             std::string("torque command took over from the ") + protocol::ToString(before) + " controller",
-             wall_now);
-      if (before != instance.mode()) transport_.PublishInstance(instance.Snapshot());
-    } else if (const auto* c = std::get_if<GoalCommand>(&command)) {
-      Instance& instance = Require(c->id);
-      instance.SetGoal(c->goal, sim_time_);
-      transport_.PublishInstance(instance.Snapshot());
-      if (instance.has_controller()) transport_.PublishControllerStatus(c->id, sim_time_, instance.ControllerStatus());
-      Emit(Severity::kInfo, EventKind::kGoalSet, ErrorCode::kOk, c->id, control::GoalKind(c->goal), wall_now);
-    } else if (const auto* c = std::get_if<TorqueWriterLost>(&command)) {
-      Instance* instance = fleet_.Find(c->id);
-      if (instance != nullptr && instance->LoseTorqueWriter())
-        Emit(Severity::kWarning, EventKind::kTorqueWriterLost, ErrorCode::kOk, c->id,
-             "torque writer lost (liveliness lapsed or writer gone): zero torque", wall_now);
-    } else if (const auto* c = std::get_if<InvalidCommand>(&command)) {
-      throw CommandError(c->code, c->message);
-    } else {
-      throw CommandError(ErrorCode::kBadRequest, "world control is not a fleet command");
+    if (!outcome.result.ok()) throw CommandError(outcome.result.code, outcome.result.message);
+    ReplyData reply;
+    switch (p.kind) {
+      case Pending::Kind::kSpawn:
+        // It starts now, in its initial state; the goal counts from the request.
+        p.staged->StartAt(sim_time_, wall_now);
+        p.staged->ApplyGoal(p.goal, std::move(outcome.plan));
+        reply = Added(std::move(p.staged), p.asked, wall_now);
+        break;
+      case Pending::Kind::kGoal: {
+        Instance& instance = Require(p.id);  // it waited: still there, unless it faulted
+        instance.ApplyGoal(p.goal, std::move(outcome.plan));
+        GoalSet(instance, wall_now);
+        break;
+      }
+      case Pending::Kind::kParams: {
+        Instance& instance = Require(p.id);
+        instance.ApplyParams(std::move(p.model), std::move(outcome.plan), sim_time_);
+        Publish(instance);
+        Emit(Severity::kInfo, EventKind::kParamsChanged, ErrorCode::kOk, p.id, Describe(p.asked), wall_now);
+        break;
+      }
     }
+    if (p.origin) Reply(*p.origin, std::move(reply));
   } catch (const CommandError& e) {
-    Reject(envelope.origin, std::visit(TargetOf{}, envelope.command), Result{e.code(), e.what()}, wall_now);
-    return;
+    Reject(p.origin, p.id, Result{e.code(), e.what()}, wall_now);
   } catch (const std::exception& e) {
-    Reject(envelope.origin, std::visit(TargetOf{}, envelope.command),
-           Result{ErrorCode::kInternal, std::string("unexpected: ") + e.what()}, wall_now);
+    Reject(p.origin, p.id, Result{ErrorCode::kInternal, std::string("unexpected: ") + e.what()}, wall_now);
+  }
+  Release(p.id, wall_now);
+}
+
+void World::Release(const std::string& id, double wall_now) {
+  const auto it = waiting_.find(id);
+  if (it == waiting_.end()) return;
+  std::deque<Envelope> queue = std::move(it->second);
+  waiting_.erase(it);
+  while (!queue.empty()) {
+    const Envelope next = std::move(queue.front());
+    queue.pop_front();
+    Handle(next, wall_now);
+    const auto again = waiting_.find(id);
+    if (again != waiting_.end()) {  // it started a plan of its own: the rest waits behind that
+      for (auto& e : queue) again->second.push_back(std::move(e));
+      return;
+    }
+  }
+}
+
+void World::Handle(const Envelope& envelope, double wall_now) {
+  if (const auto* done = std::get_if<PlanDone>(&envelope.command)) {
+    if (done->outcome != nullptr) Finish(*done->outcome, wall_now);
     return;
   }
-  if (envelope.origin) Reply(*envelope.origin, std::move(reply));
+  const std::string target = std::visit(TargetOf{}, envelope.command);
+  if (const auto it = waiting_.find(target); !target.empty() && it != waiting_.end()) {
+    if (it->second.size() < kMaxWaiting) {
+      it->second.push_back(envelope);
+    } else {
+      Reject(envelope.origin, target,
+             {ErrorCode::kBadRequest, "id: '" + target + "' has " + std::to_string(kMaxWaiting) +
+                                          " commands waiting behind its plan; try again when it is done"},
+             wall_now);
+    }
+    return;
+  }
+  std::optional<ReplyData> reply;
+  try {
+    reply = Apply(envelope, wall_now);
+  } catch (const CommandError& e) {
+    Reject(envelope.origin, target, Result{e.code(), e.what()}, wall_now);
+    return;
+  } catch (const std::exception& e) {
+    Reject(envelope.origin, target, Result{ErrorCode::kInternal, std::string("unexpected: ") + e.what()}, wall_now);
+    return;
+  }
+  if (reply && envelope.origin) Reply(*envelope.origin, std::move(*reply));
+}
+
+std::optional<ReplyData> World::Apply(const Envelope& envelope, double wall_now) {
+  ReplyData reply;
+  const Command& command = envelope.command;
+  if (const auto* c = std::get_if<SpawnCommand>(&command)) {
+    return Spawn(c->spec, envelope.origin, wall_now, /*in_place=*/false);
+  } else if (const auto* c = std::get_if<KillCommand>(&command)) {
+    Require(c->id);
+    fleet_.Remove(c->id);
+    transport_.RemoveInstance(c->id);
+    Emit(Severity::kInfo, EventKind::kKilled, ErrorCode::kOk, c->id, "killed", wall_now);
+  } else if (const auto* c = std::get_if<ResetCommand>(&command)) {
+    Instance& instance = Require(c->id);
+    instance.Reset(c->init, sim_time_);
+    Publish(instance);
+    Emit(Severity::kInfo, EventKind::kReset, ErrorCode::kOk, c->id, "reset (" + Describe(c->init) + ")", wall_now);
+  } else if (const auto* c = std::get_if<SetParamsCommand>(&command)) {
+    return SetParams(Require(c->id), c->params, envelope.origin, wall_now);
+  } else if (std::holds_alternative<ListCommand>(command)) {
+    reply.ids = fleet_.Ids();
+  } else if (const auto* c = std::get_if<TorqueCommand>(&command)) {
+    Instance& instance = Require(c->id);
+    const ControlMode before = instance.mode();
+    if (instance.CommandTorque(c->tau, c->source, wall_now))
+      Emit(Severity::kInfo, EventKind::kGoalCancelled, ErrorCode::kOk, c->id,
+           std::string("torque command took over from the ") + protocol::ToString(before) + " controller", wall_now);
+    if (before != instance.mode()) transport_.PublishInstance(instance.Snapshot());
+  } else if (const auto* c = std::get_if<GoalCommand>(&command)) {
+    Instance& instance = Require(c->id);
+    auto done = SetGoal(instance, c->goal, envelope.origin);
+    if (done) GoalSet(instance, wall_now);
+    return done;
+  } else if (const auto* c = std::get_if<TorqueWriterLost>(&command)) {
+    Instance* instance = fleet_.Find(c->id);
+    if (instance != nullptr && instance->LoseTorqueWriter())
+      Emit(Severity::kWarning, EventKind::kTorqueWriterLost, ErrorCode::kOk, c->id,
+           "torque writer lost (liveliness lapsed or writer gone): zero torque", wall_now);
+  } else if (const auto* c = std::get_if<InvalidCommand>(&command)) {
+    throw CommandError(c->code, c->message);
+  } else {
+    throw CommandError(ErrorCode::kBadRequest, "world control is not a fleet command");
+  }
+  return reply;
 }
 
 void World::Tick(double dt, double wall_now) {

@@ -5,29 +5,48 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "commands.h"
 #include "config.h"
 #include "fleet.h"
+#include "planner.h"
 #include "transport.h"
 
 namespace sleigh::server {
 
+// Planning. A spawn with a goal, a goal and a parameter change of an instance with a goal need a
+// controller built by MakePlan. Without a Planner (the default: tests, config checks) the world
+// plans in place. With one (sleighd: a thread), it submits the PlanRequest and goes on: the
+// instance keeps stepping in its previous mode (a spawn is not in the fleet yet, its id is
+// reserved), and the command is applied and replied to when its PlanDone comes back, at the
+// simulated time of that moment (the goal's forcing phase counts from the request). Later
+// commands for that instance (or id) wait behind the plan and are applied after it, in their
+// order; other instances and world control are not held up.
 class World {
  public:
   World(const ServerConfig& config, Transport& transport);
 
-  // Spawns config.fleet in order. Throws CommandError "fleet[i].<field>: ..." on the first
-  // entry that cannot be spawned (nothing of it is left in the fleet).
+  // Plans go to `planner` from now on (nullptr: planned in place). Not owned.
+  void SetPlanner(Planner* planner) { planner_ = planner; }
+
+  // Spawns config.fleet in order, planning in place (before the loop runs). Throws CommandError
+  // "fleet[i].<field>: ..." on the first entry that cannot be spawned (nothing of it is left in
+  // the fleet).
   void SpawnFleet(double wall_now);
 
-  // Fleet commands: spawn, kill, reset, set params, list, torque, goal, torque writer lost and
-  // invalid. A rejected command changes nothing, gets an EV_COMMAND_REJECTED event and, for a
-  // request, a reply with the error code. World control (pause, resume, step, rate) is the
-  // loop's; handed here it is rejected as BAD_REQUEST.
+  // Fleet commands: spawn, kill, reset, set params, list, torque, goal, torque writer lost,
+  // invalid, and finished plans. A rejected command changes nothing, gets an EV_COMMAND_REJECTED
+  // event and, for a request, a reply with the error code. World control (pause, resume, step,
+  // rate) is the loop's; handed here it is rejected as BAD_REQUEST.
   void Handle(const Envelope& envelope, double wall_now);
+
+  // Plans submitted and not back yet.
+  size_t plans_pending() const { return pending_.size(); }
 
   // One tick: the command watchdogs, then every running instance advances from sim_time() to
   // sim_time() + dt [s] (in fleet order; a fault stops only that instance), then states,
@@ -51,17 +70,50 @@ class World {
   const ServerConfig& config() const { return config_; }
   Transport& transport() { return transport_; }
 
+  // Commands that may wait behind one instance's plan, at most (a flood is refused).
+  static constexpr size_t kMaxWaiting = 1024;
+
  private:
-  ReplyData Spawn(const InstanceSpec& spec, double wall_now);
+  // A command waiting for its plan.
+  struct Pending {
+    enum class Kind { kSpawn, kGoal, kParams } kind = Kind::kGoal;
+    std::string id;
+    std::optional<RequestOrigin> origin;
+    control::Goal goal;                      // spawn, goal: what was planned
+    std::unique_ptr<Instance> staged;        // spawn: validated, not in the fleet yet
+    std::unique_ptr<models::Model> model;    // params: the model of the new parameters
+    models::ParamMap asked;                  // spawn, params: as given (for the event)
+  };
+
+  // nullopt: the reply comes when the plan is done.
+  std::optional<ReplyData> Apply(const Envelope& envelope, double wall_now);
+  std::optional<ReplyData> Spawn(const InstanceSpec& spec, const std::optional<RequestOrigin>& origin,
+                                 double wall_now, bool in_place);
+  std::optional<ReplyData> SetGoal(Instance& instance, const control::Goal& goal,
+                                   const std::optional<RequestOrigin>& origin);
+  std::optional<ReplyData> SetParams(Instance& instance, const models::ParamMap& params,
+                                     const std::optional<RequestOrigin>& origin, double wall_now);
+  // Hands `request` to the planner; `pending` is completed when it returns.
+  void Submit(PlanRequest request, Pending pending);
+  void Finish(PlanOutcome& outcome, double wall_now);
+  // The commands that waited behind the plan of `id`, in order.
+  void Release(const std::string& id, double wall_now);
+
+  ReplyData Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked, double wall_now);
+  void GoalSet(Instance& instance, double wall_now);
   Instance& Require(const std::string& id);
   void Publish(Instance& instance);  // catalogue entry + current state
 
   ServerConfig config_;
   Transport& transport_;
+  Planner* planner_ = nullptr;
   Fleet fleet_;
   uint64_t tick_ = 0;
   double sim_time_ = 0.0;  // [s]
   uint64_t event_seq_ = 0;
+  uint64_t next_ticket_ = 0;
+  std::map<uint64_t, Pending> pending_;                   // by ticket
+  std::map<std::string, std::deque<Envelope>> waiting_;  // by id: commands behind its plan
 };
 
 }  // namespace sleigh::server

@@ -113,6 +113,46 @@ TEST(ServerLoop, PauseStepResumeAndStop) {
   EXPECT_LT(std::chrono::steady_clock::now() - stop_asked, 500ms);
 }
 
+// A goal whose plan takes a third of a second (a shooting speed plan on the compliant sleigh)
+// is planned off the simulation thread: the other instance steps on time meanwhile, and the
+// reply comes when the plan is applied. Planned on the simulation thread (before the planner
+// thread) the same goal made the loop miss about 34 ticks.
+TEST(ServerLoop, PlanningDoesNotHoldUpTheFleet) {
+  ServerConfig config;
+  config.fleet.resize(2);
+  config.fleet[0].id = "runner";
+  config.fleet[0].model = "viscous";
+  config.fleet[0].goal = control::PeriodicGoal{{2.0, 1.0}};
+  config.fleet[1].id = "planned";
+  config.fleet[1].model = "compliant";
+  LockedTransport transport;
+  ServerLoop loop(config, transport);
+  loop.world().SpawnFleet(0.0);
+  std::thread sim([&] { loop.Run(); });
+  ASSERT_TRUE(WaitFor([&] { return transport.Clock().tick >= 10; }));
+
+  control::SpeedHeadingGoal speed;  // Shooting.SpeedGoalOnTheCompliantSleigh's goal
+  speed.speed = 0.5;
+  speed.Omega = 1.5;
+  const ClockSample before = transport.Clock();
+  const auto posted = std::chrono::steady_clock::now();
+  loop.Post({GoalCommand{"planned", speed}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 1; }, 10s));
+  const double planning = std::chrono::duration<double>(std::chrono::steady_clock::now() - posted).count();
+  const ClockSample after = transport.Clock();
+  loop.Stop();
+  sim.join();
+
+  EXPECT_TRUE(transport.LastReply().result.ok()) << transport.LastReply().result.message;
+  // The test means something only if the plan took several ticks.
+  ASSERT_GT(planning, 0.1);
+  // Ticks went on at 100 Hz while it was planned: none missed (a loaded 2-core machine may miss
+  // one or two real deadlines; the plan alone would be about 100 * planning).
+  EXPECT_LE(after.missed_ticks - before.missed_ticks, 2u);
+  EXPECT_GE(static_cast<double>(after.tick - before.tick), 0.8 * 100.0 * planning) << planning << " s";
+  EXPECT_EQ(loop.world().fleet().Find("planned")->mode(), ControlMode::kSpeedHeading);
+}
+
 // The command watchdog counts wall time only while the world moves: a pause longer than the
 // command timeout followed by a step does not fire it; running that long does.
 TEST(ServerLoop, PausedTimeDoesNotCountForTheCommandTimeoutWhenStepping) {

@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <deque>
 #include <limits>
+#include <memory>
+#include <optional>
 
 #include "core/world.h"
 #include "fake_transport.h"
@@ -27,9 +31,37 @@ InstanceSpec Spec(const std::string& id, const std::string& model) {
   return s;
 }
 
+// A planner the test runs by hand: keeps the requests and plans the oldest when told, handing
+// the outcome to the world as ServerLoop does.
+class ManualPlanner : public Planner {
+ public:
+  void Submit(uint64_t ticket, PlanRequest request) override { jobs.emplace_back(ticket, std::move(request)); }
+  void FinishOne(World& world, double wall_now) {
+    ASSERT_FALSE(jobs.empty());
+    auto [ticket, request] = std::move(jobs.front());
+    jobs.pop_front();
+    world.Handle({PlanDone{std::make_shared<PlanOutcome>(RunPlan(ticket, request))}, std::nullopt}, wall_now);
+  }
+  std::deque<std::pair<uint64_t, PlanRequest>> jobs;
+};
+
 class WorldTest : public ::testing::Test {
  protected:
   WorldTest() : world_(config_, transport_) {}
+
+  // Handles a command as a request without expecting a reply yet; returns its seq.
+  uint64_t Send(Command command) {
+    RequestOrigin origin;
+    origin.seq = ++seq_;
+    world_.Handle({std::move(command), origin}, wall_);
+    return seq_;
+  }
+  // The reply to request `seq`, if there is one.
+  std::optional<ReplyData> ReplyTo(uint64_t seq) const {
+    for (const auto& r : transport_.replies)
+      if (r.origin.seq == seq) return r.data;
+    return std::nullopt;
+  }
 
   // Handles a command as a request and returns the reply.
   ReplyData Request(Command command) {
@@ -424,6 +456,139 @@ TEST_F(WorldTest, GoalNoneStopsTheController) {
   Ticks(1);
   EXPECT_EQ(transport_.StatesOf("a").back().tau, 0.0);
   EXPECT_EQ(Request(GoalCommand{"nobody", control::NoGoal{}}).result.code, ErrorCode::kUnknownInstance);
+}
+
+// With a planner, a goal is applied when its plan is back. Meanwhile the instance keeps stepping
+// in its previous mode, later commands for it wait and then apply in their order, and other
+// instances are not held up.
+TEST_F(WorldTest, APlannedGoalAppliesWhenItsPlanIsBackAndLaterCommandsWait) {
+  ManualPlanner planner;
+  world_.SetPlanner(&planner);
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());  // no goal: at once
+  ASSERT_TRUE(Request(SpawnCommand{Spec("b", "viscous")}).result.ok());
+  EXPECT_TRUE(planner.jobs.empty());
+
+  const uint64_t goal = Send(GoalCommand{"a", control::PeriodicGoal{{2.0, 1.0}}});
+  const uint64_t torque_a = Send(TorqueCommand{"a", 0.3, TorqueSource::kRequest});
+  EXPECT_FALSE(ReplyTo(goal));
+  EXPECT_FALSE(ReplyTo(torque_a));  // waits behind the plan
+  ASSERT_EQ(planner.jobs.size(), 1u);
+  EXPECT_TRUE(Request(TorqueCommand{"b", 0.2, TorqueSource::kRequest}).result.ok());  // b is not held up
+  Ticks(5);
+  EXPECT_EQ(Get("a").mode(), ControlMode::kNone);  // the previous mode until the plan is back
+  EXPECT_NEAR(Get("a").time(), 5 * kDt, 1e-12);     // and it steps on
+  EXPECT_EQ(transport_.StatesOf("a").back().seq, 5u);
+
+  planner.FinishOne(world_, wall_);
+  ASSERT_TRUE(ReplyTo(goal));
+  EXPECT_TRUE(ReplyTo(goal)->result.ok());
+  EXPECT_EQ(ReplyTo(goal)->tick, 5u);  // replied when applied
+  ASSERT_TRUE(ReplyTo(torque_a));       // then the torque that waited
+  EXPECT_TRUE(ReplyTo(torque_a)->result.ok());
+  EXPECT_EQ(Get("a").mode(), ControlMode::kExternal);
+  ASSERT_EQ(transport_.EventsOf(EventKind::kGoalSet).size(), 1u);
+  ASSERT_EQ(transport_.EventsOf(EventKind::kGoalCancelled).size(), 1u);
+  EXPECT_LT(transport_.EventsOf(EventKind::kGoalSet)[0].seq, transport_.EventsOf(EventKind::kGoalCancelled)[0].seq);
+}
+
+// A spawn with a goal enters the fleet when its plan is back; its id is reserved meanwhile (a
+// second spawn of it waits and then is a duplicate; generated ids skip it).
+TEST_F(WorldTest, APlannedSpawnReservesItsId) {
+  ManualPlanner planner;
+  world_.SetPlanner(&planner);
+  InstanceSpec periodic = Spec("s", "viscous");
+  periodic.goal = control::PeriodicGoal{{2.0, 1.0}};
+  const uint64_t first = Send(SpawnCommand{periodic});
+  InstanceSpec unnamed = periodic;
+  unnamed.id.clear();
+  const uint64_t second = Send(SpawnCommand{unnamed});  // viscous-1, planned too
+  const uint64_t again = Send(SpawnCommand{periodic});  // waits behind "s"
+  EXPECT_EQ(Request(SpawnCommand{Spec("", "viscous")}).id, "viscous-2");  // viscous-1 is reserved
+  EXPECT_EQ(Request(ListCommand{}).ids, std::vector<std::string>{"viscous-2"});
+  EXPECT_FALSE(ReplyTo(first) || ReplyTo(second) || ReplyTo(again));
+  Ticks(3);
+  planner.FinishOne(world_, wall_);
+  ASSERT_TRUE(ReplyTo(first));
+  EXPECT_EQ(ReplyTo(first)->id, "s");
+  EXPECT_NEAR(Get("s").time(), 3 * kDt, 1e-12);  // starts now, in its initial state
+  EXPECT_EQ(StateOf("s"), models::InitialState(Get("s").model(), {}));
+  EXPECT_EQ(transport_.catalogue["s"].spawned_at, 3 * kDt);
+  EXPECT_EQ(Get("s").mode(), ControlMode::kPeriodic);
+  ASSERT_TRUE(ReplyTo(again));
+  EXPECT_EQ(ReplyTo(again)->result.code, ErrorCode::kDuplicateId);
+  planner.FinishOne(world_, wall_);
+  EXPECT_EQ(ReplyTo(second)->id, "viscous-1");
+  EXPECT_EQ(Request(ListCommand{}).ids, (std::vector<std::string>{"viscous-2", "s", "viscous-1"}));
+}
+
+// A plan that fails is a typed error when it is back, and the instance keeps what it had.
+TEST_F(WorldTest, AFailedPlanChangesNothing) {
+  InstanceSpec spec = Spec("a", "one_link");
+  spec.goal = control::PeriodicGoal{{0.5, 1.0}};
+  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
+  ManualPlanner planner;
+  world_.SetPlanner(&planner);
+  control::PathGoal path;
+  path.path = control::LinePath{};
+  const uint64_t goal = Send(GoalCommand{"a", path});  // path goals: viscous only
+  planner.FinishOne(world_, wall_);
+  ASSERT_TRUE(ReplyTo(goal));
+  EXPECT_EQ(ReplyTo(goal)->result.code, ErrorCode::kInvalidGoal);
+  EXPECT_NE(ReplyTo(goal)->result.message.find("viscous"), std::string::npos) << ReplyTo(goal)->result.message;
+  EXPECT_EQ(Get("a").mode(), ControlMode::kPeriodic);
+  EXPECT_TRUE(Get("a").has_controller());
+  EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 1u);
+}
+
+// Parameters of an instance with a goal change together with the goal's new plan.
+TEST_F(WorldTest, APlannedParameterChangeAppliesWithItsPlan) {
+  InstanceSpec spec = Spec("a", "viscous");
+  control::SpeedHeadingGoal speed;
+  speed.speed = 0.2;
+  spec.goal = speed;
+  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
+  ManualPlanner planner;
+  world_.SetPlanner(&planner);
+  const uint64_t set = Send(SetParamsCommand{"a", {{"c", 1.0}}});
+  EXPECT_FALSE(ReplyTo(set));
+  EXPECT_EQ(transport_.catalogue["a"].params.at("c"), 0.5);
+  ASSERT_EQ(planner.jobs.size(), 1u);
+  EXPECT_EQ(planner.jobs.front().second.params.at("c"), 1.0);  // planned for the new parameters
+  Ticks(2);
+  planner.FinishOne(world_, wall_);
+  ASSERT_TRUE(ReplyTo(set));
+  EXPECT_TRUE(ReplyTo(set)->result.ok());
+  EXPECT_EQ(transport_.catalogue["a"].params.at("c"), 1.0);
+  EXPECT_EQ(Get("a").mode(), ControlMode::kSpeedHeading);
+  EXPECT_TRUE(Get("a").has_controller());
+}
+
+// Reset keeps the goal and does not solve a shooting plan again: the copy of the controller as
+// planned restarts (the plan took 0.34 s here; a reset, milliseconds), with the plan's amplitude.
+TEST_F(WorldTest, ResetReusesAShootingPlan) {
+  InstanceSpec spec = Spec("k", "compliant");
+  control::SpeedHeadingGoal speed;  // Shooting.SpeedGoalOnTheCompliantSleigh's goal
+  speed.speed = 0.5;
+  speed.Omega = 1.5;
+  spec.goal = speed;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
+  const double plan_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_EQ(Get("k").ControllerStatus().method, "shooting");
+  const double planned_A = Get("k").ControllerStatus().A;
+  Ticks(2000);  // 20 s
+  EXPECT_NE(Get("k").ControllerStatus().A, planned_A);  // the outer loop has adjusted it
+  const auto t1 = Clock::now();
+  ASSERT_TRUE(Request(ResetCommand{"k", {}}).result.ok());
+  const double reset_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
+  // Re-planning would take as long as planning did; a copy takes a small part of it, whatever
+  // the load of the machine.
+  EXPECT_LT(reset_seconds, plan_seconds / 10.0) << reset_seconds << " s vs " << plan_seconds << " s";
+  EXPECT_EQ(Get("k").ControllerStatus().method, "shooting");
+  EXPECT_EQ(Get("k").ControllerStatus().A, planned_A);
+  EXPECT_EQ(Get("k").mode(), ControlMode::kSpeedHeading);
+  EXPECT_EQ(StateOf("k"), models::InitialState(Get("k").model(), {}));
 }
 
 // True when `s` is well-formed UTF-8 (no cut sequence).
