@@ -3,12 +3,16 @@
 // See --help.
 #include <pthread.h>
 #include <signal.h>
+#include <unistd.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <functional>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -37,7 +41,8 @@ options:
 DDS configuration: the config's dds.config, else CYCLONEDDS_URI, else a built-in
 loopback-only configuration (no traffic leaves localhost).
 SIGINT / SIGTERM: clean shutdown (the fleet disappears from sleigh/instances).
-exit status: 0 after a clean shutdown, 2 bad arguments or configuration, 1 failure.
+exit status: 0 after a clean shutdown, 2 bad arguments or configuration, 1 failure
+(DDS could not start, the input thread failed, an unexpected error).
 )";
 
 struct Options {
@@ -85,9 +90,33 @@ void PrintConfig(const sleigh::server::ServerConfig& c) {
     std::printf("  %-12s %-14s goal %s\n", s.id.c_str(), s.model.c_str(), sleigh::control::GoalKind(s.goal).c_str());
 }
 
-}  // namespace
+// The thread that waits for SIGINT/SIGTERM (blocked in every thread) and stops the loop. Its
+// destructor ends and joins it however main is left (a joinable std::thread destroyed would call
+// std::terminate): it raises SIGTERM once more with `quitting` set, which the thread takes as
+// "return quietly".
+class SignalThread {
+ public:
+  SignalThread(const sigset_t& signals, std::function<void(int)> on_signal)
+      : signals_(signals), thread_([this, on_signal = std::move(on_signal)] {
+          int sig = 0;
+          sigwait(&signals_, &sig);
+          if (!quitting_) on_signal(sig);
+        }) {}
+  ~SignalThread() {
+    quitting_ = true;
+    kill(getpid(), SIGTERM);  // pending (blocked) if the thread already took a signal and ended
+    thread_.join();
+  }
+  SignalThread(const SignalThread&) = delete;
+  SignalThread& operator=(const SignalThread&) = delete;
 
-int main(int argc, char** argv) {
+ private:
+  sigset_t signals_;
+  std::atomic<bool> quitting_{false};
+  std::thread thread_;
+};
+
+int Serve(int argc, char** argv) {
   using namespace sleigh;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -147,11 +176,19 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "sleighd: error: %s\n", e.what());
       return 2;
     }
-    server::dds::DdsInputs inputs(participant.handle(), config.name,
-                                  [&loop](server::Envelope e) { loop.Post(std::move(e)); });
-    std::thread signal_thread([&] {
-      int sig = 0;
-      sigwait(&signals, &sig);
+    // A failed input thread stops the loop: a server that cannot read commands must not go on.
+    std::mutex failure_mu;
+    std::string input_failure;
+    server::dds::DdsInputs inputs(
+        participant.handle(), config.name, [&loop](server::Envelope e) { loop.Post(std::move(e)); },
+        [&](const std::string& reason) {
+          {
+            std::lock_guard<std::mutex> lock(failure_mu);
+            input_failure = reason;
+          }
+          loop.Stop();
+        });
+    const SignalThread signal_thread(signals, [&loop](int sig) {
       spdlog::info("{}: shutting down", sig == SIGINT ? "SIGINT" : "SIGTERM");
       loop.Stop();
     });
@@ -160,12 +197,30 @@ int main(int argc, char** argv) {
                  config.rtf);
     loop.Run();
     inputs.Stop();
-    signal_thread.join();
     if (transport.write_failures() > 0) spdlog::warn("{} DDS writes failed during the run", transport.write_failures());
+    std::lock_guard<std::mutex> lock(failure_mu);
+    if (!input_failure.empty()) {
+      spdlog::error("stopped: {}", input_failure);
+      return 1;
+    }
     spdlog::info("stopped cleanly");
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;
   }
+}
+
+}  // namespace
+
+// The one catch-all: whatever escapes is one line on stderr and status 1, never std::terminate.
+int main(int argc, char** argv) {
+  try {
+    return Serve(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sleighd: error: unexpected: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "sleighd: error: unexpected exception\n");
+  }
+  return 1;
 }

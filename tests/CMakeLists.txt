@@ -110,6 +110,11 @@ sleigh_add_dds_test(wire_test
   LABELS dds)
 target_compile_definitions(wire_test PRIVATE SLEIGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+sleigh_add_dds_test(dds_inputs_test
+  SOURCES server/dds_inputs_test.cc
+  LIBS sleigh_server_dds sleigh::wire
+  LABELS dds)
+
 sleigh_add_dds_test(client_test
   SOURCES client/client_test.cc
   LIBS sleigh::client sleigh_server_dds

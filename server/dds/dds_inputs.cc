@@ -31,6 +31,22 @@ dds_entity_t MakeReader(dds_entity_t participant, dds_entity_t subscriber, Topic
   return reader;
 }
 
+// A loan of samples, returned however the scope is left.
+class Loan {
+ public:
+  Loan(dds_entity_t reader, void** buf, int n) : reader_(reader), buf_(buf), n_(n) {}
+  ~Loan() {
+    if (n_ > 0) dds_return_loan(reader_, buf_, n_);
+  }
+  Loan(const Loan&) = delete;
+  Loan& operator=(const Loan&) = delete;
+
+ private:
+  dds_entity_t reader_;
+  void** buf_;
+  int n_;
+};
+
 // Takes everything available from `reader` in batches and calls f(sample, info) for each.
 template <class Sample, class F>
 void TakeAll(dds_entity_t reader, F f) {
@@ -39,16 +55,16 @@ void TakeAll(dds_entity_t reader, F f) {
     dds_sample_info_t info[kBatch];
     const int n = dds_take(reader, buf, info, kBatch, kBatch);
     if (n <= 0) return;
+    const Loan loan(reader, buf, n);
     for (int i = 0; i < n; ++i) f(*static_cast<const Sample*>(buf[i]), info[i]);
-    dds_return_loan(reader, buf, n);
     if (n < kBatch) return;
   }
 }
 
 }  // namespace
 
-DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post post)
-    : server_(std::move(server_name)), post_(std::move(post)) {
+DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post post, Fatal fatal)
+    : server_(std::move(server_name)), post_(std::move(post)), fatal_(std::move(fatal)) {
   subscriber_ = dds_create_subscriber(participant, nullptr, nullptr);
   if (subscriber_ < 0) throw std::runtime_error("cannot create subscriber: " + wire::DdsError(subscriber_));
   request_ = MakeReader(participant, subscriber_, Topic::kRequest, &sleigh_Request_desc);
@@ -86,7 +102,9 @@ void DdsInputs::Run() {
     dds_attach_t triggered[4];
     const dds_return_t n = dds_waitset_wait(waitset_, triggered, 4, DDS_INFINITY);
     if (n < 0) {
-      spdlog::error("input waitset failed: {}", wire::DdsError(n));
+      const std::string reason = "input waitset failed: " + wire::DdsError(n);
+      spdlog::error("{}; no more requests, torques or goals can be read", reason);
+      if (fatal_) fatal_(reason);
       return;
     }
     bool stop = false;
@@ -101,30 +119,45 @@ void DdsInputs::Run() {
   }
 }
 
+template <class Make>
+void DdsInputs::PostGuarded(const char* what, const std::optional<RequestOrigin>& origin, Make make) {
+  try {
+    post_(make());
+    return;
+  } catch (const std::exception& e) {
+    spdlog::error("{} could not be taken: {}", what, e.what());
+    try {
+      post_({InvalidCommand{ErrorCode::kInternal, std::string(what) + " could not be taken: " + e.what()}, origin});
+    } catch (const std::exception& again) {
+      spdlog::error("and its error could not be posted either: {}", again.what());
+    }
+  }
+}
+
 void DdsInputs::TakeRequests() {
   TakeAll<sleigh_Request>(request_, [&](const sleigh_Request& r, const dds_sample_info_t& info) {
     if (!info.valid_data) return;
     if (r.server[0] != '\0' && server_ != r.server) return;  // addressed to another server
     spdlog::debug("request seq {} op {}", r.seq, static_cast<int>(r.body._d));
-    post_(FromWire(r));
+    PostGuarded("request", OriginOf(r), [&] { return FromWire(r); });
   });
 }
 
 void DdsInputs::TakeTorque() {
   TakeAll<sleigh_TorqueCommand>(torque_, [&](const sleigh_TorqueCommand& t, const dds_sample_info_t& info) {
     if (info.valid_data) {
-      post_(FromWire(t));
+      PostGuarded("torque command", std::nullopt, [&] { return FromWire(t); });
     } else if (info.instance_state != DDS_IST_ALIVE) {
       spdlog::debug("torque writer of '{}' gone ({})", t.id,
                     info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "disposed" : "no writers");
-      post_({TorqueWriterLost{t.id}, std::nullopt});
+      PostGuarded("torque writer loss", std::nullopt, [&] { return Envelope{TorqueWriterLost{t.id}, std::nullopt}; });
     }
   });
 }
 
 void DdsInputs::TakeGoals() {
   TakeAll<sleigh_Goal>(goal_, [&](const sleigh_Goal& g, const dds_sample_info_t& info) {
-    if (info.valid_data) post_(FromWire(g));
+    if (info.valid_data) PostGuarded("goal", std::nullopt, [&] { return FromWire(g); });
   });
 }
 

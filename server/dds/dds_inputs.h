@@ -4,11 +4,18 @@
 //
 // Torque samples that are not data but an instance-state change (the writer's liveliness
 // lapsed, or it was deleted: NOT_ALIVE_NO_WRITERS; or disposed) become TorqueWriterLost.
+//
+// Failures: a sample that cannot be translated or posted (an exception) is logged and turned
+// into an INTERNAL error for the core (replied to, for a request; an event otherwise); the
+// thread goes on and the loan is always returned. If the waitset itself fails the thread cannot
+// go on: it calls `fatal` with the reason and ends (sleighd then stops and exits non-zero
+// instead of serving deaf).
 #pragma once
 
 #include <dds/dds.h>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -19,9 +26,11 @@ namespace sleigh::server::dds {
 class DdsInputs {
  public:
   using Post = std::function<void(Envelope)>;
+  using Fatal = std::function<void(const std::string& reason)>;
 
   // Creates the readers; throws std::runtime_error on failure. Call Start to begin reading.
-  DdsInputs(dds_entity_t participant, std::string server_name, Post post);
+  // `fatal` is called on the input thread when it has to stop (see above).
+  DdsInputs(dds_entity_t participant, std::string server_name, Post post, Fatal fatal = {});
   ~DdsInputs();  // Stop()
   DdsInputs(const DdsInputs&) = delete;
   DdsInputs& operator=(const DdsInputs&) = delete;
@@ -34,9 +43,13 @@ class DdsInputs {
   void TakeRequests();
   void TakeTorque();
   void TakeGoals();
+  // Posts what `make` returns; an exception becomes an INTERNAL InvalidCommand for `origin`.
+  template <class Make>
+  void PostGuarded(const char* what, const std::optional<RequestOrigin>& origin, Make make);
 
   std::string server_;
   Post post_;
+  Fatal fatal_;
   dds_entity_t subscriber_ = 0;
   dds_entity_t request_ = 0, torque_ = 0, goal_ = 0;
   dds_entity_t waitset_ = 0, guard_ = 0;

@@ -72,15 +72,22 @@ Command Translate(const sleigh_RequestBody& body) {
 
 }  // namespace
 
-Envelope FromWire(const sleigh_Request& request) {
+RequestOrigin OriginOf(const sleigh_Request& request) {
   RequestOrigin origin;
   std::copy(std::begin(request.client), std::end(request.client), origin.client.begin());
   origin.seq = request.seq;
   origin.op = request.body._d;
+  return origin;
+}
+
+Envelope FromWire(const sleigh_Request& request) {
+  const RequestOrigin origin = OriginOf(request);
   try {
     return {Translate(request.body), origin};
   } catch (const std::invalid_argument& e) {
     return {InvalidCommand{ErrorCode::kBadRequest, e.what()}, origin};
+  } catch (const std::exception& e) {
+    return {InvalidCommand{ErrorCode::kInternal, std::string("request could not be translated: ") + e.what()}, origin};
   }
 }
 
@@ -93,6 +100,8 @@ Envelope FromWire(const sleigh_Goal& goal) {
     return {GoalCommand{goal.id, wire::FromWire(goal.spec)}, std::nullopt};
   } catch (const std::invalid_argument& e) {
     return {InvalidCommand{ErrorCode::kBadRequest, e.what()}, std::nullopt};
+  } catch (const std::exception& e) {
+    return {InvalidCommand{ErrorCode::kInternal, std::string("goal could not be translated: ") + e.what()}, std::nullopt};
   }
 }
 

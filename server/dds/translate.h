@@ -13,8 +13,11 @@
 namespace sleigh::server::dds {
 
 // A request as a core command with its origin. Malformed requests (unknown op, a name given
-// twice) become an InvalidCommand, so the core replies with BAD_REQUEST and logs an event.
+// twice) become an InvalidCommand, so the core replies with BAD_REQUEST and logs an event; any
+// other failure to translate one becomes an INTERNAL InvalidCommand (never an exception).
 Envelope FromWire(const sleigh_Request& request);
+// Where the reply to `request` goes.
+RequestOrigin OriginOf(const sleigh_Request& request);
 // A sample of sleigh/torque or sleigh/goal.
 Envelope FromWire(const sleigh_TorqueCommand& torque);
 Envelope FromWire(const sleigh_Goal& goal);

@@ -1,0 +1,107 @@
+// sleighd's DDS input thread on real DDS (loopback, one process): a sample whose handling throws
+// turns into a typed error and the thread reads on; a waitset that fails is reported, not
+// left as a deaf server.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "dds/dds_inputs.h"
+#include "dds_test_env.h"
+#include "sleigh.h"
+#include "sleigh/wire/participant.h"
+#include "sleigh/wire/topics.h"
+
+namespace sleigh::server::dds {
+namespace {
+
+using namespace std::chrono_literals;
+
+// What the input thread posted, for the test thread.
+struct Posted {
+  std::mutex mu;
+  std::condition_variable cv;
+  std::vector<Envelope> envelopes;
+  bool WaitFor(size_t n, std::chrono::milliseconds limit) {
+    std::unique_lock<std::mutex> lock(mu);
+    return cv.wait_for(lock, limit, [&] { return envelopes.size() >= n; });
+  }
+};
+
+dds_entity_t RequestWriter(dds_entity_t pp) {
+  auto tq = wire::MakeQos(wire::Topic::kRequest, wire::Endpoint::kTopic);
+  const dds_entity_t topic = dds_create_topic(pp, &sleigh_Request_desc, wire::TopicName(wire::Topic::kRequest), tq.get(), nullptr);
+  auto wq = wire::MakeQos(wire::Topic::kRequest, wire::Endpoint::kWriter);
+  return dds_create_writer(pp, topic, wq.get(), nullptr);
+}
+
+bool Matched(dds_entity_t writer) {
+  dds_publication_matched_status_t st{};
+  return dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK && st.current_count > 0;
+}
+
+// The first request makes the core's Post throw (as an allocation failure would): it becomes an
+// INTERNAL error for that request's origin, and the next request still arrives. Before, the
+// exception left the input thread and ended the process (std::terminate), with the loan out.
+TEST(DdsInputs, AnExceptionForOneSampleBecomesATypedErrorAndReadingGoesOn) {
+  wire::Participant participant(sleigh::testing::TestDomain());
+  Posted posted;
+  std::atomic<int> calls{0};
+  DdsInputs inputs(participant.handle(), "sleighd", [&](Envelope e) {
+    if (calls++ == 0) throw std::runtime_error("no memory for this one");
+    std::lock_guard<std::mutex> lock(posted.mu);
+    posted.envelopes.push_back(std::move(e));
+    posted.cv.notify_all();
+  });
+  inputs.Start();
+  const dds_entity_t writer = RequestWriter(participant.handle());
+  ASSERT_GT(writer, 0);
+  const auto end = std::chrono::steady_clock::now() + 5s;
+  while (!Matched(writer) && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+  for (uint64_t seq : {1u, 2u}) {
+    sleigh_Request r{};
+    r.seq = seq;
+    r.body._d = sleigh_OP_LIST;
+    ASSERT_EQ(dds_write(writer, &r), DDS_RETCODE_OK);
+  }
+  ASSERT_TRUE(posted.WaitFor(2, 5s));
+  std::lock_guard<std::mutex> lock(posted.mu);
+  const auto* error = std::get_if<InvalidCommand>(&posted.envelopes[0].command);
+  ASSERT_NE(error, nullptr);
+  EXPECT_EQ(error->code, ErrorCode::kInternal);
+  EXPECT_NE(error->message.find("no memory for this one"), std::string::npos) << error->message;
+  ASSERT_TRUE(posted.envelopes[0].origin);
+  EXPECT_EQ(posted.envelopes[0].origin->seq, 1u);  // replied to the request that failed
+  EXPECT_TRUE(std::holds_alternative<ListCommand>(posted.envelopes[1].command));
+  EXPECT_EQ(posted.envelopes[1].origin->seq, 2u);
+}
+
+// The waitset goes away under the input thread (here: its participant is deleted): the thread
+// reports it through `fatal` and ends. Before, it logged and ended silently, and sleighd went on
+// stepping without reading another command.
+TEST(DdsInputs, AFailedWaitsetIsReported) {
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(sleigh::testing::TestDomain()), nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  std::mutex mu;
+  std::condition_variable cv;
+  std::string reason;
+  DdsInputs inputs(pp, "sleighd", [](Envelope) {}, [&](const std::string& why) {
+    std::lock_guard<std::mutex> lock(mu);
+    reason = why;
+    cv.notify_all();
+  });
+  inputs.Start();
+  std::this_thread::sleep_for(50ms);
+  dds_delete(pp);
+  std::unique_lock<std::mutex> lock(mu);
+  ASSERT_TRUE(cv.wait_for(lock, 5s, [&] { return !reason.empty(); }));
+  EXPECT_EQ(reason.rfind("input waitset failed: ", 0), 0u) << reason;
+}
+
+}  // namespace
+}  // namespace sleigh::server::dds
