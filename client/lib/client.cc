@@ -52,6 +52,37 @@ dds_entity_t MakeReader(dds_entity_t pp, dds_entity_t topic, Topic t, int depth 
   return r;
 }
 
+// A loan of samples, returned however the scope is left (a conversion may throw).
+class Loan {
+ public:
+  Loan(dds_entity_t reader, void** buf, int n) : reader_(reader), buf_(buf), n_(n) {}
+  ~Loan() {
+    if (n_ > 0) dds_return_loan(reader_, buf_, n_);
+  }
+  Loan(const Loan&) = delete;
+  Loan& operator=(const Loan&) = delete;
+
+ private:
+  dds_entity_t reader_;
+  void** buf_;
+  int n_;
+};
+
+// How many readers a writer matches / writers a reader matches now. Throws std::runtime_error
+// when DDS cannot tell (the status would otherwise be read uninitialised).
+uint32_t MatchedReaders(dds_entity_t writer) {
+  dds_publication_matched_status_t st{};
+  const dds_return_t rc = dds_get_publication_matched_status(writer, &st);
+  if (rc != DDS_RETCODE_OK) throw std::runtime_error("cannot read a writer's matched status: " + wire::DdsError(rc));
+  return st.current_count;
+}
+uint32_t MatchedWriters(dds_entity_t reader) {
+  dds_subscription_matched_status_t st{};
+  const dds_return_t rc = dds_get_subscription_matched_status(reader, &st);
+  if (rc != DDS_RETCODE_OK) throw std::runtime_error("cannot read a reader's matched status: " + wire::DdsError(rc));
+  return st.current_count;
+}
+
 // Checks that a string fits its IDL bound, so that nothing is cut silently.
 void Fits(const std::string& field, const std::string& text, size_t bound) {
   if (text.size() > bound)
@@ -101,9 +132,9 @@ class DdsSource final : public Stream<T>::Source {
     void* buf[kBatch] = {nullptr};
     dds_sample_info_t info[kBatch];
     const int n = dds_take(reader_, buf, info, kBatch, kBatch);
+    const Loan loan(reader_, buf, n);
     for (int i = 0; i < n; ++i)
       if (auto v = convert_(*static_cast<const Sample*>(buf[i]), info[i])) queue_.push_back(std::move(*v));
-    if (n > 0) dds_return_loan(reader_, buf, n);
   }
 
   dds_entity_t reader_;
@@ -156,7 +187,8 @@ const std::string& TorqueWriter::id() const { return impl_->id; }
 double TorqueWriter::lease() const { return impl_->lease; }
 
 struct Client::Impl {
-  explicit Impl(ClientOptions o) : options(std::move(o)), participant(options.domain, options.dds_config) {
+  explicit Impl(ClientOptions o)
+      : options(std::move(o)), participant(options.domain, options.dds_config), server(options.server) {
     const dds_entity_t pp = participant.handle();
     request_topic = MakeTopic(pp, Topic::kRequest, &sleigh_Request_desc);
     reply_topic = MakeTopic(pp, Topic::kReply, &sleigh_Reply_desc);
@@ -201,7 +233,7 @@ struct Client::Impl {
     sleigh_Request r{};
     std::copy(guid.begin(), guid.end(), std::begin(r.client));
     r.seq = ++seq;
-    wire::CopyBounded(r.server, options.server);
+    wire::CopyBounded(r.server, Pinned());  // empty until pinned: the handshake asks any server
     r.body = body;
     const dds_return_t rc = dds_write(request_writer, &r);
     if (rc != DDS_RETCODE_OK) throw RequestError(ErrorCode::kInternal, "request write failed: " + wire::DdsError(rc));
@@ -212,6 +244,7 @@ struct Client::Impl {
   // The reply to `seq`, or nullopt at the deadline. Replies to other clients and stale ones are
   // dropped. Throws RequestError for an error reply.
   std::optional<ReplyResult> Await(uint64_t want, Clock_::time_point deadline) {
+    const std::string server = Pinned();
     for (;;) {
       std::optional<ReplyResult> result;
       std::optional<RequestError> error;
@@ -219,11 +252,13 @@ struct Client::Impl {
       dds_sample_info_t info[16];
       int n;
       while ((n = dds_take(reply_reader, buf, info, 16, 16)) > 0) {
+        const Loan loan(reply_reader, buf, n);
         for (int i = 0; i < n; ++i) {
           const auto& r = *static_cast<const sleigh_Reply*>(buf[i]);
           if (!info[i].valid_data || r.seq != want || !std::equal(guid.begin(), guid.end(), std::begin(r.client)))
             continue;
-          if (result || error) continue;  // a second server answered too
+          if (!server.empty() && server != r.server) continue;  // not the server this client talks to
+          if (result || error) continue;  // a second server answered the handshake too
           if (r.code != sleigh_ERR_OK) {
             error.emplace(static_cast<ErrorCode>(r.code), r.message);
           } else {
@@ -235,13 +270,9 @@ struct Client::Impl {
             result = out;
           }
         }
-        dds_return_loan(reply_reader, buf, n);
       }
       if (error) throw *error;
-      if (result) {
-        answering_server = result->server;
-        return result;
-      }
+      if (result) return result;
       const auto left = deadline - Clock_::now();
       if (left <= Clock_::duration::zero()) return std::nullopt;
       dds_waitset_wait(reply_waitset, nullptr, 0, Nanos(left));
@@ -251,13 +282,13 @@ struct Client::Impl {
   // Waits until a server's request reader and reply writer are matched, then until it has
   // answered one idempotent LIST: only then is our reply reader known to its reply writer (a
   // reply written before that would be lost, the topics are volatile).
+  //
+  // The server that answers the first handshake is the one this client talks to from then on
+  // (unless options.server named one): every request carries its name, so another server on the
+  // same domain ignores it.
   void Connect(Clock_::time_point deadline) {
     for (;;) {
-      dds_publication_matched_status_t pub;
-      dds_subscription_matched_status_t sub;
-      dds_get_publication_matched_status(request_writer, &pub);
-      dds_get_subscription_matched_status(reply_reader, &sub);
-      if (pub.current_count > 0 && sub.current_count > 0) break;
+      if (MatchedReaders(request_writer) > 0 && MatchedWriters(reply_reader) > 0) break;
       if (Clock_::now() >= deadline)
         throw RequestError(ErrorCode::kTimeout, "no sleighd found on DDS domain " + std::to_string(options.domain) +
                                                     " within " + Seconds(options.timeout));
@@ -268,7 +299,11 @@ struct Client::Impl {
     for (;;) {
       const uint64_t s = Send(ping);
       const auto retry = std::min(deadline, Clock_::now() + milliseconds(200));
-      if (Await(s, retry)) break;
+      if (const auto answer = Await(s, retry)) {
+        std::lock_guard<std::mutex> lock(server_mu);
+        if (server.empty()) server = answer->server;  // pinned
+        break;
+      }
       if (Clock_::now() >= deadline)
         throw RequestError(ErrorCode::kTimeout, "sleighd on DDS domain " + std::to_string(options.domain) +
                                                     " did not answer within " + Seconds(options.timeout));
@@ -278,19 +313,26 @@ struct Client::Impl {
 
   static std::string Seconds(milliseconds d) { return models::FormatValue(static_cast<double>(d.count()) / 1000.0) + " s"; }
 
-  // Alive catalogue entries currently held by the reader.
+  // The server this client talks to; empty until the first handshake when none was named.
+  std::string Pinned() {
+    std::lock_guard<std::mutex> lock(server_mu);  // not mu: a request may hold that for seconds
+    return server;
+  }
+
+  // Alive catalogue entries currently held by the reader (of the pinned server, once pinned).
   std::map<std::string, InstanceInfo> CatalogueNow() {
+    const std::string want = Pinned();
     std::map<std::string, InstanceInfo> out;
     std::vector<void*> buf(16384, nullptr);
     std::vector<dds_sample_info_t> info(buf.size());
     const uint32_t mask = DDS_ANY_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ALIVE_INSTANCE_STATE;
     const int n = dds_read_mask(catalogue_reader, buf.data(), info.data(), buf.size(), static_cast<uint32_t>(buf.size()), mask);
+    const Loan loan(catalogue_reader, buf.data(), n);
     for (int i = 0; i < n; ++i)
       if (info[i].valid_data) {
         InstanceInfo entry = detail::FromWire(*static_cast<const sleigh_InstanceInfo*>(buf[i]));
-        if (options.server.empty() || entry.server == options.server) out[entry.id] = std::move(entry);
+        if (want.empty() || entry.server == want) out[entry.id] = std::move(entry);
       }
-    if (n > 0) dds_return_loan(catalogue_reader, buf.data(), n);
     return out;
   }
 
@@ -304,12 +346,14 @@ struct Client::Impl {
   std::mutex mu;
   uint64_t seq = 0;
   bool connected = false;
-  std::string answering_server;
+  std::mutex server_mu;
+  std::string server;  // the name every request carries: options.server, or pinned (server_mu)
 };
 
 Client::Client(ClientOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
 Client::~Client() = default;
 int Client::domain() const { return impl_->options.domain; }
+std::string Client::server() const { return impl_->Pinned(); }
 
 std::string Client::Spawn(const SpawnOptions& o) {
   Fits("id", o.id, 63);
@@ -398,9 +442,7 @@ void Client::SendGoal(const std::string& id, const control::Goal& goal) {
     // Volatile: wait (within the timeout) for the server's goal reader, or the first goal is lost.
     const auto deadline = Clock_::now() + impl_->options.timeout;
     for (;;) {
-      dds_publication_matched_status_t st;
-      dds_get_publication_matched_status(w, &st);
-      if (st.current_count > 0) break;
+      if (MatchedReaders(w) > 0) break;
       if (Clock_::now() >= deadline)
         throw RequestError(ErrorCode::kTimeout, "no sleighd goal reader matched within " + Impl::Seconds(impl_->options.timeout));
       std::this_thread::sleep_for(milliseconds(5));
@@ -534,18 +576,16 @@ std::optional<ServerInfo> Client::Server(milliseconds wait) {
     std::optional<ServerInfo> found;
     void* buf[16] = {nullptr};
     dds_sample_info_t info[16];
-    const int n = dds_read(impl_->servers_reader, buf, info, 16, 16);
-    std::string want = impl_->options.server;
-    if (want.empty()) {
-      std::lock_guard<std::mutex> lock(impl_->mu);  // written by Call on another thread
-      want = impl_->answering_server;
+    const std::string want = impl_->Pinned();
+    {
+      const int n = dds_read(impl_->servers_reader, buf, info, 16, 16);
+      const Loan loan(impl_->servers_reader, buf, n);
+      for (int i = 0; i < n; ++i) {
+        if (!info[i].valid_data) continue;
+        ServerInfo s = detail::FromWire(*static_cast<const sleigh_ServerInfo*>(buf[i]));
+        if (want.empty() || s.name == want) found = std::move(s);
+      }
     }
-    for (int i = 0; i < n; ++i) {
-      if (!info[i].valid_data) continue;
-      ServerInfo s = detail::FromWire(*static_cast<const sleigh_ServerInfo*>(buf[i]));
-      if (want.empty() || s.name == want) found = std::move(s);
-    }
-    if (n > 0) dds_return_loan(impl_->servers_reader, buf, n);
     if (found) return found;
     if (Clock_::now() >= deadline) return std::nullopt;
     std::this_thread::sleep_for(milliseconds(10));
@@ -566,9 +606,7 @@ std::unique_ptr<TorqueWriter> Client::MakeTorqueWriter(const std::string& id, do
   auto writer = std::make_unique<TorqueWriter>(std::move(impl));
   const auto deadline = Clock_::now() + impl_->options.timeout;
   for (;;) {
-    dds_publication_matched_status_t st;
-    dds_get_publication_matched_status(handle, &st);
-    if (st.current_count > 0) return writer;
+    if (MatchedReaders(handle) > 0) return writer;
     if (Clock_::now() >= deadline)
       throw RequestError(ErrorCode::kTimeout, "no sleighd torque reader matched within " + Impl::Seconds(impl_->options.timeout));
     std::this_thread::sleep_for(milliseconds(5));

@@ -3,6 +3,7 @@
 // world control, timeouts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -160,6 +161,54 @@ TEST_F(ClientTest, PauseStepResume) {
   auto clock = client_.SubscribeClock();
   client_.Resume();
   ASSERT_TRUE(NextWhere<Clock>(*clock, [&](const Clock& c) { return !c.paused && c.tick > at + 10; }));
+}
+
+// Two servers on one domain (not a supported deployment: README): a client without a server
+// name pins itself to the one that answered its first request, and every later request goes to
+// that one only. Before, every request carried server "" and both servers executed it (a spawn
+// made an instance on each).
+TEST(TwoServers, AClientTalksToTheServerThatAnsweredFirst) {
+  auto config = [](const std::string& name, const std::string& id) {
+    server::ServerConfig c;
+    c.name = name;
+    c.fleet.resize(1);
+    c.fleet[0].id = id;
+    c.fleet[0].model = "viscous";
+    return c;
+  };
+  sleigh::testing::InProcessServer alpha(config("alpha", "a1"), sleigh::testing::TestDomain());
+  sleigh::testing::InProcessServer beta(config("beta", "b1"), sleigh::testing::TestDomain());
+  ClientOptions named = Options();
+  named.server = "alpha";
+  Client to_alpha(named);
+  named.server = "beta";
+  Client to_beta(named);
+  EXPECT_EQ(to_alpha.List(), std::vector<std::string>{"a1"});
+  EXPECT_EQ(to_beta.List(), std::vector<std::string>{"b1"});
+
+  Client any(Options());
+  EXPECT_EQ(any.server(), "");
+  const std::vector<std::string> first = any.List();
+  const std::string pinned = any.server();
+  ASSERT_TRUE(pinned == "alpha" || pinned == "beta") << pinned;
+  EXPECT_EQ(first, std::vector<std::string>{pinned == "alpha" ? "a1" : "b1"});
+  SpawnOptions o;
+  o.model = "viscous";
+  o.id = "x";
+  ASSERT_EQ(any.Spawn(o), "x");
+  const auto on_alpha = to_alpha.List();
+  const auto on_beta = to_beta.List();
+  const bool alpha_has = std::count(on_alpha.begin(), on_alpha.end(), "x") == 1;
+  const bool beta_has = std::count(on_beta.begin(), on_beta.end(), "x") == 1;
+  EXPECT_NE(alpha_has, beta_has);  // exactly one server made it
+  EXPECT_EQ(alpha_has, pinned == "alpha");
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(any.List(), pinned == "alpha" ? on_alpha : on_beta);
+  EXPECT_EQ(any.server(), pinned);
+  // What it shows of the catalogue and the server is the pinned server's.
+  for (const auto& info : any.Catalogue()) EXPECT_EQ(info.server, pinned) << info.id;
+  const auto server_info = any.Server(3000ms);
+  ASSERT_TRUE(server_info);
+  EXPECT_EQ(server_info->name, pinned);
 }
 
 TEST_F(ClientTest, NoServerOfThatNameTimesOut) {

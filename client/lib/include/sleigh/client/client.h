@@ -11,7 +11,14 @@
 //
 // Requests (Spawn ... SetRate) block until the server replies or the client's timeout passes,
 // and throw RequestError with the server's typed error code (or kTimeout). The first request
-// also waits for a server to be discovered (within the same timeout).
+// also waits for a server to be discovered (within the same timeout). A spawn, goal or set
+// request whose goal needs a plan is answered when the plan is done (a shooting speed plan:
+// up to about a second).
+//
+// One server per client: with ClientOptions::server empty, the client talks to the server that
+// answers its first request and addresses every later request to that server by name (the
+// catalogue and ServerInfo it shows are that server's). One DDS domain is meant to host one
+// server (see README): states, catalogue entries and controller status are keyed by instance id.
 //
 // Torque writers (MakeTorqueWriter) have MANUAL_BY_TOPIC liveliness with a lease: every Send
 // asserts it. A writer that neither sends nor calls AssertAlive for one lease (because its
@@ -40,7 +47,9 @@ namespace sleigh::client {
 
 struct ClientOptions {
   int domain = 0;
-  std::string server;                        // address one server by name; empty: any
+  // The server to talk to, by name. Empty: the first server that answers the client's first
+  // request; the client then sticks to it (Client::server() says which).
+  std::string server;
   std::chrono::milliseconds timeout{3000};   // per request (and for discovery of the server)
   std::string dds_config;                    // empty: CYCLONEDDS_URI, else built-in loopback-only
 };
@@ -145,6 +154,9 @@ class Client {
   std::unique_ptr<TorqueWriter> MakeTorqueWriter(const std::string& id, double lease_s = 0.5);
 
   int domain() const;
+  // The name of the server this client talks to: ClientOptions::server, or the one that answered
+  // its first request; empty before that.
+  std::string server() const;
 
  private:
   struct Impl;
