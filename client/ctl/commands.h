@@ -45,4 +45,15 @@ void Watch(Context& c, cli::ArgScanner& args);
 // A number that may be NaN or infinite (the server decides what it accepts).
 double ParseAnyNumber(const std::string& what, const std::string& text);
 
+// The client library's own checks (IDL bounds: id length, parameter count, ...) run on the
+// arguments before the client exists: a failure is a usage error (exit 2, nothing started).
+template <class Check>
+void CheckArgs(Check check) {
+  try {
+    check();
+  } catch (const client::RequestError& e) {
+    throw cli::UsageError(e.message());
+  }
+}
+
 }  // namespace sleigh::ctl

@@ -47,12 +47,14 @@ void Spawn(Context& c, cli::ArgScanner& args) {
     else if (a == "--goal") o.goal = cli::ParseGoal(args.Value(a));
     else throw cli::UsageError("spawn: unknown option '" + a + "'");
   }
+  CheckArgs([&] { client::CheckSpawn(o); });
   std::printf("%s\n", c.Client().Spawn(o).c_str());
 }
 
 void Kill(Context& c, cli::ArgScanner& args) {
   const std::string id = Required("kill", "an ID", args);
   NoMoreArgs("kill", args);
+  CheckArgs([&] { client::CheckId(id); });
   c.Client().Kill(id);
 }
 
@@ -82,6 +84,10 @@ void Reset(Context& c, cli::ArgScanner& args) {
     if (a == "--init") cli::ParseAssignments(a, args.Value(a), &init);
     else throw cli::UsageError("reset: unknown option '" + a + "'");
   }
+  CheckArgs([&] {
+    client::CheckId(id);
+    client::CheckValues("init", init);
+  });
   c.Client().Reset(id, init);
 }
 
@@ -94,6 +100,10 @@ void Set(Context& c, cli::ArgScanner& args) {
     else throw cli::UsageError("set: unknown option '" + a + "'");
   }
   if (params.empty()) throw cli::UsageError("set: needs at least one --param k=v");
+  CheckArgs([&] {
+    client::CheckId(id);
+    client::CheckValues("params", params);
+  });
   c.Client().SetParams(id, params);
 }
 
@@ -101,6 +111,7 @@ void Torque(Context& c, cli::ArgScanner& args) {
   const std::string id = Required("torque", "an ID", args);
   const double tau = ParseAnyNumber("torque VALUE", Required("torque", "a VALUE [N m]", args));
   NoMoreArgs("torque", args);
+  CheckArgs([&] { client::CheckId(id); });
   c.Client().Torque(id, tau);
 }
 
@@ -108,6 +119,10 @@ void Goal(Context& c, cli::ArgScanner& args) {
   const std::string id = Required("goal", "an ID", args);
   const control::Goal goal = cli::ParseGoal(Required("goal", "a goal (e.g. speed:v=0.3)", args));
   NoMoreArgs("goal", args);
+  CheckArgs([&] {
+    client::CheckId(id);
+    client::CheckGoal(goal);
+  });
   c.Client().SetGoal(id, goal);
 }
 

@@ -46,7 +46,8 @@ echo and events run until interrupted.
 exit status:
   0   success
   1   failure on this side (DDS could not start, ...)
-  2   bad arguments (nothing was sent)
+  2   bad arguments, including values beyond the wire's bounds (ids over 63 characters,
+      more than 32 parameters, ...): nothing was sent, DDS was not started
   10+code  the server rejected the request (or it timed out) with a typed error, printed on
       stderr as one line 'sleighctl: error: CODE: message':
       11 UNKNOWN_INSTANCE  12 DUPLICATE_ID    13 UNKNOWN_MODEL  14 INVALID_PARAMETER

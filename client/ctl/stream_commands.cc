@@ -46,6 +46,7 @@ void Echo(Context& c, cli::ArgScanner& args) {
     else throw cli::UsageError("echo: unknown option '" + a + "'");
   }
   if (format != "jsonl" && format != "csv") throw cli::UsageError("echo: --format must be jsonl or csv");
+  CheckArgs([&] { client::CheckId(id); });
 
   client::Client& client = c.Client();
   std::map<std::string, client::InstanceInfo> infos;  // names of each instance's state
@@ -119,6 +120,7 @@ void Controller(Context& c, cli::ArgScanner& args) {
     const std::string a = args.Next();
     if (!LimitOption(a, args, &limits)) throw cli::UsageError("controller: unknown option '" + a + "'");
   }
+  CheckArgs([&] { client::CheckId(id); });
   auto reports = c.Client().SubscribeControllerStatus(id);
   const auto start = Clock::now();
   long printed = 0;

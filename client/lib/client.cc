@@ -89,9 +89,16 @@ void Fits(const std::string& field, const std::string& text, size_t bound) {
     throw RequestError(ErrorCode::kInvalidParameter, field + ": longer than " + std::to_string(bound) + " characters");
 }
 std::vector<sleigh_NamedValue> Values(const std::string& field, const models::ParamMap& values) {
-  if (values.size() > 32) throw RequestError(ErrorCode::kInvalidParameter, field + ": at most 32 entries");
-  for (const auto& [name, value] : values) Fits(field + "." + name, name, 31);
+  CheckValues(field, values);
   return wire::ToWire(values);
+}
+// The goal on the wire; throws RequestError(kInvalidGoal) for more waypoints than the bound.
+void GoalToWire(const control::Goal& goal, wire::WireGoal* out) {
+  try {
+    wire::ToWire(goal, out);
+  } catch (const std::invalid_argument& e) {
+    throw RequestError(ErrorCode::kInvalidGoal, e.what());
+  }
 }
 
 // A stream over one reader: a waitset with a read condition; `convert` returns nullopt to skip
@@ -160,6 +167,26 @@ struct ReplyResult {
 };
 
 }  // namespace
+
+void CheckId(const std::string& id) { Fits("id", id, 63); }
+
+void CheckValues(const std::string& field, const models::ParamMap& values) {
+  if (values.size() > 32) throw RequestError(ErrorCode::kInvalidParameter, field + ": at most 32 entries");
+  for (const auto& [name, value] : values) Fits(field + "." + name, name, 31);
+}
+
+void CheckGoal(const control::Goal& goal) {
+  wire::WireGoal w;
+  GoalToWire(goal, &w);
+}
+
+void CheckSpawn(const SpawnOptions& o) {
+  CheckId(o.id);
+  Fits("model", o.model, 31);
+  CheckValues("params", o.params);
+  CheckValues("init", o.init);
+  CheckGoal(o.goal);
+}
 
 struct TorqueWriter::Impl {
   dds_entity_t writer = 0;
@@ -356,16 +383,11 @@ int Client::domain() const { return impl_->options.domain; }
 std::string Client::server() const { return impl_->Pinned(); }
 
 std::string Client::Spawn(const SpawnOptions& o) {
-  Fits("id", o.id, 63);
-  Fits("model", o.model, 31);
+  CheckSpawn(o);
   auto params = Values("params", o.params);
   auto init = Values("init", o.init);
   wire::WireGoal goal;
-  try {
-    wire::ToWire(o.goal, &goal);
-  } catch (const std::invalid_argument& e) {
-    throw RequestError(ErrorCode::kInvalidGoal, e.what());
-  }
+  GoalToWire(o.goal, &goal);
   const double nan = std::numeric_limits<double>::quiet_NaN();  // NaN = the server's default
   sleigh_RequestBody b{};
   b._d = sleigh_OP_SPAWN;
@@ -383,7 +405,7 @@ std::string Client::Spawn(const SpawnOptions& o) {
 }
 
 void Client::Kill(const std::string& id) {
-  Fits("id", id, 63);
+  CheckId(id);
   sleigh_RequestBody b{};
   b._d = sleigh_OP_KILL;
   wire::CopyBounded(b._u.kill, id);
@@ -391,7 +413,7 @@ void Client::Kill(const std::string& id) {
 }
 
 void Client::Reset(const std::string& id, const models::ParamMap& init) {
-  Fits("id", id, 63);
+  CheckId(id);
   auto values = Values("init", init);
   sleigh_RequestBody b{};
   b._d = sleigh_OP_RESET;
@@ -401,7 +423,7 @@ void Client::Reset(const std::string& id, const models::ParamMap& init) {
 }
 
 void Client::SetParams(const std::string& id, const models::ParamMap& params) {
-  Fits("id", id, 63);
+  CheckId(id);
   auto values = Values("params", params);
   sleigh_RequestBody b{};
   b._d = sleigh_OP_SET_PARAMS;
@@ -411,13 +433,9 @@ void Client::SetParams(const std::string& id, const models::ParamMap& params) {
 }
 
 void Client::SetGoal(const std::string& id, const control::Goal& goal) {
-  Fits("id", id, 63);
+  CheckId(id);
   wire::WireGoal w;
-  try {
-    wire::ToWire(goal, &w);
-  } catch (const std::invalid_argument& e) {
-    throw RequestError(ErrorCode::kInvalidGoal, e.what());
-  }
+  GoalToWire(goal, &w);
   sleigh_RequestBody b{};
   b._d = sleigh_OP_SET_GOAL;
   wire::CopyBounded(b._u.goal.id, id);
@@ -426,13 +444,9 @@ void Client::SetGoal(const std::string& id, const control::Goal& goal) {
 }
 
 void Client::SendGoal(const std::string& id, const control::Goal& goal) {
-  Fits("id", id, 63);
+  CheckId(id);
   wire::WireGoal w;
-  try {
-    wire::ToWire(goal, &w);
-  } catch (const std::invalid_argument& e) {
-    throw RequestError(ErrorCode::kInvalidGoal, e.what());
-  }
+  GoalToWire(goal, &w);
   std::lock_guard<std::mutex> lock(impl_->mu);
   if (impl_->goal_writer == 0) {
     auto qos = wire::MakeQos(Topic::kGoal, Endpoint::kWriter);
@@ -457,7 +471,7 @@ void Client::SendGoal(const std::string& id, const control::Goal& goal) {
 }
 
 void Client::Torque(const std::string& id, double tau) {
-  Fits("id", id, 63);
+  CheckId(id);
   sleigh_RequestBody b{};
   b._d = sleigh_OP_TORQUE;
   wire::CopyBounded(b._u.torque.id, id);
@@ -593,7 +607,7 @@ std::optional<ServerInfo> Client::Server(milliseconds wait) {
 }
 
 std::unique_ptr<TorqueWriter> Client::MakeTorqueWriter(const std::string& id, double lease_s) {
-  Fits("id", id, 63);
+  CheckId(id);
   if (!(lease_s > 0.0 && lease_s < 3600.0))
     throw RequestError(ErrorCode::kInvalidParameter, "lease: must be in (0, 3600) s");
   auto impl = std::make_unique<TorqueWriter::Impl>();

@@ -28,6 +28,20 @@ expect_usage echo-format echo v1 --format xml
 expect_usage rate-nothing rate
 expect_usage bad-domain --domain 999 list
 expect_usage kill-extra kill a b
+# The client library's bounds are checked on the arguments too, before DDS starts (they used to
+# exit 14 INVALID_PARAMETER after the client had joined the domain).
+long_id=$(printf 'x%.0s' $(seq 64))
+long_name=$(printf 'p%.0s' $(seq 32))
+many=$(for i in $(seq 33); do printf 'p%d=1,' "$i"; done); many=${many%,}
+points=$(for i in $(seq 1001); do printf '%d,0;' "$i"; done); points=${points%;}
+expect_usage long-id-kill kill "$long_id"
+expect_usage long-id-spawn spawn viscous --id "$long_id"
+expect_usage long-id-torque torque "$long_id" 1
+expect_usage long-id-echo echo "$long_id" --count 1
+expect_usage many-params spawn viscous --param "$many"
+expect_usage long-param-name set v1 --param "$long_name=1"
+expect_usage many-init reset v1 --init "$many"
+expect_usage many-waypoints goal v1 "path:waypoints:$points"
 
 "$ctl" --help > /dev/null || { echo "FAIL help"; fail=1; }
 "$ctl" --help | grep -q "16 INVALID_TORQUE" || { echo "FAIL help lists exit codes"; fail=1; }

@@ -111,6 +111,16 @@ class TorqueWriter {
   std::unique_ptr<Impl> impl_;
 };
 
+// The checks a request makes before anything is sent: ids of at most 63 characters, model and
+// parameter names of 31, at most 32 parameters or initial-state entries, at most 1000 waypoints
+// (the IDL bounds; longer values are refused, never cut). Each throws RequestError
+// (kInvalidParameter; kInvalidGoal for the waypoints), so a program can check its arguments
+// before it creates a Client (sleighctl does: bad arguments exit 2 before DDS starts).
+void CheckId(const std::string& id);
+void CheckValues(const std::string& field, const models::ParamMap& values);  // field: "params", "init"
+void CheckGoal(const control::Goal& goal);
+void CheckSpawn(const SpawnOptions& options);
+
 class Client {
  public:
   // Joins the DDS domain; throws std::runtime_error when DDS cannot start.
