@@ -41,7 +41,9 @@ commands:
   server                         the server's ServerInfo as JSON
 
 Names of parameters and states are those of 'sleighctl models'. Without --count/--duration,
-echo and events run until interrupted.
+echo and events run until interrupted. echo waits through a pause or a fault (no states then);
+it ends with UNKNOWN_INSTANCE when its instance is killed, with TIMEOUT when the server stops
+answering.
 
 exit status:
   0   success

@@ -1,4 +1,5 @@
 // sleighctl echo / events: print samples as they arrive, one line each, flushed.
+#include <algorithm>
 #include <cstdio>
 #include <map>
 
@@ -72,9 +73,16 @@ void Echo(Context& c, cli::ArgScanner& args) {
     if (limits.duration >= 0.0 && Clock::now() - start >= std::chrono::duration<double>(limits.duration)) break;
     auto s = states->Next(milliseconds(100));
     if (!s) {
-      if (Clock::now() - last_sample > c.options.timeout)
-        throw client::RequestError(client::ErrorCode::kTimeout, "no state received for " +
-                                                                    models::FormatValue(c.options.timeout.count() / 1000.0) + " s");
+      // No state: a paused world and a faulted instance publish none, so silence alone ends
+      // nothing. The instance leaving the catalogue (killed) does, and so does a server that no
+      // longer answers (List throws TIMEOUT).
+      const bool gone = !all && !client.Info(id, milliseconds(0));
+      if (gone || Clock::now() - last_sample > c.options.timeout) {
+        const auto ids = client.List();
+        if (!all && std::find(ids.begin(), ids.end(), id) == ids.end())
+          throw client::RequestError(client::ErrorCode::kUnknownInstance, "id: instance '" + id + "' is gone (killed)");
+        last_sample = Clock::now();
+      }
       continue;
     }
     last_sample = Clock::now();

@@ -98,5 +98,29 @@ TEST(Commands, BadCommandsGetTypedErrorsAndChangeNothing) {
   EXPECT_EQ(client.Info("b", 1s)->mode, client::ControlMode::kNone);
 }
 
+// echo follows its instance, not the flow of states: a paused world publishes none and echo
+// waits on (it used to exit TIMEOUT after --timeout); when the instance is killed it ends with
+// UNKNOWN_INSTANCE.
+TEST(Commands, EchoWaitsThroughAPauseAndEndsWhenItsInstanceIsKilled) {
+  Sleighd server(kConfig);
+  ASSERT_EQ(Ctl({"pause"}).status, 0);
+  const RunResult paused = Ctl({"--timeout", "0.5", "echo", "a", "--duration", "2"});
+  EXPECT_EQ(paused.status, 0) << paused.err;
+  EXPECT_EQ(paused.out, "");  // no tick, no state
+  ASSERT_EQ(Ctl({"resume"}).status, 0);
+
+  Process echo({Bin("sleighctl"), "--domain", std::to_string(TestDomain()), "--timeout", "1", "echo", "b"});
+  const auto started = std::chrono::steady_clock::now();
+  while (Lines(echo.out()).size() < 5 && std::chrono::steady_clock::now() - started < 10s)
+    std::this_thread::sleep_for(20ms);
+  ASSERT_GE(Lines(echo.out()).size(), 5u) << echo.err();
+  ASSERT_EQ(Ctl({"kill", "b"}).status, 0);
+  // The catalogue's dispose ends it at once; the List that confirms it is one round trip.
+  EXPECT_EQ(echo.Wait(5s), 11) << echo.err();
+  const auto lines = Lines(echo.err());
+  ASSERT_EQ(lines.size(), 1u) << echo.err();
+  EXPECT_EQ(lines[0].rfind("sleighctl: error: UNKNOWN_INSTANCE: ", 0), 0u) << lines[0];
+}
+
 }  // namespace
 }  // namespace sleigh::testing
