@@ -156,7 +156,6 @@ void Watch(Context& c, cli::ArgScanner& args) {
   client.List();
   auto states = client.SubscribeState("", 1);
   std::map<std::string, client::State> latest;
-  std::map<std::string, client::InstanceInfo> infos;
   const auto start = Clock::now();
   auto next = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
   long printed = 0;
@@ -165,15 +164,20 @@ void Watch(Context& c, cli::ArgScanner& args) {
     if (auto s = states->Next(milliseconds(50))) latest[s->id] = *s;
     if (Clock::now() < next) continue;
     next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+    // The rows are the instances the catalogue holds now: a killed one leaves the table with
+    // its dispose (its last state would otherwise stay forever); one whose entry has not
+    // arrived yet waits for the next period.
+    std::map<std::string, client::InstanceInfo> alive;
+    for (auto& info : client.CatalogueNow()) alive.emplace(info.id, std::move(info));
     std::string table;
-    for (const auto& [id, s] : latest) {
-      auto it = infos.find(id);
-      if (it == infos.end()) {
-        auto info = client.Info(id, milliseconds(200));
-        if (!info) continue;
-        it = infos.emplace(id, *info).first;
+    for (auto it = latest.begin(); it != latest.end();) {
+      const auto info = alive.find(it->first);
+      if (info == alive.end()) {
+        it = latest.erase(it);
+        continue;
       }
-      table += WatchRow(s, it->second);
+      table += WatchRow(it->second, info->second);
+      ++it;
     }
     PrintLine(WatchHeader() + "\n" + table.substr(0, table.empty() ? 0 : table.size() - 1));
     ++printed;

@@ -551,6 +551,12 @@ std::optional<InstanceInfo> Client::Info(const std::string& id, milliseconds wai
   }
 }
 
+std::vector<InstanceInfo> Client::CatalogueNow() {
+  std::vector<InstanceInfo> out;
+  for (auto& [id, info] : impl_->CatalogueNow()) out.push_back(std::move(info));
+  return out;
+}
+
 std::unique_ptr<StateStream> Client::SubscribeState(const std::string& id, int depth) {
   const dds_entity_t pp = impl_->participant.handle();
   const dds_entity_t r = MakeReader(pp, impl_->state_topic, Topic::kState, depth);

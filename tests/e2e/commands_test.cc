@@ -122,5 +122,31 @@ TEST(Commands, EchoWaitsThroughAPauseAndEndsWhenItsInstanceIsKilled) {
   EXPECT_EQ(lines[0].rfind("sleighctl: error: UNKNOWN_INSTANCE: ", 0), 0u) << lines[0];
 }
 
+// sleighctl watch drops an instance from its table when the catalogue disposes it (it showed a
+// killed instance's last state forever).
+TEST(Commands, WatchDropsAKilledInstance) {
+  Sleighd server(kConfig);
+  Process watch({Bin("sleighctl"), "--domain", std::to_string(TestDomain()), "watch", "--period", "0.2",
+                 "--duration", "3"});
+  // Tables: a header line "ID ..." and one row per instance.
+  auto tables = [&] {
+    std::vector<std::vector<std::string>> out;
+    for (const auto& line : Lines(watch.out())) {
+      if (line.rfind("ID ", 0) == 0) out.emplace_back();
+      else if (!out.empty()) out.back().push_back(line.substr(0, line.find(' ')));
+    }
+    return out;
+  };
+  const auto started = std::chrono::steady_clock::now();
+  while (tables().size() < 2 && std::chrono::steady_clock::now() - started < 10s) std::this_thread::sleep_for(20ms);
+  ASSERT_GE(tables().size(), 2u) << watch.err();
+  EXPECT_EQ(tables()[1], (std::vector<std::string>{"a", "b", "c"}));
+  ASSERT_EQ(Ctl({"kill", "b"}).status, 0);
+  ASSERT_EQ(watch.Wait(10s), 0) << watch.err();
+  const auto all = tables();
+  ASSERT_GE(all.size(), 4u);
+  EXPECT_EQ(all.back(), (std::vector<std::string>{"a", "c"}));
+}
+
 }  // namespace
 }  // namespace sleigh::testing

@@ -151,6 +151,9 @@ class Client {
   std::vector<InstanceInfo> Catalogue();
   // One entry, waiting up to `wait` for it to arrive.
   std::optional<InstanceInfo> Info(const std::string& id, std::chrono::milliseconds wait);
+  // The alive entries sleigh/instances holds right now, in id order, without asking the server:
+  // a killed instance is gone from it as soon as its dispose arrives.
+  std::vector<InstanceInfo> CatalogueNow();
 
   // Streams: id empty = every instance.
   std::unique_ptr<StateStream> SubscribeState(const std::string& id = "", int depth = 1);
