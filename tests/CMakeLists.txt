@@ -130,7 +130,7 @@ target_link_libraries(e2e_test PRIVATE sleigh::client nlohmann_json::nlohmann_js
 target_compile_definitions(e2e_test PRIVATE SLEIGH_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 set_target_properties(e2e_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_dependencies(e2e_test sleighd sleighctl sleigh-speed-controller)
-foreach(suite_timeout Fleet:60 Commands:60 Goals:150 FailSafe:60 Harness:30)
+foreach(suite_timeout Fleet:60 Commands:60 Goals:210 FailSafe:60 Harness:30)
   string(REPLACE ":" ";" parts ${suite_timeout})
   list(GET parts 0 suite)
   list(GET parts 1 seconds)

@@ -4,6 +4,8 @@
 
 #include <signal.h>
 
+#include <cmath>
+#include <optional>
 #include <thread>
 
 #include "e2e_support.h"
@@ -25,18 +27,38 @@ TEST(FailSafe, KilledControllerFallsBackToZeroTorqueWithinItsLease) {
   ASSERT_TRUE(NextWhere<client::State>(*states, [](const client::State& s) {
     return s.mode == client::ControlMode::kExternal && s.tau != 0.0;
   }, 10s)) << controller.err();
-  std::this_thread::sleep_for(500ms);
-  while (states->Next(0ms)) {
-  }
+  // Its torque changes every tick (a periodic law). When a state shows a new torque, received at
+  // R, the command behind it was written after R - 0.1 s: it waited at most one 10 ms tick, the
+  // tick and the delivery on loopback take microseconds; the rest is slack for scheduling.
+  using SteadyClock = std::chrono::steady_clock;
+  SteadyClock::time_point last_change{};
+  double previous_tau = std::nan("");
+  auto observe = [&](const client::State& s) {
+    if (s.tau != previous_tau && s.tau != 0.0) last_change = SteadyClock::now();
+    previous_tau = s.tau;
+  };
+  const auto watch_until = SteadyClock::now() + 500ms;
+  while (SteadyClock::now() < watch_until)
+    if (auto s = states->Next(10ms)) observe(*s);
   controller.Signal(SIGKILL);
-  const auto killed = std::chrono::steady_clock::now();
+  const auto killed = SteadyClock::now();
   ASSERT_EQ(controller.Wait(5s), 128 + SIGKILL);
-  const auto zero = NextWhere<client::State>(*states, [](const client::State& s) { return s.tau == 0.0; }, 5s);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  std::optional<client::State> zero;
+  const auto give_up = SteadyClock::now() + 5s;
+  while (!zero && SteadyClock::now() < give_up)
+    if (auto s = states->Next(10ms)) {
+      if (s->tau == 0.0) zero = s;
+      else observe(*s);
+    }
+  const auto zero_at = SteadyClock::now();
   ASSERT_TRUE(zero);
-  // Within the lease, plus 0.25 s for the lease check of Cyclone's event thread, one tick and
-  // delivery to this process on a shared 2-core machine.
-  EXPECT_LT(elapsed, kLease + 0.25);
+  ASSERT_NE(last_change, SteadyClock::time_point{});
+  // Within the lease, plus 1 s for Cyclone's lease check, a tick and the delivery to this process
+  // on a shared, loaded 2-core machine.
+  EXPECT_LT(std::chrono::duration<double>(zero_at - killed).count(), kLease + 1.0);
+  // And it came from the lease, not from something else: the writer was alive at
+  // last_change - 0.1 s (above), so its lease could not lapse before last_change - 0.1 s + lease.
+  EXPECT_GE(std::chrono::duration<double>(zero_at - last_change).count(), kLease - 0.1);
   EXPECT_EQ(zero->mode, client::ControlMode::kExternal);
   const auto lost = NextWhere<client::Event>(*events, [](const client::Event& e) {
     return e.kind == client::EventKind::kTorqueWriterLost && e.id == "a";

@@ -35,10 +35,17 @@ TEST(Fleet, SpawnThreeModelsStreamAtTheRateKillAndJoinLate) {
   client::Client client(TestClientOptions());
   auto states = client.SubscribeState("", 64);
   std::map<std::string, std::vector<client::State>> got;
+  // When each instance's first and last sample arrived: the rate counts from the first sample,
+  // not from the subscription (discovery of the new reader takes a moment).
+  std::map<std::string, std::pair<std::chrono::steady_clock::time_point, std::chrono::steady_clock::time_point>> arrived;
   const auto start = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - start < 2s)
-    if (auto s = states->Next(100ms)) got[s->id].push_back(*s);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (auto s = states->Next(100ms)) {
+      const auto now = std::chrono::steady_clock::now();
+      if (got[s->id].empty()) arrived[s->id].first = now;
+      arrived[s->id].second = now;
+      got[s->id].push_back(*s);
+    }
   ASSERT_EQ(got.size(), 3u);
   for (const auto& [id, samples] : got) {
     ASSERT_GT(samples.size(), 10u) << id;
@@ -52,7 +59,10 @@ TEST(Fleet, SpawnThreeModelsStreamAtTheRateKillAndJoinLate) {
     // Loopback best-effort delivery loses next to nothing: at most 2 % of the samples.
     EXPECT_LE(gaps, samples.size() / 50) << id;
     // The tick rate seen from outside: 100 Hz, less the ticks a loaded 2-core machine makes the
-    // server skip (measured up to 2 % at load 4); 10 % below is a real fault.
+    // server skip (measured up to 2 % at load 4); 10 % below is a real fault. Above: 1 % allows
+    // 20 ms of delivery jitter between the first and the last sample (measured: 100.00 +- 0.02).
+    const double wall = std::chrono::duration<double>(arrived[id].second - arrived[id].first).count();
+    ASSERT_GT(wall, 1.0) << id;  // most of the 2 s window
     const double rate = static_cast<double>(samples.back().seq - samples.front().seq) / wall;
     EXPECT_GT(rate, 90.0) << id;
     EXPECT_LT(rate, 101.0) << id;
