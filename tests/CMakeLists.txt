@@ -88,6 +88,17 @@ sleigh_add_test(server_core_test
   LABELS server)
 target_include_directories(server_core_test PRIVATE server)
 
+sleigh_add_test(ctl_output_test
+  SOURCES client/ctl_output_test.cc
+  LIBS sleigh_ctl_output nlohmann_json::nlohmann_json
+  LABELS unit)
+
+# The DDS adapter's translation, on plain samples (no DDS entities, no domain).
+sleigh_add_test(translate_test
+  SOURCES server/translate_test.cc
+  LIBS sleigh_server_dds
+  LABELS unit)
+
 sleigh_add_test(goal_wire_test
   SOURCES wire/goal_wire_test.cc
   LIBS sleigh::wire
@@ -98,6 +109,11 @@ sleigh_add_dds_test(wire_test
   LIBS sleigh::idl sleigh::wire
   LABELS dds)
 target_compile_definitions(wire_test PRIVATE SLEIGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+sleigh_add_dds_test(dds_inputs_test
+  SOURCES server/dds_inputs_test.cc
+  LIBS sleigh_server_dds sleigh::wire
+  LABELS dds)
 
 sleigh_add_dds_test(client_test
   SOURCES client/client_test.cc
@@ -114,7 +130,7 @@ target_link_libraries(e2e_test PRIVATE sleigh::client nlohmann_json::nlohmann_js
 target_compile_definitions(e2e_test PRIVATE SLEIGH_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 set_target_properties(e2e_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_dependencies(e2e_test sleighd sleighctl sleigh-speed-controller)
-foreach(suite_timeout Fleet:60 Commands:60 Goals:150 FailSafe:60 Harness:30)
+foreach(suite_timeout Fleet:60 Commands:60 Goals:210 FailSafe:60 Harness:30)
   string(REPLACE ":" ";" parts ${suite_timeout})
   list(GET parts 0 suite)
   list(GET parts 1 seconds)

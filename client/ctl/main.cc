@@ -29,7 +29,8 @@ commands:
   goal ID SPEC                   server-side goal, e.g. speed:v=0.3 or path:circle:0,0,10
                                  (grammar: none | periodic:... | speed:... | path:line|circle|waypoints:... | well:...)
   reset ID [--init k=v[,k=v]]
-  set ID --param k=v[,k=v]       change parameters at run time
+  set ID --param k=v[,k=v]       change parameters at run time (physical names; a scaled
+                                 set such as eps,K is taken by spawn only)
   pause | resume | step N        world control (step: paused only; prints the tick reached)
   rate [--hz HZ] [--rtf R] [--realtime|--afap]
   events [--count N] [--duration S]   the last 64 events, then new ones
@@ -40,12 +41,15 @@ commands:
   server                         the server's ServerInfo as JSON
 
 Names of parameters and states are those of 'sleighctl models'. Without --count/--duration,
-echo and events run until interrupted.
+echo and events run until interrupted. echo waits through a pause or a fault (no states then);
+it ends with UNKNOWN_INSTANCE when its instance is killed, with TIMEOUT when the server stops
+answering.
 
 exit status:
   0   success
   1   failure on this side (DDS could not start, ...)
-  2   bad arguments (nothing was sent)
+  2   bad arguments, including values beyond the wire's bounds (ids over 63 characters,
+      more than 32 parameters, ...): nothing was sent, DDS was not started
   10+code  the server rejected the request (or it timed out) with a typed error, printed on
       stderr as one line 'sleighctl: error: CODE: message':
       11 UNKNOWN_INSTANCE  12 DUPLICATE_ID    13 UNKNOWN_MODEL  14 INVALID_PARAMETER

@@ -1,4 +1,5 @@
 // sleighctl echo / events: print samples as they arrive, one line each, flushed.
+#include <algorithm>
 #include <cstdio>
 #include <map>
 
@@ -46,6 +47,7 @@ void Echo(Context& c, cli::ArgScanner& args) {
     else throw cli::UsageError("echo: unknown option '" + a + "'");
   }
   if (format != "jsonl" && format != "csv") throw cli::UsageError("echo: --format must be jsonl or csv");
+  CheckArgs([&] { client::CheckId(id); });
 
   client::Client& client = c.Client();
   std::map<std::string, client::InstanceInfo> infos;  // names of each instance's state
@@ -71,9 +73,16 @@ void Echo(Context& c, cli::ArgScanner& args) {
     if (limits.duration >= 0.0 && Clock::now() - start >= std::chrono::duration<double>(limits.duration)) break;
     auto s = states->Next(milliseconds(100));
     if (!s) {
-      if (Clock::now() - last_sample > c.options.timeout)
-        throw client::RequestError(client::ErrorCode::kTimeout, "no state received for " +
-                                                                    models::FormatValue(c.options.timeout.count() / 1000.0) + " s");
+      // No state: a paused world and a faulted instance publish none, so silence alone ends
+      // nothing. The instance leaving the catalogue (killed) does, and so does a server that no
+      // longer answers (List throws TIMEOUT).
+      const bool gone = !all && !client.Info(id, milliseconds(0));
+      if (gone || Clock::now() - last_sample > c.options.timeout) {
+        const auto ids = client.List();
+        if (!all && std::find(ids.begin(), ids.end(), id) == ids.end())
+          throw client::RequestError(client::ErrorCode::kUnknownInstance, "id: instance '" + id + "' is gone (killed)");
+        last_sample = Clock::now();
+      }
       continue;
     }
     last_sample = Clock::now();
@@ -119,6 +128,7 @@ void Controller(Context& c, cli::ArgScanner& args) {
     const std::string a = args.Next();
     if (!LimitOption(a, args, &limits)) throw cli::UsageError("controller: unknown option '" + a + "'");
   }
+  CheckArgs([&] { client::CheckId(id); });
   auto reports = c.Client().SubscribeControllerStatus(id);
   const auto start = Clock::now();
   long printed = 0;
@@ -146,7 +156,6 @@ void Watch(Context& c, cli::ArgScanner& args) {
   client.List();
   auto states = client.SubscribeState("", 1);
   std::map<std::string, client::State> latest;
-  std::map<std::string, client::InstanceInfo> infos;
   const auto start = Clock::now();
   auto next = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
   long printed = 0;
@@ -155,15 +164,20 @@ void Watch(Context& c, cli::ArgScanner& args) {
     if (auto s = states->Next(milliseconds(50))) latest[s->id] = *s;
     if (Clock::now() < next) continue;
     next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+    // The rows are the instances the catalogue holds now: a killed one leaves the table with
+    // its dispose (its last state would otherwise stay forever); one whose entry has not
+    // arrived yet waits for the next period.
+    std::map<std::string, client::InstanceInfo> alive;
+    for (auto& info : client.CatalogueNow()) alive.emplace(info.id, std::move(info));
     std::string table;
-    for (const auto& [id, s] : latest) {
-      auto it = infos.find(id);
-      if (it == infos.end()) {
-        auto info = client.Info(id, milliseconds(200));
-        if (!info) continue;
-        it = infos.emplace(id, *info).first;
+    for (auto it = latest.begin(); it != latest.end();) {
+      const auto info = alive.find(it->first);
+      if (info == alive.end()) {
+        it = latest.erase(it);
+        continue;
       }
-      table += WatchRow(s, it->second);
+      table += WatchRow(it->second, info->second);
+      ++it;
     }
     PrintLine(WatchHeader() + "\n" + table.substr(0, table.empty() ? 0 : table.size() - 1));
     ++printed;

@@ -19,7 +19,12 @@ bool IsWorldControl(const Command& c) {
 ServerLoop::ServerLoop(const ServerConfig& config, Transport& transport)
     : start_(std::chrono::steady_clock::now()),
       world_(config, transport),
-      scheduler_(config.rate_hz, config.rtf, config.as_fast_as_possible, config.start_paused, 0.0) {}
+      scheduler_(config.rate_hz, config.rtf, config.as_fast_as_possible, config.start_paused, 0.0),
+      planner_([this](PlanOutcome outcome) {
+        Post({PlanDone{std::make_shared<PlanOutcome>(std::move(outcome))}, std::nullopt});
+      }) {
+  world_.SetPlanner(&planner_);
+}
 
 double ServerLoop::Now() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -42,6 +47,9 @@ void ServerLoop::Stop() {
 }
 
 void ServerLoop::Run() {
+  // Deadlines count from now, not from construction: spawning the fleet and starting DDS in
+  // between are not missed ticks.
+  scheduler_.Start(Now());
   world_.Emit(Severity::kInfo, EventKind::kServerStarted, ErrorCode::kOk, "",
               world_.config().name + " started with " + std::to_string(world_.fleet().size()) + " instances",
               Now());
@@ -114,6 +122,9 @@ void ServerLoop::WorldControl(const Envelope& envelope, double now) {
                     {ErrorCode::kBadRequest, "step: ticks must be in 1.." + std::to_string(kMaxStep)}, now);
       return;
     }
+    // Paused time does not count for the command watchdogs: the world starts moving again now
+    // (steps already pending: it is moving, and the watchdogs count on).
+    if (scheduler_.pending_steps() == 0) world_.RestartWatchdogs(now);
     const uint64_t target = world_.tick() + scheduler_.pending_steps() + c->ticks;
     scheduler_.AddSteps(c->ticks);
     if (envelope.origin) step_replies_.emplace_back(target, *envelope.origin);

@@ -19,6 +19,7 @@ static_assert(static_cast<int>(ControlMode::kWell) == sleigh_MODE_WELL);
 static_assert(static_cast<int>(ControlMode::kExternal) == sleigh_MODE_EXTERNAL);
 static_assert(static_cast<int>(InstanceStatus::kFault) == sleigh_STATUS_FAULT);
 static_assert(static_cast<int>(EventKind::kWorldChanged) == sleigh_EV_WORLD_CHANGED);
+static_assert(static_cast<int>(EventKind::kTorqueSaturated) == sleigh_EV_TORQUE_SATURATED);
 static_assert(static_cast<int>(EventKind::kTorqueWriterLost) == sleigh_EV_TORQUE_WRITER_LOST);
 static_assert(static_cast<int>(Severity::kError) == sleigh_SEV_ERROR);
 static_assert(static_cast<int>(TimeMode::kAsFastAsPossible) == sleigh_TIME_AS_FAST_AS_POSSIBLE);
@@ -42,8 +43,8 @@ Command Translate(const sleigh_RequestBody& body) {
       InstanceSpec spec;
       spec.id = a.id;
       spec.model = a.model;
-      spec.params = wire::FromWire(a.params);
-      spec.init = wire::FromWire(a.init);
+      spec.params = wire::FromWire(a.params, "params");
+      spec.init = wire::FromWire(a.init, "init");
       spec.torque_limit = Optional(a.torque_limit);
       spec.command_timeout = Optional(a.command_timeout);
       spec.rtol = Optional(a.rtol);
@@ -52,9 +53,9 @@ Command Translate(const sleigh_RequestBody& body) {
       return SpawnCommand{spec};
     }
     case sleigh_OP_KILL: return KillCommand{body._u.kill};
-    case sleigh_OP_RESET: return ResetCommand{body._u.reset.id, wire::FromWire(body._u.reset.init)};
+    case sleigh_OP_RESET: return ResetCommand{body._u.reset.id, wire::FromWire(body._u.reset.init, "init")};
     case sleigh_OP_SET_PARAMS:
-      return SetParamsCommand{body._u.set_params.id, wire::FromWire(body._u.set_params.params)};
+      return SetParamsCommand{body._u.set_params.id, wire::FromWire(body._u.set_params.params, "params")};
     case sleigh_OP_PAUSE: return PauseCommand{};
     case sleigh_OP_RESUME: return ResumeCommand{};
     case sleigh_OP_STEP: return StepCommand{body._u.step};
@@ -71,15 +72,22 @@ Command Translate(const sleigh_RequestBody& body) {
 
 }  // namespace
 
-Envelope FromWire(const sleigh_Request& request) {
+RequestOrigin OriginOf(const sleigh_Request& request) {
   RequestOrigin origin;
   std::copy(std::begin(request.client), std::end(request.client), origin.client.begin());
   origin.seq = request.seq;
   origin.op = request.body._d;
+  return origin;
+}
+
+Envelope FromWire(const sleigh_Request& request) {
+  const RequestOrigin origin = OriginOf(request);
   try {
     return {Translate(request.body), origin};
   } catch (const std::invalid_argument& e) {
     return {InvalidCommand{ErrorCode::kBadRequest, e.what()}, origin};
+  } catch (const std::exception& e) {
+    return {InvalidCommand{ErrorCode::kInternal, std::string("request could not be translated: ") + e.what()}, origin};
   }
 }
 
@@ -92,6 +100,8 @@ Envelope FromWire(const sleigh_Goal& goal) {
     return {GoalCommand{goal.id, wire::FromWire(goal.spec)}, std::nullopt};
   } catch (const std::invalid_argument& e) {
     return {InvalidCommand{ErrorCode::kBadRequest, e.what()}, std::nullopt};
+  } catch (const std::exception& e) {
+    return {InvalidCommand{ErrorCode::kInternal, std::string("goal could not be translated: ") + e.what()}, std::nullopt};
   }
 }
 

@@ -113,5 +113,90 @@ TEST(ServerLoop, PauseStepResumeAndStop) {
   EXPECT_LT(std::chrono::steady_clock::now() - stop_asked, 500ms);
 }
 
+// A goal whose plan takes a third of a second (a shooting speed plan on the compliant sleigh)
+// is planned off the simulation thread: the other instance steps on time meanwhile, and the
+// reply comes when the plan is applied. Planned on the simulation thread (before the planner
+// thread) the same goal made the loop miss about 34 ticks.
+TEST(ServerLoop, PlanningDoesNotHoldUpTheFleet) {
+  ServerConfig config;
+  config.fleet.resize(2);
+  config.fleet[0].id = "runner";
+  config.fleet[0].model = "viscous";
+  config.fleet[0].goal = control::PeriodicGoal{{2.0, 1.0}};
+  config.fleet[1].id = "planned";
+  config.fleet[1].model = "compliant";
+  LockedTransport transport;
+  ServerLoop loop(config, transport);
+  loop.world().SpawnFleet(0.0);
+  std::thread sim([&] { loop.Run(); });
+  ASSERT_TRUE(WaitFor([&] { return transport.Clock().tick >= 10; }));
+
+  control::SpeedHeadingGoal speed;  // Shooting.SpeedGoalOnTheCompliantSleigh's goal
+  speed.speed = 0.5;
+  speed.Omega = 1.5;
+  const ClockSample before = transport.Clock();
+  const auto posted = std::chrono::steady_clock::now();
+  loop.Post({GoalCommand{"planned", speed}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 1; }, 10s));
+  const double planning = std::chrono::duration<double>(std::chrono::steady_clock::now() - posted).count();
+  const ClockSample after = transport.Clock();
+  loop.Stop();
+  sim.join();
+
+  EXPECT_TRUE(transport.LastReply().result.ok()) << transport.LastReply().result.message;
+  // The test means something only if the plan took several ticks.
+  ASSERT_GT(planning, 0.1);
+  // Ticks went on at 100 Hz while it was planned: none missed (a loaded 2-core machine may miss
+  // one or two real deadlines; the plan alone would be about 100 * planning).
+  EXPECT_LE(after.missed_ticks - before.missed_ticks, 2u);
+  EXPECT_GE(static_cast<double>(after.tick - before.tick), 0.8 * 100.0 * planning) << planning << " s";
+  EXPECT_EQ(loop.world().fleet().Find("planned")->mode(), ControlMode::kSpeedHeading);
+}
+
+// The command watchdog counts wall time only while the world moves: a pause longer than the
+// command timeout followed by a step does not fire it; running that long does.
+TEST(ServerLoop, PausedTimeDoesNotCountForTheCommandTimeoutWhenStepping) {
+  ServerConfig config;
+  config.fleet.push_back({});
+  config.fleet[0].id = "a";
+  config.fleet[0].model = "viscous";
+  config.fleet[0].command_timeout = 0.2;
+  LockedTransport transport;
+  ServerLoop loop(config, transport);
+  loop.world().SpawnFleet(0.0);
+  std::thread sim([&] { loop.Run(); });
+  auto timeouts = [&] {
+    std::lock_guard<std::mutex> l(transport.mu);
+    return transport.EventsOf(EventKind::kCommandTimeout).size();
+  };
+  loop.Post({TorqueCommand{"a", 0.5, TorqueSource::kRequest}, RequestOrigin{}});
+  loop.Post({PauseCommand{}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 2; }));
+  std::this_thread::sleep_for(400ms);  // paused for twice the timeout
+  loop.Post({StepCommand{5}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 3; }));
+  EXPECT_EQ(timeouts(), 0u);
+  // Running: the watchdog fires after 0.2 s without a command.
+  loop.Post({ResumeCommand{}, RequestOrigin{}});
+  EXPECT_TRUE(WaitFor([&] { return timeouts() == 1; }));
+  loop.Stop();
+  sim.join();
+}
+
+// Deadlines count from Run, not from construction: sleighd spawns its fleet and starts DDS in
+// between. Before the fix the 300 ms gap alone counted as 29 missed ticks.
+TEST(ServerLoop, TimeBeforeRunIsNotMissed) {
+  ServerConfig config;
+  LockedTransport transport;
+  ServerLoop loop(config, transport);
+  std::this_thread::sleep_for(300ms);
+  std::thread sim([&] { loop.Run(); });
+  ASSERT_TRUE(WaitFor([&] { return transport.Clock().tick >= 20; }));
+  loop.Stop();
+  sim.join();
+  // A loaded 2-core machine may make the loop miss a real deadline or two; 29 would be the gap.
+  EXPECT_LE(transport.Clock().missed_ticks, 3u);
+}
+
 }  // namespace
 }  // namespace sleigh::server

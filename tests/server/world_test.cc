@@ -3,8 +3,13 @@
 // fail-safes, fault isolation, catalogue changes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <deque>
 #include <limits>
+#include <memory>
+#include <optional>
 
 #include "core/world.h"
 #include "fake_transport.h"
@@ -26,9 +31,37 @@ InstanceSpec Spec(const std::string& id, const std::string& model) {
   return s;
 }
 
+// A planner the test runs by hand: keeps the requests and plans the oldest when told, handing
+// the outcome to the world as ServerLoop does.
+class ManualPlanner : public Planner {
+ public:
+  void Submit(uint64_t ticket, PlanRequest request) override { jobs.emplace_back(ticket, std::move(request)); }
+  void FinishOne(World& world, double wall_now) {
+    ASSERT_FALSE(jobs.empty());
+    auto [ticket, request] = std::move(jobs.front());
+    jobs.pop_front();
+    world.Handle({PlanDone{std::make_shared<PlanOutcome>(RunPlan(ticket, request))}, std::nullopt}, wall_now);
+  }
+  std::deque<std::pair<uint64_t, PlanRequest>> jobs;
+};
+
 class WorldTest : public ::testing::Test {
  protected:
   WorldTest() : world_(config_, transport_) {}
+
+  // Handles a command as a request without expecting a reply yet; returns its seq.
+  uint64_t Send(Command command) {
+    RequestOrigin origin;
+    origin.seq = ++seq_;
+    world_.Handle({std::move(command), origin}, wall_);
+    return seq_;
+  }
+  // The reply to request `seq`, if there is one.
+  std::optional<ReplyData> ReplyTo(uint64_t seq) const {
+    for (const auto& r : transport_.replies)
+      if (r.origin.seq == seq) return r.data;
+    return std::nullopt;
+  }
 
   // Handles a command as a request and returns the reply.
   ReplyData Request(Command command) {
@@ -82,7 +115,7 @@ TEST_F(WorldTest, BadSpawnsGetTypedErrorsAndChangeNothing) {
   ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());
   Ticks(3);
   const std::vector<double> before = StateOf("a");
-  const size_t catalogue_changes = transport_.catalogue.size();
+  const size_t catalogue_changes = transport_.instance_publishes;
 
   auto expect = [&](InstanceSpec spec, ErrorCode code, const std::string& names) {
     const ReplyData r = Request(SpawnCommand{std::move(spec)});
@@ -122,7 +155,7 @@ TEST_F(WorldTest, BadSpawnsGetTypedErrorsAndChangeNothing) {
   expect(strong_goal, ErrorCode::kTorqueLimit, "limit");
 
   EXPECT_EQ(world_.fleet().Ids(), std::vector<std::string>{"a"});
-  EXPECT_EQ(transport_.catalogue.size(), catalogue_changes);
+  EXPECT_EQ(transport_.instance_publishes, catalogue_changes);  // not one entry re-published
   EXPECT_EQ(StateOf("a"), before);
   EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 13u);
 }
@@ -214,6 +247,50 @@ TEST_F(WorldTest, ServerSideControllerRunsInsideTheRightHandSide) {
   for (int i = 0; i < model->nx(); ++i) EXPECT_NEAR(got[i], offline.state()[i], 1e-12) << i;
   EXPECT_NEAR(transport_.StatesOf("a").back().tau, 2.0 * std::sin(1.0), 1e-12);
   EXPECT_EQ(transport_.controller_status.size(), 10u);  // every status_decimation = 10 ticks
+}
+
+// The instance's torque limit holds for server-side closed-loop controllers too: the Kresling
+// well switch's PD law (K_p = 400) asks for 565 N m from the default state. The applied torque
+// is saturated inside the right-hand side, State.tau shows the applied value and one
+// torque_saturated event says so. Under the default 100 N m the saturated PD cannot push the
+// shape over the barrier (it stalls at alpha ~ 1.8, well 1 is 1.88, the target 0.47; measured:
+// it needs about 240 N m); with a limit of 300 N m it switches in about 3 s, as unsaturated.
+TEST_F(WorldTest, ClosedLoopTorqueIsSaturatedAtTheLimit) {
+  control::WellGoal well;
+  well.well = 0;
+  // min_at_limit: published states at the limit (the stalled one sits there, the strong one
+  // crosses it in a few ticks).
+  auto run = [&](const std::string& id, std::optional<double> limit, size_t min_at_limit) {
+    InstanceSpec spec = Spec(id, "kresling");
+    spec.goal = well;
+    spec.torque_limit = limit;
+    EXPECT_TRUE(Request(SpawnCommand{spec}).result.ok());
+    double peak = 0.0;
+    size_t at_limit = 0;
+    for (int k = 0; k < 1000 && !Get(id).ControllerStatus().converged; ++k) {  // 10 s
+      Ticks(1);
+      const double tau = transport_.StatesOf(id).back().tau;
+      peak = std::max(peak, std::abs(tau));
+      at_limit += std::abs(tau) == Get(id).torque_limit();
+    }
+    EXPECT_EQ(peak, Get(id).torque_limit()) << id;  // exactly the limit, never above
+    EXPECT_GE(at_limit, min_at_limit) << id;
+    return Get(id).ControllerStatus().converged;
+  };
+  EXPECT_FALSE(run("weak", std::nullopt, 900));  // default limit 100 N m: stalled at the limit
+  EXPECT_EQ(Get("weak").status(), InstanceStatus::kRunning);
+  EXPECT_TRUE(run("strong", 300.0, 1));
+  const auto saturated = transport_.EventsOf(EventKind::kTorqueSaturated);
+  ASSERT_EQ(saturated.size(), 2u);  // once per instance, not once per tick
+  EXPECT_EQ(saturated[0].id, "weak");
+  EXPECT_EQ(saturated[0].severity, Severity::kWarning);
+  EXPECT_NE(saturated[0].text.find("100 N m"), std::string::npos) << saturated[0].text;
+  EXPECT_EQ(saturated[1].id, "strong");
+  // A new goal re-arms the report: back to well 1 saturates again.
+  well.well = 1;
+  ASSERT_TRUE(Request(GoalCommand{"strong", well}).result.ok());
+  Ticks(100);
+  EXPECT_EQ(transport_.EventsOf(EventKind::kTorqueSaturated).size(), 3u);
 }
 
 // One instance that cannot integrate goes to FAULT with CVODE's reason; the other steps on
@@ -316,6 +393,35 @@ TEST_F(WorldTest, SetParamsValidatesAndKeepsTheState) {
   EXPECT_NEAR(Get("a").time(), 11 * kDt, 1e-12);
 }
 
+// The scaled set (eps, K, ...) can be given at spawn; set merges into the physical set the
+// instance holds, so a scaled name there is refused with a message that says what set takes
+// (it used to fail with "params.I_c: cannot be combined with the scaled parameter 'eps'").
+TEST_F(WorldTest, SetParamsRefusesScaledNamesAndSaysWhy) {
+  InstanceSpec scaled = Spec("r", "passive_rotor");
+  scaled.params = {{"eps", 0.2}, {"K", 1.1}};
+  ASSERT_TRUE(Request(SpawnCommand{scaled}).result.ok());
+  const models::ParamMap spawned = transport_.catalogue["r"].params;
+  EXPECT_NEAR(spawned.at("m_r"), 0.2, 1e-12);  // eps m, m = 1
+  for (const models::ParamMap& p : {models::ParamMap{{"eps", 0.3}}, models::ParamMap{{"K", 1.2}, {"b", 1.0}}}) {
+    const ReplyData r = Request(SetParamsCommand{"r", p});
+    EXPECT_EQ(r.result.code, ErrorCode::kInvalidParameter);
+    EXPECT_NE(r.result.message.find("scaled parameters (eps, K, m) are accepted at spawn only; set takes the "
+                                    "physical names m_c, I_c, m_r, I_r, a, b"),
+              std::string::npos)
+        << r.result.message;
+  }
+  EXPECT_EQ(transport_.catalogue["r"].params, spawned);
+  // The physical names work, b (in both sets) too.
+  ASSERT_TRUE(Request(SetParamsCommand{"r", {{"m_r", 0.3}, {"b", 1.5}}}).result.ok());
+  EXPECT_EQ(transport_.catalogue["r"].params.at("m_r"), 0.3);
+  EXPECT_EQ(transport_.catalogue["r"].params.at("b"), 1.5);
+  // elastic_rotor's scaled set has a name of its own (l).
+  ASSERT_TRUE(Request(SpawnCommand{Spec("e", "elastic_rotor")}).result.ok());
+  const ReplyData l = Request(SetParamsCommand{"e", {{"l", 0.5}}});
+  EXPECT_EQ(l.result.code, ErrorCode::kInvalidParameter);
+  EXPECT_EQ(l.result.message.rfind("params.l: scaled parameters (eps, K, m, l)", 0), 0u) << l.result.message;
+}
+
 TEST_F(WorldTest, ResetReturnsToTheInitialState) {
   InstanceSpec spec = Spec("a", "chaplygin");
   ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
@@ -350,6 +456,166 @@ TEST_F(WorldTest, GoalNoneStopsTheController) {
   Ticks(1);
   EXPECT_EQ(transport_.StatesOf("a").back().tau, 0.0);
   EXPECT_EQ(Request(GoalCommand{"nobody", control::NoGoal{}}).result.code, ErrorCode::kUnknownInstance);
+}
+
+// With a planner, a goal is applied when its plan is back. Meanwhile the instance keeps stepping
+// in its previous mode, later commands for it wait and then apply in their order, and other
+// instances are not held up.
+TEST_F(WorldTest, APlannedGoalAppliesWhenItsPlanIsBackAndLaterCommandsWait) {
+  ManualPlanner planner;
+  world_.SetPlanner(&planner);
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());  // no goal: at once
+  ASSERT_TRUE(Request(SpawnCommand{Spec("b", "viscous")}).result.ok());
+  EXPECT_TRUE(planner.jobs.empty());
+
+  const uint64_t goal = Send(GoalCommand{"a", control::PeriodicGoal{{2.0, 1.0}}});
+  const uint64_t torque_a = Send(TorqueCommand{"a", 0.3, TorqueSource::kRequest});
+  EXPECT_FALSE(ReplyTo(goal));
+  EXPECT_FALSE(ReplyTo(torque_a));  // waits behind the plan
+  ASSERT_EQ(planner.jobs.size(), 1u);
+  EXPECT_TRUE(Request(TorqueCommand{"b", 0.2, TorqueSource::kRequest}).result.ok());  // b is not held up
+  Ticks(5);
+  EXPECT_EQ(Get("a").mode(), ControlMode::kNone);  // the previous mode until the plan is back
+  EXPECT_NEAR(Get("a").time(), 5 * kDt, 1e-12);     // and it steps on
+  EXPECT_EQ(transport_.StatesOf("a").back().seq, 5u);
+
+  planner.FinishOne(world_, wall_);
+  ASSERT_TRUE(ReplyTo(goal));
+  EXPECT_TRUE(ReplyTo(goal)->result.ok());
+  EXPECT_EQ(ReplyTo(goal)->tick, 5u);  // replied when applied
+  ASSERT_TRUE(ReplyTo(torque_a));       // then the torque that waited
+  EXPECT_TRUE(ReplyTo(torque_a)->result.ok());
+  EXPECT_EQ(Get("a").mode(), ControlMode::kExternal);
+  ASSERT_EQ(transport_.EventsOf(EventKind::kGoalSet).size(), 1u);
+  ASSERT_EQ(transport_.EventsOf(EventKind::kGoalCancelled).size(), 1u);
+  EXPECT_LT(transport_.EventsOf(EventKind::kGoalSet)[0].seq, transport_.EventsOf(EventKind::kGoalCancelled)[0].seq);
+}
+
+// A spawn with a goal enters the fleet when its plan is back; its id is reserved meanwhile (a
+// second spawn of it waits and then is a duplicate; generated ids skip it).
+TEST_F(WorldTest, APlannedSpawnReservesItsId) {
+  ManualPlanner planner;
+  world_.SetPlanner(&planner);
+  InstanceSpec periodic = Spec("s", "viscous");
+  periodic.goal = control::PeriodicGoal{{2.0, 1.0}};
+  const uint64_t first = Send(SpawnCommand{periodic});
+  InstanceSpec unnamed = periodic;
+  unnamed.id.clear();
+  const uint64_t second = Send(SpawnCommand{unnamed});  // viscous-1, planned too
+  const uint64_t again = Send(SpawnCommand{periodic});  // waits behind "s"
+  EXPECT_EQ(Request(SpawnCommand{Spec("", "viscous")}).id, "viscous-2");  // viscous-1 is reserved
+  EXPECT_EQ(Request(ListCommand{}).ids, std::vector<std::string>{"viscous-2"});
+  EXPECT_FALSE(ReplyTo(first) || ReplyTo(second) || ReplyTo(again));
+  Ticks(3);
+  planner.FinishOne(world_, wall_);
+  ASSERT_TRUE(ReplyTo(first));
+  EXPECT_EQ(ReplyTo(first)->id, "s");
+  EXPECT_NEAR(Get("s").time(), 3 * kDt, 1e-12);  // starts now, in its initial state
+  EXPECT_EQ(StateOf("s"), models::InitialState(Get("s").model(), {}));
+  EXPECT_EQ(transport_.catalogue["s"].spawned_at, 3 * kDt);
+  EXPECT_EQ(Get("s").mode(), ControlMode::kPeriodic);
+  ASSERT_TRUE(ReplyTo(again));
+  EXPECT_EQ(ReplyTo(again)->result.code, ErrorCode::kDuplicateId);
+  planner.FinishOne(world_, wall_);
+  EXPECT_EQ(ReplyTo(second)->id, "viscous-1");
+  EXPECT_EQ(Request(ListCommand{}).ids, (std::vector<std::string>{"viscous-2", "s", "viscous-1"}));
+}
+
+// A plan that fails is a typed error when it is back, and the instance keeps what it had.
+TEST_F(WorldTest, AFailedPlanChangesNothing) {
+  InstanceSpec spec = Spec("a", "one_link");
+  spec.goal = control::PeriodicGoal{{0.5, 1.0}};
+  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
+  ManualPlanner planner;
+  world_.SetPlanner(&planner);
+  control::PathGoal path;
+  path.path = control::LinePath{};
+  const uint64_t goal = Send(GoalCommand{"a", path});  // path goals: viscous only
+  planner.FinishOne(world_, wall_);
+  ASSERT_TRUE(ReplyTo(goal));
+  EXPECT_EQ(ReplyTo(goal)->result.code, ErrorCode::kInvalidGoal);
+  EXPECT_NE(ReplyTo(goal)->result.message.find("viscous"), std::string::npos) << ReplyTo(goal)->result.message;
+  EXPECT_EQ(Get("a").mode(), ControlMode::kPeriodic);
+  EXPECT_TRUE(Get("a").has_controller());
+  EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 1u);
+}
+
+// Parameters of an instance with a goal change together with the goal's new plan.
+TEST_F(WorldTest, APlannedParameterChangeAppliesWithItsPlan) {
+  InstanceSpec spec = Spec("a", "viscous");
+  control::SpeedHeadingGoal speed;
+  speed.speed = 0.2;
+  spec.goal = speed;
+  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
+  ManualPlanner planner;
+  world_.SetPlanner(&planner);
+  const uint64_t set = Send(SetParamsCommand{"a", {{"c", 1.0}}});
+  EXPECT_FALSE(ReplyTo(set));
+  EXPECT_EQ(transport_.catalogue["a"].params.at("c"), 0.5);
+  ASSERT_EQ(planner.jobs.size(), 1u);
+  EXPECT_EQ(planner.jobs.front().second.params.at("c"), 1.0);  // planned for the new parameters
+  Ticks(2);
+  planner.FinishOne(world_, wall_);
+  ASSERT_TRUE(ReplyTo(set));
+  EXPECT_TRUE(ReplyTo(set)->result.ok());
+  EXPECT_EQ(transport_.catalogue["a"].params.at("c"), 1.0);
+  EXPECT_EQ(Get("a").mode(), ControlMode::kSpeedHeading);
+  EXPECT_TRUE(Get("a").has_controller());
+}
+
+// Reset keeps the goal and does not solve a shooting plan again: the copy of the controller as
+// planned restarts (the plan took 0.34 s here; a reset, milliseconds), with the plan's amplitude.
+TEST_F(WorldTest, ResetReusesAShootingPlan) {
+  InstanceSpec spec = Spec("k", "compliant");
+  control::SpeedHeadingGoal speed;  // Shooting.SpeedGoalOnTheCompliantSleigh's goal
+  speed.speed = 0.5;
+  speed.Omega = 1.5;
+  spec.goal = speed;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
+  const double plan_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_EQ(Get("k").ControllerStatus().method, "shooting");
+  const double planned_A = Get("k").ControllerStatus().A;
+  Ticks(2000);  // 20 s
+  EXPECT_NE(Get("k").ControllerStatus().A, planned_A);  // the outer loop has adjusted it
+  const auto t1 = Clock::now();
+  ASSERT_TRUE(Request(ResetCommand{"k", {}}).result.ok());
+  const double reset_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
+  // Re-planning would take as long as planning did; a copy takes a small part of it, whatever
+  // the load of the machine.
+  EXPECT_LT(reset_seconds, plan_seconds / 10.0) << reset_seconds << " s vs " << plan_seconds << " s";
+  EXPECT_EQ(Get("k").ControllerStatus().method, "shooting");
+  EXPECT_EQ(Get("k").ControllerStatus().A, planned_A);
+  EXPECT_EQ(Get("k").mode(), ControlMode::kSpeedHeading);
+  EXPECT_EQ(StateOf("k"), models::InitialState(Get("k").model(), {}));
+}
+
+// True when `s` is well-formed UTF-8 (no cut sequence).
+bool ValidUtf8(const std::string& s) {
+  for (size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return false;
+    for (size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return false;
+    i += n;
+  }
+  return true;
+}
+
+// Event texts are cut to the IDL bound (255 bytes) on a character boundary. Here the cut at
+// byte 252 falls inside a two-byte character: "BAD_REQUEST: " (13) + 238 'a' ends at 251.
+TEST_F(WorldTest, LongEventTextsAreCutOnACharacterBoundary) {
+  std::string message(238, 'a');
+  for (int i = 0; i < 20; ++i) message += "\xc3\xa9";  // U+00E9
+  world_.Handle({InvalidCommand{ErrorCode::kBadRequest, message}, std::nullopt}, wall_);
+  const auto rejected = transport_.EventsOf(EventKind::kCommandRejected);
+  ASSERT_EQ(rejected.size(), 1u);
+  const std::string& text = rejected[0].text;
+  EXPECT_LE(text.size(), 255u);
+  EXPECT_TRUE(ValidUtf8(text)) << text;
+  EXPECT_EQ(text, "BAD_REQUEST: " + std::string(238, 'a') + "...");
 }
 
 TEST_F(WorldTest, SpawnFleetNamesTheBadEntry) {

@@ -9,6 +9,7 @@
 #include "sleigh.h"
 #include "sleigh/control/goal.h"
 #include "sleigh/models/params.h"
+#include "sleigh/protocol/text.h"
 
 namespace sleigh::wire {
 
@@ -27,9 +28,9 @@ void ToWire(const control::Goal& goal, WireGoal* out);
 control::Goal FromWire(const sleigh_GoalSpec& spec);
 
 // NUL-terminated copy into a bounded IDL string of `capacity` bytes (the bound + 1); longer
-// text is cut.
+// text is cut on a UTF-8 character boundary.
 inline void CopyBounded(char* out, size_t capacity, const std::string& text) {
-  const size_t n = text.size() < capacity - 1 ? text.size() : capacity - 1;
+  const size_t n = protocol::Utf8PrefixLength(text, capacity - 1);
   std::memcpy(out, text.data(), n);
   out[n] = '\0';
 }
@@ -39,9 +40,10 @@ void CopyBounded(char (&out)[N], const std::string& text) {
 }
 
 // Name-value pairs: a ParamMap to storage for a NamedValues sequence (at most 32 entries are
-// sent; the caller checks the size), and back (a name given twice throws std::invalid_argument).
+// sent; the caller checks the size), and back. A name given twice throws std::invalid_argument
+// naming the list and the name ("params.m: given twice"); `list` is the request field.
 std::vector<sleigh_NamedValue> ToWire(const models::ParamMap& values);
-models::ParamMap FromWire(const sleigh_NamedValues& values);
+models::ParamMap FromWire(const sleigh_NamedValues& values, const std::string& list);
 inline sleigh_NamedValues View(std::vector<sleigh_NamedValue>& storage) {
   return {static_cast<uint32_t>(storage.size()), static_cast<uint32_t>(storage.size()), storage.data(), false};
 }
