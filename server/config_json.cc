@@ -100,9 +100,9 @@ InstanceSpec ParseInstance(const json& j, const std::string& field) {
   If(j, field, "max_steps", [&](const json& v, const std::string& f) { s.max_steps = Integer(v, f); });
   If(j, field, "goal", [&](const json& v, const std::string& f) {
     try {
-      s.goal = cli::ParseGoal(String(v, f));
+      s.goal = cli::ParseGoal(String(v, f), f);  // messages begin with the field, e.g. "fleet[1].goal"
     } catch (const std::exception& e) {  // UsageError or ParameterError, one line
-      Fail(f, e.what());
+      throw ConfigError(e.what());
     }
   });
   return s;

@@ -21,7 +21,7 @@ expect_error missing-file "cannot be read" --config "$dir/nope.json"
 echo '{"fleet": [{"model": "viscous"}, {"model": "viscous", "params": {"m": -1}}]}' > "$dir/bad.json"
 expect_error bad-param "fleet[1].params.m: must be > 0, got -1" --config "$dir/bad.json"
 echo '{"rate_hz": 100, "fleet": [{"model": "viscous", "goal": "speed:v=fast"}]}' > "$dir/goal.json"
-expect_error bad-goal "fleet[0].goal:" --config "$dir/goal.json"
+expect_error bad-goal "fleet[0].goal speed v: 'fast' is not a number" --config "$dir/goal.json"
 echo '{"rtf": 2, "fleet": [{"id": "a", "model": "chaplygin"}]}' > "$dir/ok.json"
 out=$(env -u CYCLONEDDS_URI "$sleighd" --config "$dir/ok.json" --print-config 2>&1) || { echo "FAIL print-config: $out"; fail=1; }
 echo "$out" | grep -q "rtf 2" || { echo "FAIL print-config rtf: $out"; fail=1; }

@@ -58,6 +58,9 @@ TEST(ConfigJson, ErrorsNameTheField) {
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "hovercraft"}]})").rfind("fleet[0].model: unknown model 'hovercraft'", 0), 0u);
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "init": {"q": 1}}]})").rfind("fleet[0].init.q:", 0), 0u);
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "speed:v=-1"}]})").rfind("fleet[0].goal:", 0), 0u);
+  // A config has no command line: its grammar errors name the field, never sleighctl's --goal.
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "speed:w=1"}]})").rfind("fleet[0].goal speed:", 0), 0u);
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "orbit"}]})").find("--goal"), std::string::npos);
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "chaplygin", "goal": "periodic:A=1,Omega=1"}]})"),
             "fleet[0].goal: model 'chaplygin' has no actuator");
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a", "model": "viscous"}, {"id": "a", "model": "viscous"}]})"),
