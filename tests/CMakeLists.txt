@@ -5,8 +5,14 @@
 include(GoogleTest)
 
 # Every DDS test gets its own DDS domain (ctest -j runs them in parallel; at most
-# MaxAutoParticipantIndex processes per domain). Domains 100.. are the test suite's; 0 is the demo's.
-set(SLEIGH_NEXT_TEST_DOMAIN 100 CACHE INTERNAL "")
+# MaxAutoParticipantIndex processes per domain), counting up from 100; 0 is the demo's. Two
+# checkouts testing at once on one machine must not share domains: give the second another base,
+# e.g. SLEIGH_TEST_DOMAIN_BASE=150 bash tests/run.sh (Cyclone allows domain ids up to 232).
+if(DEFINED ENV{SLEIGH_TEST_DOMAIN_BASE})
+  set(SLEIGH_NEXT_TEST_DOMAIN $ENV{SLEIGH_TEST_DOMAIN_BASE} CACHE INTERNAL "")
+else()
+  set(SLEIGH_NEXT_TEST_DOMAIN 100 CACHE INTERNAL "")
+endif()
 function(sleigh_take_domain out)
   set(${out} ${SLEIGH_NEXT_TEST_DOMAIN} PARENT_SCOPE)
   math(EXPR next "${SLEIGH_NEXT_TEST_DOMAIN} + 1")
