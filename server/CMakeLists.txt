@@ -9,6 +9,7 @@ add_library(sleigh_server_core STATIC
   core/planner.cc
   core/fleet.cc
   core/world.cc
+  core/barrier.cc
   core/scheduler.cc
   core/server_loop.cc
 )

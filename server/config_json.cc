@@ -110,6 +110,13 @@ InstanceSpec ParseInstance(const json& j, const std::string& field) {
 
 }  // namespace
 
+protocol::TimeMode TimeModeOf(const std::string& text, const std::string& field) {
+  if (text == "realtime") return protocol::TimeMode::kRealtime;
+  if (text == "lockstep") return protocol::TimeMode::kLockstep;
+  if (text == "synchronous") return protocol::TimeMode::kSynchronous;
+  Fail(field, "must be realtime, lockstep or synchronous, got '" + text + "'");
+}
+
 ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
   json j;
   try {
@@ -117,13 +124,15 @@ ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
   } catch (const json::parse_error& e) {
     throw ConfigError(std::string("not valid JSON: ") + e.what());
   }
-  RequireObject(j, "", {"name", "rate_hz", "rtf", "as_fast_as_possible", "paused", "state_decimation",
-                        "status_decimation", "capacity", "defaults", "dds", "fleet"});
+  RequireObject(j, "", {"name", "rate_hz", "rtf", "as_fast_as_possible", "time_mode", "lockstep_timeout", "paused",
+                        "state_decimation", "status_decimation", "capacity", "defaults", "dds", "fleet"});
   ServerConfig c;
   If(j, "", "name", [&](const json& v, const std::string& f) { c.name = String(v, f); });
   If(j, "", "rate_hz", [&](const json& v, const std::string& f) { c.rate_hz = Number(v, f); });
   If(j, "", "rtf", [&](const json& v, const std::string& f) { c.rtf = Number(v, f); });
   If(j, "", "as_fast_as_possible", [&](const json& v, const std::string& f) { c.as_fast_as_possible = Boolean(v, f); });
+  If(j, "", "time_mode", [&](const json& v, const std::string& f) { c.time_mode = TimeModeOf(String(v, f), f); });
+  If(j, "", "lockstep_timeout", [&](const json& v, const std::string& f) { c.lockstep_timeout = Number(v, f); });
   If(j, "", "paused", [&](const json& v, const std::string& f) { c.start_paused = Boolean(v, f); });
   If(j, "", "state_decimation", [&](const json& v, const std::string& f) { c.state_decimation = Int(v, f); });
   If(j, "", "status_decimation", [&](const json& v, const std::string& f) { c.status_decimation = Int(v, f); });

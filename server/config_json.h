@@ -3,6 +3,7 @@
 //
 //   {
 //     "name": "sleighd", "rate_hz": 100, "rtf": 1, "as_fast_as_possible": false, "paused": false,
+//     "time_mode": "realtime", "lockstep_timeout": 5,
 //     "state_decimation": 1, "status_decimation": 10, "capacity": 10000,
 //     "defaults": {"torque_limit": 100, "command_timeout": 0, "rtol": 1e-8, "atol": 1e-10, "max_steps": 100000},
 //     "dds": {"domain": 0, "config": "cyclonedds-loopback.xml"},
@@ -33,6 +34,8 @@ class ConfigError : public std::runtime_error {
 ServerConfig LoadConfig(const std::string& path);
 // `base_dir` resolves a relative dds.config.
 ServerConfig ParseConfig(const std::string& json_text, const std::string& base_dir);
+// "realtime", "lockstep" or "synchronous"; ConfigError naming `field` otherwise.
+protocol::TimeMode TimeModeOf(const std::string& text, const std::string& field);
 // Builds every fleet entry once (without starting anything) so that a bad one is reported at load.
 void CheckFleet(const ServerConfig& config);
 

@@ -34,6 +34,9 @@ options:
                       validated at load, errors name the field
   --domain N          DDS domain id (default 0, or the config's dds.domain)
   --name NAME         server name on the wire (default sleighd)
+  --time-mode MODE    realtime | lockstep | synchronous (default: the config's time_mode,
+                      else realtime); lockstep ticks on step requests, synchronous as soon as
+                      every registered controller answered (README, "Lockstep")
   --log-level LEVEL   trace | debug | info | warn | error | off (default info)
   --print-config      print the effective fleet and settings, then exit
   -h, --help
@@ -49,6 +52,7 @@ struct Options {
   std::string config_path;
   int domain = -1;
   std::string name;
+  std::string time_mode;  // empty: the config's
   std::string log_level = "info";
   bool print_config = false;
 };
@@ -73,6 +77,7 @@ Options ParseArgs(int argc, char** argv) {
       if (v.empty() || *end != '\0' || d < 0 || d > 230) throw UsageError("--domain must be an integer in 0..230");
       o.domain = static_cast<int>(d);
     } else if (a == "--name") o.name = value();
+    else if (a == "--time-mode") o.time_mode = value();
     else if (a == "--log-level") o.log_level = value();
     else if (a == "--print-config") o.print_config = true;
     else throw UsageError("unknown option '" + a + "' (try --help)");
@@ -83,9 +88,9 @@ Options ParseArgs(int argc, char** argv) {
 }
 
 void PrintConfig(const sleigh::server::ServerConfig& c) {
-  std::printf("name %s, domain %d, %g Hz, rtf %g%s%s, state every %d ticks\n", c.name.c_str(), c.domain, c.rate_hz,
-              c.rtf, c.as_fast_as_possible ? ", as fast as possible" : "", c.start_paused ? ", paused" : "",
-              c.state_decimation);
+  std::printf("name %s, domain %d, %g Hz, rtf %g, %s%s, state every %d ticks\n", c.name.c_str(), c.domain, c.rate_hz,
+              c.rtf, c.as_fast_as_possible ? "as fast as possible" : sleigh::protocol::ToString(c.time_mode),
+              c.start_paused ? ", paused" : "", c.state_decimation);
   for (const auto& s : c.fleet)
     std::printf("  %-12s %-14s goal %s\n", s.id.c_str(), s.model.c_str(), sleigh::control::GoalKind(s.goal).c_str());
 }
@@ -149,6 +154,7 @@ int Serve(int argc, char** argv) {
     }
     if (options.domain >= 0) config.domain = options.domain;
     if (!options.name.empty()) config.name = options.name;
+    if (!options.time_mode.empty()) config.time_mode = server::TimeModeOf(options.time_mode, "--time-mode");
     server::Validate(config);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "sleighd: error: %s\n", e.what());

@@ -152,9 +152,11 @@ void Rate(Context& c, cli::ArgScanner& args) {
     else if (a == "--rtf") r.rtf = ParseAnyNumber(a, args.Value(a));
     else if (a == "--realtime") r.mode = client::TimeMode::kRealtime;
     else if (a == "--afap") r.mode = client::TimeMode::kAsFastAsPossible;
+    else if (a == "--lockstep") r.mode = client::TimeMode::kLockstep;
+    else if (a == "--synchronous") r.mode = client::TimeMode::kSynchronous;
     else throw cli::UsageError("rate: unknown option '" + a + "'");
   }
-  if (!any) throw cli::UsageError("rate needs --hz HZ, --rtf R, --realtime or --afap");
+  if (!any) throw cli::UsageError("rate needs --hz HZ, --rtf R, --realtime, --afap, --lockstep or --synchronous");
   c.Client().SetRate(r);
 }
 

@@ -31,8 +31,9 @@ commands:
   reset ID [--init k=v[,k=v]]
   set ID --param k=v[,k=v]       change parameters at run time (physical names; a scaled
                                  set such as eps,K is taken by spawn only)
-  pause | resume | step N        world control (step: paused only; prints the tick reached)
-  rate [--hz HZ] [--rtf R] [--realtime|--afap]
+  pause | resume | step N        world control (step: paused, lockstep or synchronous only;
+                                 prints the tick reached)
+  rate [--hz HZ] [--rtf R] [--realtime|--afap|--lockstep|--synchronous]
   events [--count N] [--duration S]   the last 64 events, then new ones
   controller ID|--all [--count N] [--duration S]
                                  what the server-side controllers report (plan, measured speed, errors)

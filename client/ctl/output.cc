@@ -148,6 +148,8 @@ std::string ServerJson(const client::ServerInfo& s) {
   j["lateness_p99"] = JsonNum(s.lateness_p99);
   j["load"] = JsonNum(s.load);
   j["models"] = s.models;
+  j["time_mode"] = protocol::ToString(s.time_mode);
+  j["controllers"] = s.controllers;
   return Dump(j);
 }
 

@@ -3,7 +3,7 @@
 // (control::MakeController), and commands the torque over sleigh/torque.
 //
 //   sleigh-speed-controller --id ID [--goal speed:v=0.2[,heading=0]] [--domain N] [--lease S]
-//                           [--duration S] [--report S]
+//                           [--duration S] [--report S] [--lockstep] [--record FILE] [--until-seq N]
 //
 // Loop: every State sample of the instance (one per server tick) -> Update(t, x) at the tick
 // boundary -> tau = Torque(t + dt/2, x) -> TorqueCommand answering that sample. The server holds
@@ -12,6 +12,14 @@
 // result matches the server-side controller (continuous inside the right-hand side) closely.
 // dt is taken from consecutive samples. Every --report seconds (wall) a JSON line with the
 // controller's status goes to stdout. SIGINT/SIGTERM: stop (the server then zeroes the torque).
+//
+// --lockstep registers this process as the instance's lockstep controller (after its torque
+// writer exists), so that a lockstep or synchronous world waits for its answers; it unregisters
+// on the way out. A state seen again (the server re-publishes unanswered states) is answered
+// again with the same torque, without feeding the law twice. --record FILE writes every new
+// state it answered as one line of hexadecimal floats (%a: exact, so two runs can be compared
+// byte for byte): seq t x = [q; v] tau lambda energy, then the torque it answered with. --until-seq N: stop after answering
+// the state with seq N.
 #include <signal.h>
 
 #include <atomic>
@@ -19,6 +27,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <string>
 
 #include "cli/args.h"
@@ -40,6 +49,20 @@ std::string Json(double v) {
   return buf;
 }
 
+// One state as exact hexadecimal floats, for byte-for-byte comparisons of runs.
+std::string Record(const sleigh::client::State& s, double answer) {
+  std::string line = std::to_string(s.seq);
+  auto add = [&](double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, " %a", v);
+    line += buf;
+  };
+  add(s.t);
+  for (double v : s.x) add(v);
+  for (double v : {s.tau, s.lambda, s.energy, answer}) add(v);
+  return line;
+}
+
 std::chrono::steady_clock::duration Seconds(double s) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
 }
@@ -52,6 +75,9 @@ int main(int argc, char** argv) {
   std::string id, goal_text = "speed:v=0.2";
   client::ClientOptions options;
   double lease = 0.5, duration_s = -1.0, report = 1.0;
+  bool lockstep = false;
+  std::string record_path;
+  long until_seq = -1;
   try {
     cli::ArgScanner args(argc, argv, 1);
     while (!args.done()) {
@@ -62,6 +88,9 @@ int main(int argc, char** argv) {
       else if (a == "--lease") lease = cli::ParseNumber(a, args.Value(a));
       else if (a == "--duration") duration_s = cli::ParseNumber(a, args.Value(a));
       else if (a == "--report") report = cli::ParseNumber(a, args.Value(a));
+      else if (a == "--lockstep") lockstep = true;
+      else if (a == "--record") record_path = args.Value(a);
+      else if (a == "--until-seq") until_seq = cli::ParseCount(a, args.Value(a));
       else throw cli::UsageError("unknown option '" + a + "'");
     }
     if (id.empty()) throw cli::UsageError("--id ID is required");
@@ -85,9 +114,31 @@ int main(int argc, char** argv) {
     const auto model = models::MakeModel(info->model, info->params);
     auto states = c.SubscribeState(id);
     auto torque = c.MakeTorqueWriter(id, lease);
+    std::ofstream record;
+    if (!record_path.empty()) {
+      record.open(record_path);
+      if (!record) throw cli::UsageError("--record: cannot write '" + record_path + "'");
+    }
+    if (lockstep) c.RegisterController(id);
+    // Unregisters however the loop is left (a killed process is dropped after its lease instead).
+    struct Unregister {
+      client::Client& c;
+      const std::string& id;
+      bool on;
+      ~Unregister() {
+        if (!on) return;
+        try {
+          c.UnregisterController(id);
+        } catch (const std::exception&) {  // the server may be gone; nothing to undo then
+        }
+      }
+    } unregister{c, id, lockstep};
     std::unique_ptr<control::Controller> controller;
     double last_t = std::nan("");
     double dt = 0.0;
+    bool answered_any = false;
+    uint64_t last_seq = 0;
+    double last_tau = 0.0;
     const auto start = steady_clock::now();
     auto next_report = start;
     while (!g_stop) {
@@ -98,11 +149,21 @@ int main(int argc, char** argv) {
         continue;
       }
       if (s->status != client::InstanceStatus::kRunning) throw std::runtime_error("instance '" + id + "' is in FAULT");
+      if (answered_any && s->seq == last_seq) {  // re-published: the barrier lost our answer or the state
+        torque->Send(last_tau, s->seq);
+        continue;
+      }
+      if (answered_any && s->seq < last_seq) continue;  // an old sample
       if (!controller) controller = control::MakeController(*model, goal, s->t);
       if (std::isfinite(last_t) && s->t > last_t) dt = s->t - last_t;
       last_t = s->t;
       controller->Update(s->t, s->x.data());
-      torque->Send(controller->Torque(s->t + 0.5 * dt, s->x.data()), s->seq);
+      last_tau = controller->Torque(s->t + 0.5 * dt, s->x.data());
+      torque->Send(last_tau, s->seq);
+      answered_any = true;
+      last_seq = s->seq;
+      if (record.is_open()) record << Record(*s, last_tau) << '\n';
+      if (until_seq >= 0 && s->seq >= static_cast<uint64_t>(until_seq)) break;
       if (report > 0.0 && steady_clock::now() >= next_report) {
         next_report += Seconds(report);
         const control::ControllerStatus st = controller->Status();

@@ -479,6 +479,22 @@ void Client::Torque(const std::string& id, double tau) {
   impl_->Call(b);
 }
 
+void Client::RegisterController(const std::string& id) {
+  CheckId(id);
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_REGISTER_CONTROLLER;
+  wire::CopyBounded(b._u.register_controller, id);
+  impl_->Call(b);
+}
+
+void Client::UnregisterController(const std::string& id) {
+  CheckId(id);
+  sleigh_RequestBody b{};
+  b._d = sleigh_OP_UNREGISTER_CONTROLLER;
+  wire::CopyBounded(b._u.unregister_controller, id);
+  impl_->Call(b);
+}
+
 std::vector<std::string> Client::List() {
   sleigh_RequestBody b{};
   b._d = sleigh_OP_LIST;

@@ -122,6 +122,8 @@ ServerInfo FromWire(const sleigh_ServerInfo& s) {
   out.lateness_p99 = s.lateness_p99;
   out.load = s.load;
   out.models = Names(s.models);
+  out.time_mode = static_cast<TimeMode>(s.time_mode);
+  out.controllers = s.controllers;
   return out;
 }
 

@@ -22,10 +22,19 @@ struct ListCommand {};
 // Where a torque command came from: a request (held until changed) or the sleigh/torque
 // topic (also zeroed when its writer's liveliness lapses).
 enum class TorqueSource { kRequest, kTopic };
-struct TorqueCommand { std::string id; double tau = 0.0; TorqueSource source = TorqueSource::kRequest; };
+struct TorqueCommand {
+  std::string id;
+  double tau = 0.0;  // [N m]
+  TorqueSource source = TorqueSource::kRequest;
+  uint64_t answers = 0;  // the State.seq this command answers (0: none); the lockstep barrier counts it
+};
 struct GoalCommand { std::string id; control::Goal goal; };
 // The last sleigh/torque writer of an instance went away (liveliness lapsed or deleted).
 struct TorqueWriterLost { std::string id; };
+
+// Lockstep: the world's ticks wait for this instance's controller (barrier.h).
+struct RegisterControllerCommand { std::string id; };
+struct UnregisterControllerCommand { std::string id; };
 
 // World control (handled by the loop's scheduler).
 struct PauseCommand {};
@@ -47,7 +56,8 @@ struct PlanDone { std::shared_ptr<PlanOutcome> outcome; };
 
 using Command = std::variant<SpawnCommand, KillCommand, ResetCommand, SetParamsCommand, ListCommand,
                              TorqueCommand, GoalCommand, TorqueWriterLost, PauseCommand, ResumeCommand,
-                             StepCommand, SetRateCommand, InvalidCommand, PlanDone>;
+                             StepCommand, SetRateCommand, InvalidCommand, PlanDone, RegisterControllerCommand,
+                             UnregisterControllerCommand>;
 
 // A command and, for requests, where the reply goes.
 struct Envelope {

@@ -15,6 +15,11 @@ void Validate(const ServerConfig& c) {
   models::RequirePositive("rate_hz", c.rate_hz);
   if (c.rate_hz > 10000.0) throw ParameterError("rate_hz", "must be <= 10000");
   models::RequirePositive("rtf", c.rtf);
+  models::RequireNonNegative("lockstep_timeout", c.lockstep_timeout);
+  if (c.time_mode == protocol::TimeMode::kKeep || c.time_mode == protocol::TimeMode::kAsFastAsPossible)
+    throw ParameterError("time_mode", "must be realtime, lockstep or synchronous (as_fast_as_possible is its own flag)");
+  if (c.as_fast_as_possible && c.time_mode != protocol::TimeMode::kRealtime)
+    throw ParameterError("as_fast_as_possible", "cannot be combined with a lockstep time_mode");
   if (c.state_decimation < 1) throw ParameterError("state_decimation", "must be >= 1");
   if (c.status_decimation < 1) throw ParameterError("status_decimation", "must be >= 1");
   if (c.capacity < 1) throw ParameterError("capacity", "must be >= 1");

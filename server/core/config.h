@@ -8,6 +8,7 @@
 
 #include "sleigh/control/goal.h"
 #include "sleigh/models/params.h"
+#include "sleigh/protocol/codes.h"
 #include "sleigh/sim/integrator.h"
 
 namespace sleigh::server {
@@ -38,6 +39,12 @@ struct ServerConfig {
   double rate_hz = 100.0;        // [1/s] wall tick rate
   double rtf = 1.0;              // real-time factor: sim dt per tick = rtf / rate_hz
   bool as_fast_as_possible = false;
+  // kRealtime (as_fast_as_possible says which pace), kLockstep (ticks only on step requests) or
+  // kSynchronous (a tick as soon as every registered controller answered); see barrier.h.
+  protocol::TimeMode time_mode = protocol::TimeMode::kRealtime;
+  // [s] wall: a registered lockstep controller that has not answered for this long is dropped
+  // (one that dies is dropped earlier, after its torque writer's lease). 0 = never.
+  double lockstep_timeout = 5.0;
   bool start_paused = false;
   int state_decimation = 1;      // publish each instance's state every N ticks
   int status_decimation = 10;    // publish controller status every N ticks

@@ -13,19 +13,16 @@ Scheduler::Scheduler(double rate_hz, double rtf, bool as_fast_as_possible, bool 
 
 double Scheduler::NextTickAt() const {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (paused_) return pending_steps_ > 0 ? -kInf : kInf;
-  if (afap_) return -kInf;
+  if (paused_ || gate_ == protocol::TimeMode::kLockstep) return pending_steps_ > 0 ? -kInf : kInf;
+  if (afap_ || gated()) return -kInf;
   return Deadline();
 }
 
 double Scheduler::BeginTick(double now) {
   tick_start_ = now;
   ++ticks_;
-  if (paused_) {
-    if (pending_steps_ > 0) --pending_steps_;
-    return dt();
-  }
-  if (afap_) return dt();
+  if (pending_steps_ > 0) --pending_steps_;
+  if (paused_ || afap_ || gated()) return dt();
   const double period = 1.0 / rate_hz_;
   double late = now - Deadline();
   if (late >= period) {
@@ -74,6 +71,24 @@ void Scheduler::SetAsFastAsPossible(bool on, double now) {
     k_ = 0;
   }
   afap_ = on;
+}
+
+void Scheduler::SetMode(protocol::TimeMode mode, double now) {
+  using protocol::TimeMode;
+  if (mode == TimeMode::kKeep) return;
+  const bool was_gated = gated();
+  if (mode == TimeMode::kLockstep || mode == TimeMode::kSynchronous) {
+    gate_ = mode;
+    afap_ = false;
+    return;
+  }
+  gate_ = TimeMode::kRealtime;
+  if (was_gated) {
+    base_ = now;
+    k_ = 0;
+    afap_ = false;
+  }
+  SetAsFastAsPossible(mode == TimeMode::kAsFastAsPossible, now);
 }
 
 double Scheduler::LatenessPercentile(double p) const {

@@ -8,12 +8,19 @@
 // shows the lag). Lateness = start - deadline of each executed real-time tick.
 // As fast as possible: a tick is always due; nothing is late or missed.
 // Paused: no tick is due, except the ticks requested by Step, which run back to back.
-// Start, Resume, a rate change and leaving as-fast-as-possible restart the deadline grid at `now`.
+// Lockstep and synchronous (gated) modes: no wall deadlines. A lockstep tick is due when a step
+// is pending; a synchronous tick whenever the world is not paused (or a step is pending). The
+// loop runs a due gated tick only when the lockstep barrier (barrier.h) is complete.
+// Start, Resume, a rate change and leaving as-fast-as-possible or a gated mode restart the
+// deadline grid at `now`. Steps still pending when a gated world goes back to real time are
+// taken by the next ticks (so their requests are answered).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+
+#include "sleigh/protocol/codes.h"
 
 namespace sleigh::server {
 
@@ -37,12 +44,18 @@ class Scheduler {
   void SetRate(double rate_hz, double now);
   void SetRtf(double rtf) { rtf_ = rtf; }
   void SetAsFastAsPossible(bool on, double now);
+  // kRealtime, kAsFastAsPossible, kLockstep or kSynchronous (kKeep: no change).
+  void SetMode(protocol::TimeMode mode, double now);
 
   double rate_hz() const { return rate_hz_; }
   double rtf() const { return rtf_; }
   double dt() const { return rtf_ / rate_hz_; }
   bool paused() const { return paused_; }
   bool as_fast_as_possible() const { return afap_; }
+  bool gated() const { return gate_ != protocol::TimeMode::kRealtime; }
+  protocol::TimeMode mode() const {
+    return gated() ? gate_ : afap_ ? protocol::TimeMode::kAsFastAsPossible : protocol::TimeMode::kRealtime;
+  }
   uint64_t pending_steps() const { return pending_steps_; }
   uint64_t ticks() const { return ticks_; }
   uint64_t missed_ticks() const { return missed_; }
@@ -60,6 +73,7 @@ class Scheduler {
   double rate_hz_;
   double rtf_;
   bool afap_;
+  protocol::TimeMode gate_ = protocol::TimeMode::kRealtime;  // kLockstep, kSynchronous: gated
   bool paused_;
   double base_;          // [s] wall time of grid index 0
   uint64_t k_ = 0;       // grid index of the next real-time tick

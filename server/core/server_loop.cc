@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sleigh::server {
 namespace {
 
 constexpr double kServerInfoPeriod = 1.0;  // [s] wall
+constexpr double kNever = std::numeric_limits<double>::infinity();
 constexpr uint64_t kMaxStep = 1000000;     // ticks in one step request
+// [s] wall: how long a gated tick waits for its controllers before the unanswered states are
+// published again (a lost best-effort sample must not stall the barrier until its timeout).
+constexpr double kRepublishPeriod = 0.1;
 
 bool IsWorldControl(const Command& c) {
   return std::holds_alternative<PauseCommand>(c) || std::holds_alternative<ResumeCommand>(c) ||
@@ -24,6 +29,9 @@ ServerLoop::ServerLoop(const ServerConfig& config, Transport& transport)
         Post({PlanDone{std::make_shared<PlanOutcome>(std::move(outcome))}, std::nullopt});
       }) {
   world_.SetPlanner(&planner_);
+  // Lockstep modes from the config (realtime keeps config.as_fast_as_possible as constructed).
+  if (config.time_mode == TimeMode::kLockstep || config.time_mode == TimeMode::kSynchronous)
+    scheduler_.SetMode(config.time_mode, 0.0);
 }
 
 double ServerLoop::Now() const {
@@ -46,6 +54,19 @@ void ServerLoop::Stop() {
   wake_.notify_one();
 }
 
+double ServerLoop::TickDueAt() const {
+  const double due = scheduler_.NextTickAt();
+  if (!scheduler_.gated() || due == kNever) return due;
+  return GatedTickReady() ? due : kNever;
+}
+
+bool ServerLoop::GatedTickReady() const {
+  // Synchronous with nobody registered: nothing to wait for, and nothing to drive the clock
+  // either; only step requests tick (as in lockstep).
+  const bool released = scheduler_.pending_steps() > 0 || !world_.barrier().empty();
+  return released && world_.BarrierComplete() && world_.plans_pending() == 0;
+}
+
 void ServerLoop::Run() {
   // Deadlines count from now, not from construction: spawning the fleet and starting DDS in
   // between are not missed ticks.
@@ -54,13 +75,15 @@ void ServerLoop::Run() {
               world_.config().name + " started with " + std::to_string(world_.fleet().size()) + " instances",
               Now());
   double next_info = 0.0;
+  double next_republish = Now() + kRepublishPeriod;
   std::deque<Envelope> batch;
   for (;;) {
     {
       std::unique_lock<std::mutex> lock(mu_);
       for (;;) {
         if (stop_ || !queue_.empty()) break;
-        const double due = std::min(scheduler_.NextTickAt(), next_info);
+        const double waiting = scheduler_.gated() && !world_.BarrierComplete() ? next_republish : kNever;
+        const double due = std::min({TickDueAt(), next_info, waiting});
         const double now = Now();
         if (due <= now) break;
         wake_.wait_until(lock, start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -74,17 +97,25 @@ void ServerLoop::Run() {
     batch.clear();
 
     const double now = Now();
-    if (scheduler_.NextTickAt() <= now) {
+    if (TickDueAt() <= now) {
+      // In lockstep only simulated time counts: the wall time spent waiting for controllers and
+      // steps is not a command timeout.
+      if (scheduler_.gated()) world_.RestartWatchdogs(now);
       const double dt = scheduler_.BeginTick(now);
       world_.Tick(dt, now);
       scheduler_.EndTick(Now());
       PublishClock(now);
+      next_republish = now + kRepublishPeriod;
       // Step requests are answered when their last tick has run.
       auto done = [&](const auto& s) { return s.first <= world_.tick(); };
       for (const auto& s : step_replies_)
         if (done(s)) world_.Reply(s.second, ReplyData{});
       step_replies_.erase(std::remove_if(step_replies_.begin(), step_replies_.end(), done), step_replies_.end());
       world_.transport().Flush();
+    } else if (scheduler_.gated() && !world_.BarrierComplete() && now >= next_republish) {
+      world_.LockstepWait(now, world_.config().lockstep_timeout);
+      world_.transport().Flush();
+      next_republish = now + kRepublishPeriod;
     }
     if (now >= next_info) {
       PublishServerInfo(now);
@@ -113,8 +144,10 @@ void ServerLoop::WorldControl(const Envelope& envelope, double now) {
     scheduler_.Resume(now);
     what = "resumed";
   } else if (const auto* c = std::get_if<StepCommand>(&command)) {
-    if (!scheduler_.paused()) {
-      world_.Reject(envelope.origin, "", {ErrorCode::kBadRequest, "step: the world is running; pause first"}, now);
+    if (!scheduler_.paused() && !scheduler_.gated()) {
+      world_.Reject(envelope.origin, "",
+                    {ErrorCode::kBadRequest, "step: the world is running in real time; pause first (or use lockstep)"},
+                    now);
       return;
     }
     if (c->ticks < 1 || c->ticks > kMaxStep) {
@@ -143,9 +176,12 @@ void ServerLoop::WorldControl(const Envelope& envelope, double now) {
     }
     if (c->rate_hz > 0.0) scheduler_.SetRate(c->rate_hz, now);
     if (c->rtf > 0.0) scheduler_.SetRtf(c->rtf);
-    if (c->mode != TimeMode::kKeep) scheduler_.SetAsFastAsPossible(c->mode == TimeMode::kAsFastAsPossible, now);
+    if (c->mode != TimeMode::kKeep) {
+      if (scheduler_.gated()) world_.RestartWatchdogs(now);
+      scheduler_.SetMode(c->mode, now);
+    }
     what = "rate " + models::FormatValue(scheduler_.rate_hz()) + " Hz, rtf " + models::FormatValue(scheduler_.rtf()) +
-           (scheduler_.as_fast_as_possible() ? ", as fast as possible" : ", real time");
+           ", " + protocol::ToString(scheduler_.mode());
   }
   world_.Emit(Severity::kInfo, EventKind::kWorldChanged, ErrorCode::kOk, "", what, now);
   PublishClock(now);
@@ -182,6 +218,8 @@ void ServerLoop::PublishServerInfo(double now) {
   s.lateness_p99 = scheduler_.LatenessPercentile(0.99);
   s.load = scheduler_.TakeLoad(now);
   for (const auto& info : models::Catalogue()) s.models.push_back(info.id);
+  s.time_mode = scheduler_.mode();
+  s.controllers = static_cast<int>(world_.barrier().size());
   world_.transport().PublishServerInfo(s);
 }
 

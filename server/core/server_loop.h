@@ -41,6 +41,10 @@ class ServerLoop {
  private:
   void Dispatch(const Envelope& envelope, double now);
   void WorldControl(const Envelope& envelope, double now);
+  // When the next tick may start: the scheduler's time, except that a gated (lockstep) tick also
+  // needs its barrier complete and no plan in flight; +inf until then.
+  double TickDueAt() const;
+  bool GatedTickReady() const;
   void PublishClock(double now);
   void PublishServerInfo(double now);
 

@@ -134,6 +134,8 @@ struct ServerSnapshot {
   double lateness_p99 = 0.0;  // [s]
   double load = 0.0;          // busy fraction of the wall time
   std::vector<std::string> models;
+  TimeMode time_mode = TimeMode::kRealtime;  // realtime, as fast as possible, lockstep, synchronous
+  int controllers = 0;        // registered lockstep controllers
 };
 
 }  // namespace sleigh::server

@@ -22,6 +22,8 @@ struct TargetOf {
   std::string operator()(const TorqueCommand& c) const { return c.id; }
   std::string operator()(const GoalCommand& c) const { return c.id; }
   std::string operator()(const TorqueWriterLost& c) const { return c.id; }
+  std::string operator()(const RegisterControllerCommand& c) const { return c.id; }
+  std::string operator()(const UnregisterControllerCommand& c) const { return c.id; }
   template <class Other>
   std::string operator()(const Other&) const { return ""; }
 };
@@ -278,6 +280,7 @@ std::optional<ReplyData> World::Apply(const Envelope& envelope, double wall_now)
     return Spawn(c->spec, envelope.origin, wall_now, /*in_place=*/false);
   } else if (const auto* c = std::get_if<KillCommand>(&command)) {
     Require(c->id);
+    LeaveBarrier(c->id, EventKind::kControllerUnregistered, "instance killed", wall_now);
     fleet_.Remove(c->id);
     transport_.RemoveInstance(c->id);
     Emit(Severity::kInfo, EventKind::kKilled, ErrorCode::kOk, c->id, "killed", wall_now);
@@ -292,6 +295,9 @@ std::optional<ReplyData> World::Apply(const Envelope& envelope, double wall_now)
     reply.ids = fleet_.Ids();
   } else if (const auto* c = std::get_if<TorqueCommand>(&command)) {
     Instance& instance = Require(c->id);
+    // Before the checks: a rejected torque still answers (barrier.h), so a fleet in lockstep does
+    // not stall on one bad value; the instance keeps its torque and the rejection is an event.
+    barrier_.Answer(c->id, c->answers, tick_, wall_now);
     const ControlMode before = instance.mode();
     if (instance.CommandTorque(c->tau, c->source, wall_now))
       Emit(Severity::kInfo, EventKind::kGoalCancelled, ErrorCode::kOk, c->id,
@@ -307,6 +313,19 @@ std::optional<ReplyData> World::Apply(const Envelope& envelope, double wall_now)
     if (instance != nullptr && instance->LoseTorqueWriter())
       Emit(Severity::kWarning, EventKind::kTorqueWriterLost, ErrorCode::kOk, c->id,
            "torque writer lost (liveliness lapsed or writer gone): zero torque", wall_now);
+    LeaveBarrier(c->id, EventKind::kControllerDropped, "its torque writer's liveliness lapsed", wall_now);
+  } else if (const auto* c = std::get_if<RegisterControllerCommand>(&command)) {
+    Instance& instance = Require(c->id);
+    if (!instance.Snapshot().actuated)
+      throw CommandError(ErrorCode::kNotActuated, "id: '" + c->id + "' has no actuator to control");
+    if (barrier_.Register(c->id, wall_now))  // again: already registered, nothing changes
+      Emit(Severity::kInfo, EventKind::kControllerRegistered, ErrorCode::kOk, c->id,
+           "lockstep controller registered (" + std::to_string(barrier_.size()) + " in the barrier)", wall_now);
+  } else if (const auto* c = std::get_if<UnregisterControllerCommand>(&command)) {
+    Require(c->id);
+    if (!barrier_.Registered(c->id))
+      throw CommandError(ErrorCode::kBadRequest, "id: '" + c->id + "' has no registered controller");
+    LeaveBarrier(c->id, EventKind::kControllerUnregistered, "unregistered", wall_now);
   } else if (const auto* c = std::get_if<InvalidCommand>(&command)) {
     throw CommandError(c->code, c->message);
   } else {
@@ -337,6 +356,7 @@ void World::Tick(double dt, double wall_now) {
   }
   sim_time_ = t_to;
   ++tick_;
+  barrier_.Restart(wall_now);
   const bool states = tick_ % static_cast<uint64_t>(config_.state_decimation) == 0;
   const bool statuses = tick_ % static_cast<uint64_t>(config_.status_decimation) == 0;
   for (const auto& instance : fleet_.instances()) {
@@ -345,6 +365,26 @@ void World::Tick(double dt, double wall_now) {
     if (statuses && instance->has_controller())
       transport_.PublishControllerStatus(instance->id(), sim_time_, instance->ControllerStatus());
   }
+}
+
+void World::LeaveBarrier(const std::string& id, EventKind kind, const std::string& why, double wall_now) {
+  if (!barrier_.Unregister(id)) return;
+  Emit(kind == EventKind::kControllerDropped ? Severity::kWarning : Severity::kInfo, kind, ErrorCode::kOk, id,
+       "lockstep controller left the barrier: " + why + " (" + std::to_string(barrier_.size()) + " left)", wall_now);
+}
+
+void World::LockstepWait(double wall_now, double timeout) {
+  for (const std::string& id : barrier_.Expire(tick_, wall_now, timeout)) {
+    // Its streamed torque is zeroed as if its writer were lost (a held torque request stays).
+    Instance* instance = fleet_.Find(id);
+    const bool zeroed = instance != nullptr && instance->LoseTorqueWriter();
+    Emit(Severity::kWarning, EventKind::kControllerDropped, ErrorCode::kOk, id,
+         "lockstep controller dropped: no answer to tick " + std::to_string(tick_) + " within " +
+             models::FormatValue(timeout) + " s" + (zeroed ? "; zero torque" : ""),
+         wall_now);
+  }
+  for (const std::string& id : barrier_.Unanswered(tick_))
+    if (Instance* instance = fleet_.Find(id)) transport_.PublishState(instance->View(tick_));
 }
 
 void World::RestartWatchdogs(double wall_now) {

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "barrier.h"
 #include "commands.h"
 #include "config.h"
 #include "fleet.h"
@@ -64,6 +65,15 @@ class World {
   // When the world moves again after a pause (resume, or a step): watchdogs count from now.
   void RestartWatchdogs(double wall_now);
 
+  // Lockstep. Every registered controller has answered the states of the current tick.
+  bool BarrierComplete() const { return barrier_.Complete(tick_); }
+  const Barrier& barrier() const { return barrier_; }
+  // While a gated tick waits for its controllers: re-publishes the state of every instance whose
+  // controller has not answered (a best-effort sample can be lost; controllers answer a repeated
+  // state again, harmlessly), and drops the controllers silent for more than `timeout` [s] wall
+  // (0 = never) with EV_CONTROLLER_DROPPED and zero torque.
+  void LockstepWait(double wall_now, double timeout);
+
   uint64_t tick() const { return tick_; }
   double sim_time() const { return sim_time_; }
   const Fleet& fleet() const { return fleet_; }
@@ -103,11 +113,14 @@ class World {
   void GoalSet(Instance& instance, double wall_now);
   Instance& Require(const std::string& id);
   void Publish(Instance& instance);  // catalogue entry + current state
+  // Takes `id` out of the barrier (if registered) with an event of `kind` saying `why`.
+  void LeaveBarrier(const std::string& id, EventKind kind, const std::string& why, double wall_now);
 
   ServerConfig config_;
   Transport& transport_;
   Planner* planner_ = nullptr;
   Fleet fleet_;
+  Barrier barrier_;  // lockstep controllers, by instance
   uint64_t tick_ = 0;
   double sim_time_ = 0.0;  // [s]
   uint64_t event_seq_ = 0;

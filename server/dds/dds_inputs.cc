@@ -69,6 +69,17 @@ DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post pos
   if (subscriber_ < 0) throw std::runtime_error("cannot create subscriber: " + wire::DdsError(subscriber_));
   request_ = MakeReader(participant, subscriber_, Topic::kRequest, &sleigh_Request_desc);
   torque_ = MakeReader(participant, subscriber_, Topic::kTorque, &sleigh_TorqueCommand_desc);
+  // Two ways to learn that a torque writer is gone, because one alone was seen to miss: the
+  // instance turning NOT_ALIVE (an invalid sample, taken below) and the reader's
+  // liveliness-changed status, which names the writer (last_publication_handle). Observed on
+  // 0.10.2 under load: a writer killed with SIGKILL lapsed without any NOT_ALIVE sample in about
+  // one run in eight; the status reported it every time. Both post TorqueWriterLost; the core
+  // takes the second as a no-op.
+  dds_listener_t* listener = dds_create_listener(this);
+  dds_lset_liveliness_changed(listener, &DdsInputs::OnLivelinessChanged);
+  const dds_return_t set = dds_set_listener(torque_, listener);
+  dds_delete_listener(listener);
+  if (set < 0) throw std::runtime_error("cannot listen to torque writer liveliness: " + wire::DdsError(set));
   goal_ = MakeReader(participant, subscriber_, Topic::kGoal, &sleigh_Goal_desc);
   waitset_ = dds_create_waitset(participant);
   guard_ = dds_create_guardcondition(participant);
@@ -84,6 +95,7 @@ DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post pos
 
 DdsInputs::~DdsInputs() {
   Stop();
+  dds_set_listener(torque_, nullptr);  // no callback into a half-destroyed object
   dds_delete(waitset_);
   dds_delete(guard_);
   dds_delete(subscriber_);
@@ -147,12 +159,40 @@ void DdsInputs::TakeTorque() {
   TakeAll<sleigh_TorqueCommand>(torque_, [&](const sleigh_TorqueCommand& t, const dds_sample_info_t& info) {
     if (info.valid_data) {
       PostGuarded("torque command", std::nullopt, [&] { return FromWire(t); });
-    } else if (info.instance_state != DDS_IST_ALIVE) {
+      std::lock_guard<std::mutex> lock(writers_mu_);
+      writer_ids_[info.publication_handle].insert(t.id);
+    }
+    // A writer that lapses while its last sample is still unread marks that sample, not a new
+    // invalid one: the loss can come with valid data too.
+    if (info.instance_state != DDS_IST_ALIVE) {
       spdlog::debug("torque writer of '{}' gone ({})", t.id,
                     info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "disposed" : "no writers");
       PostGuarded("torque writer loss", std::nullopt, [&] { return Envelope{TorqueWriterLost{t.id}, std::nullopt}; });
     }
   });
+}
+
+void DdsInputs::OnLivelinessChanged(dds_entity_t, const dds_liveliness_changed_status_t status, void* self) {
+  if (status.not_alive_count_change > 0 || status.alive_count_change < 0)
+    static_cast<DdsInputs*>(self)->WriterNotAlive(status.last_publication_handle);
+}
+
+void DdsInputs::WriterNotAlive(dds_instance_handle_t writer) {
+  std::set<std::string> ids;
+  {
+    std::lock_guard<std::mutex> lock(writers_mu_);
+    const auto it = writer_ids_.find(writer);
+    if (it == writer_ids_.end()) return;
+    ids = std::move(it->second);
+    writer_ids_.erase(it);  // if it comes back and writes again, it is tracked again
+    // An instance another live writer still drives has not lost its torque writer.
+    for (const auto& [other, written] : writer_ids_)
+      for (const std::string& id : written) ids.erase(id);
+  }
+  for (const std::string& id : ids) {
+    spdlog::debug("torque writer of '{}' not alive (liveliness status)", id);
+    PostGuarded("torque writer loss", std::nullopt, [&] { return Envelope{TorqueWriterLost{id}, std::nullopt}; });
+  }
 }
 
 void DdsInputs::TakeGoals() {

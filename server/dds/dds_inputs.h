@@ -15,7 +15,10 @@
 #include <dds/dds.h>
 
 #include <functional>
+#include <map>
+#include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -46,6 +49,9 @@ class DdsInputs {
   // Posts what `make` returns; an exception becomes an INTERNAL InvalidCommand for `origin`.
   template <class Make>
   void PostGuarded(const char* what, const std::optional<RequestOrigin>& origin, Make make);
+  // Cyclone's listener thread: a torque writer's liveliness changed.
+  static void OnLivelinessChanged(dds_entity_t reader, const dds_liveliness_changed_status_t status, void* self);
+  void WriterNotAlive(dds_instance_handle_t writer);
 
   std::string server_;
   Post post_;
@@ -54,6 +60,11 @@ class DdsInputs {
   dds_entity_t request_ = 0, torque_ = 0, goal_ = 0;
   dds_entity_t waitset_ = 0, guard_ = 0;
   std::thread thread_;
+  // Which instances each torque writer (publication handle) has written: when its liveliness
+  // lapses, those instances lose their torque writer. Filled by the input thread, read by the
+  // listener thread.
+  std::mutex writers_mu_;
+  std::map<dds_instance_handle_t, std::set<std::string>> writer_ids_;
 };
 
 }  // namespace sleigh::server::dds

@@ -23,6 +23,8 @@ static_assert(static_cast<int>(EventKind::kTorqueSaturated) == sleigh_EV_TORQUE_
 static_assert(static_cast<int>(EventKind::kTorqueWriterLost) == sleigh_EV_TORQUE_WRITER_LOST);
 static_assert(static_cast<int>(Severity::kError) == sleigh_SEV_ERROR);
 static_assert(static_cast<int>(TimeMode::kAsFastAsPossible) == sleigh_TIME_AS_FAST_AS_POSSIBLE);
+static_assert(static_cast<int>(TimeMode::kSynchronous) == sleigh_TIME_SYNCHRONOUS);
+static_assert(static_cast<int>(EventKind::kControllerDropped) == sleigh_EV_CONTROLLER_DROPPED);
 
 std::optional<double> Optional(double v) { return std::isnan(v) ? std::nullopt : std::optional<double>(v); }
 
@@ -60,12 +62,14 @@ Command Translate(const sleigh_RequestBody& body) {
     case sleigh_OP_RESUME: return ResumeCommand{};
     case sleigh_OP_STEP: return StepCommand{body._u.step};
     case sleigh_OP_SET_RATE:
-      if (body._u.rate.mode > sleigh_TIME_AS_FAST_AS_POSSIBLE)
+      if (body._u.rate.mode > sleigh_TIME_SYNCHRONOUS)
         throw std::invalid_argument("rate: unknown time mode " + std::to_string(body._u.rate.mode));
       return SetRateCommand{body._u.rate.rate_hz, body._u.rate.rtf, static_cast<TimeMode>(body._u.rate.mode)};
     case sleigh_OP_LIST: return ListCommand{};
     case sleigh_OP_TORQUE: return TorqueCommand{body._u.torque.id, body._u.torque.tau, TorqueSource::kRequest};
     case sleigh_OP_SET_GOAL: return GoalCommand{body._u.goal.id, wire::FromWire(body._u.goal.goal)};
+    case sleigh_OP_REGISTER_CONTROLLER: return RegisterControllerCommand{body._u.register_controller};
+    case sleigh_OP_UNREGISTER_CONTROLLER: return UnregisterControllerCommand{body._u.unregister_controller};
   }
   throw std::invalid_argument("unknown op " + std::to_string(body._d));
 }
@@ -92,7 +96,7 @@ Envelope FromWire(const sleigh_Request& request) {
 }
 
 Envelope FromWire(const sleigh_TorqueCommand& torque) {
-  return {TorqueCommand{torque.id, torque.tau, TorqueSource::kTopic}, std::nullopt};
+  return {TorqueCommand{torque.id, torque.tau, TorqueSource::kTopic, torque.answers}, std::nullopt};
 }
 
 Envelope FromWire(const sleigh_Goal& goal) {
@@ -221,6 +225,8 @@ void ToWire(const ServerSnapshot& in, ServerInfoBuffer* out) {
   s.lateness_p99 = in.lateness_p99;
   s.load = in.load;
   s.models = Names(in.models, 64, &out->models);
+  s.time_mode = static_cast<sleigh_TimeMode>(in.time_mode);
+  s.controllers = static_cast<uint32_t>(in.controllers);
 }
 
 void ToWire(const RequestOrigin& origin, const ReplyData& in, const std::string& server, ReplyBuffer* out) {

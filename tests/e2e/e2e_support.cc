@@ -8,7 +8,7 @@ namespace sleigh::testing {
 
 Sleighd::Sleighd(const std::string& config_json) : config_(config_json) {
   process_ = std::make_unique<Process>(std::vector<std::string>{
-      Bin("sleighd"), "--config", config_.path(), "--domain", std::to_string(TestDomain()), "--log-level", "info"});
+      Bin("sleighd"), "--config", config_.path(), "--domain", std::to_string(TestDomain()), "--log-level", getenv("SLEIGH_E2E_LOG") ? getenv("SLEIGH_E2E_LOG") : "info"});
   // Up when it answers a request (discovery on loopback takes well under a second).
   client::ClientOptions o = TestClientOptions();
   o.timeout = std::chrono::seconds(10);

@@ -58,6 +58,15 @@ TEST(ConfigJson, ErrorsNameTheField) {
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "hovercraft"}]})").rfind("fleet[0].model: unknown model 'hovercraft'", 0), 0u);
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "init": {"q": 1}}]})").rfind("fleet[0].init.q:", 0), 0u);
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "speed:v=-1"}]})").rfind("fleet[0].goal:", 0), 0u);
+  EXPECT_EQ(ErrorOf(R"({"time_mode": "warp"})"), "time_mode: must be realtime, lockstep or synchronous, got 'warp'");
+  EXPECT_EQ(ErrorOf(R"({"time_mode": "lockstep", "as_fast_as_possible": true})"),
+            "as_fast_as_possible: cannot be combined with a lockstep time_mode");
+  EXPECT_EQ(ErrorOf(R"({"lockstep_timeout": -1})").rfind("lockstep_timeout:", 0), 0u);
+  {
+    const ServerConfig c = ParseConfig(R"({"time_mode": "synchronous", "lockstep_timeout": 0})", "/etc/sleigh");
+    EXPECT_EQ(c.time_mode, protocol::TimeMode::kSynchronous);
+    EXPECT_EQ(c.lockstep_timeout, 0.0);
+  }
   // A config has no command line: its grammar errors name the field, never sleighctl's --goal.
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "speed:w=1"}]})").rfind("fleet[0].goal speed:", 0), 0u);
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "orbit"}]})").find("--goal"), std::string::npos);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/scheduler.h"
 
@@ -94,6 +95,50 @@ TEST(Scheduler, LatencyPercentilesAndLoad) {
   EXPECT_NEAR(s.LatenessPercentile(0.5), 0.0001, kEps);
   EXPECT_NEAR(s.LatenessPercentile(0.99), 0.004, kEps);
   EXPECT_NEAR(s.TakeLoad(1.0), 0.2, 1e-9);
+}
+
+TEST(Scheduler, LockstepTicksOnlyOnStepsAndSynchronousWheneverRunning) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  Scheduler s(100.0, 1.0, false, false, 0.0);
+  s.SetMode(protocol::TimeMode::kLockstep, 0.0);
+  EXPECT_TRUE(s.gated());
+  EXPECT_EQ(s.mode(), protocol::TimeMode::kLockstep);
+  EXPECT_EQ(s.NextTickAt(), kInf);  // no wall deadlines
+  s.AddSteps(2);
+  EXPECT_EQ(s.NextTickAt(), -kInf);
+  EXPECT_NEAR(s.BeginTick(50.0), 0.01, kEps);  // dt is still rtf / rate
+  s.BeginTick(50.0);
+  EXPECT_EQ(s.NextTickAt(), kInf);
+  EXPECT_EQ(s.missed_ticks(), 0u);  // however long the wall wait
+
+  s.SetMode(protocol::TimeMode::kSynchronous, 60.0);
+  EXPECT_EQ(s.NextTickAt(), -kInf);  // due; the loop also waits for the barrier
+  s.Pause();
+  EXPECT_EQ(s.NextTickAt(), kInf);
+  s.Resume(61.0);
+
+  // Back to real time: the deadline grid starts at the switch, nothing counts as missed.
+  s.SetMode(protocol::TimeMode::kRealtime, 70.0);
+  EXPECT_FALSE(s.gated());
+  EXPECT_NEAR(s.NextTickAt(), 70.0, kEps);
+  s.BeginTick(70.0);
+  EXPECT_EQ(s.missed_ticks(), 0u);
+  EXPECT_NEAR(s.NextTickAt(), 70.01, kEps);
+  s.SetMode(protocol::TimeMode::kAsFastAsPossible, 71.0);
+  EXPECT_EQ(s.mode(), protocol::TimeMode::kAsFastAsPossible);
+  s.SetMode(protocol::TimeMode::kKeep, 72.0);
+  EXPECT_EQ(s.mode(), protocol::TimeMode::kAsFastAsPossible);
+}
+
+TEST(Scheduler, StepsLeftWhenAGatedWorldGoesBackToRealTimeAreTakenByTheNextTicks) {
+  Scheduler s(100.0, 1.0, false, false, 0.0);
+  s.SetMode(protocol::TimeMode::kLockstep, 0.0);
+  s.AddSteps(3);
+  s.SetMode(protocol::TimeMode::kRealtime, 1.0);
+  s.BeginTick(1.0);
+  s.BeginTick(1.01);
+  s.BeginTick(1.02);
+  EXPECT_EQ(s.pending_steps(), 0u);
 }
 
 }  // namespace

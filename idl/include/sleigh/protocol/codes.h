@@ -67,17 +67,27 @@ enum class EventKind : int {
   kFault,
   kWorldChanged,
   kTorqueSaturated,  // a server-side controller's torque was clipped to the limit (once per controller)
+  kControllerRegistered,    // a lockstep controller joined the barrier
+  kControllerUnregistered,  // it left on request, or its instance went away
+  kControllerDropped,       // liveliness lapsed or no answer within the lockstep timeout
 };
 inline const char* ToString(EventKind kind) {
   static const char* const kNames[] = {
       "server_started",  "server_stopping", "spawned",   "killed",         "reset",
       "params_changed",  "goal_set",        "goal_cancelled", "command_rejected",
-      "torque_writer_lost", "command_timeout", "fault",  "world_changed", "torque_saturated"};
+      "torque_writer_lost", "command_timeout", "fault",  "world_changed", "torque_saturated",
+      "controller_registered", "controller_unregistered", "controller_dropped"};
   const int i = static_cast<int>(kind);
-  return i >= 0 && i <= static_cast<int>(EventKind::kTorqueSaturated) ? kNames[i] : "unknown";
+  return i >= 0 && i <= static_cast<int>(EventKind::kControllerDropped) ? kNames[i] : "unknown";
 }
 
-// How the world's time advances.
-enum class TimeMode : int { kKeep = 0, kRealtime, kAsFastAsPossible };
+// How the world's time advances. kLockstep: only step requests tick; kSynchronous: a tick runs as
+// soon as every registered controller has answered. Both wait for the registered controllers.
+enum class TimeMode : int { kKeep = 0, kRealtime, kAsFastAsPossible, kLockstep, kSynchronous };
+inline const char* ToString(TimeMode mode) {
+  static const char* const kNames[] = {"keep", "realtime", "as_fast_as_possible", "lockstep", "synchronous"};
+  const int i = static_cast<int>(mode);
+  return i >= 0 && i <= static_cast<int>(TimeMode::kSynchronous) ? kNames[i] : "keep";
+}
 
 }  // namespace sleigh::protocol

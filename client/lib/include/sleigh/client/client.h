@@ -142,8 +142,21 @@ class Client {
   std::vector<std::string> List();                 // ids in the server's order
   void Pause();
   void Resume();
-  uint64_t Step(uint64_t ticks);                   // paused world only; returns the tick reached
-  void SetRate(const RateOptions& rate);
+  // Paused, lockstep or synchronous world; returns the tick reached. In lockstep every tick also
+  // waits for the registered controllers: set ClientOptions::timeout for the whole step.
+  uint64_t Step(uint64_t ticks);
+  void SetRate(const RateOptions& rate);  // mode kLockstep / kSynchronous: see "Lockstep" below
+
+  // Lockstep. In TimeMode kLockstep and kSynchronous every tick waits until each registered
+  // controller has answered the last published state of its instance: a TorqueWriter::Send with
+  // answers = that State::seq (a rejected value counts as the answer). Register after creating
+  // the instance's TorqueWriter: a controller that dies is dropped after that writer's lease
+  // (EV_CONTROLLER_DROPPED), one that never answers after the server's lockstep_timeout. While
+  // waiting for a state, call AssertAlive every fraction of the lease: in a barrier the wait can
+  // be as long as the slowest controller. The server publishes an unanswered state again every
+  // 0.1 s (a best-effort sample can be lost); answer it again, with the same torque.
+  void RegisterController(const std::string& id);
+  void UnregisterController(const std::string& id);
 
   // The catalogue as sleigh/instances shows it (transient-local: what any late joiner sees):
   // waits until it holds every id of List(), then returns every alive entry, List() order

@@ -115,6 +115,8 @@ struct ServerInfo {
   double lateness_p99 = 0.0;  // [s]
   double load = 0.0;
   std::vector<std::string> models;
+  TimeMode time_mode = TimeMode::kRealtime;  // kRealtime, kAsFastAsPossible, kLockstep, kSynchronous
+  uint32_t controllers = 0;                  // registered lockstep controllers
 };
 
 // What to spawn. Unset optionals take the server's defaults.
