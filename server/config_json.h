@@ -2,7 +2,7 @@
 // including every fleet entry against the model catalogue, before anything starts.
 //
 //   {
-//     "name": "sleighd", "rate_hz": 100, "rtf": 1, "as_fast_as_possible": false, "paused": false,
+//     "name": "lab", "rate_hz": 100, "rtf": 1, "as_fast_as_possible": false, "paused": false,
 //     "state_decimation": 1, "status_decimation": 10, "capacity": 10000,
 //     "defaults": {"torque_limit": 100, "command_timeout": 0, "rtol": 1e-8, "atol": 1e-10, "max_steps": 100000},
 //     "dds": {"domain": 0, "config": "cyclonedds-loopback.xml"},
@@ -14,7 +14,9 @@
 //   }
 // Every key is optional; unknown keys are errors (they are usually typos). "goal" uses the goal
 // grammar of `sleighctl goal` (client/cli/goal_grammar.h). A relative "dds.config" path is
-// relative to the config file.
+// relative to the config file. "name" must be unique among the servers of a DDS domain (it
+// routes requests and owns catalogue entries); left out (or ""), sleighd uses
+// "sleighd-<host>-<pid>"; --name overrides it.
 #pragma once
 
 #include <stdexcept>

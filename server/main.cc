@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <functional>
 #include <mutex>
@@ -33,7 +34,8 @@ options:
   --config FILE       JSON configuration (fleet, rate, real-time factor, limits, DDS);
                       validated at load, errors name the field
   --domain N          DDS domain id (default 0, or the config's dds.domain)
-  --name NAME         server name on the wire (default sleighd)
+  --name NAME         server name on the wire, unique in the domain (default: the
+                      config's name, else sleighd-<host>-<pid>); at most 31 characters
   --log-level LEVEL   trace | debug | info | warn | error | off (default info)
   --print-config      print the effective fleet and settings, then exit
   -h, --help
@@ -80,6 +82,19 @@ Options ParseArgs(int argc, char** argv) {
   if (spdlog::level::from_str(o.log_level) == spdlog::level::off && o.log_level != "off")
     throw UsageError("--log-level must be trace, debug, info, warn, error or off");
   return o;
+}
+
+// A name no other sleighd on this domain has: several servers share one fleet and are told apart
+// by name (requests carry it, catalogue entries name their server). Host and process id make it
+// unique per host and process; the host part is cut so that the whole fits the wire's 31.
+std::string DefaultServerName() {
+  char host[256] = {0};
+  if (gethostname(host, sizeof host - 1) != 0 || host[0] == '\0') std::strcpy(host, "host");
+  for (char* c = host; *c != '\0'; ++c)
+    if (*c == '.') *c = '\0';  // the short name
+  const std::string pid = std::to_string(getpid());
+  const size_t room = 31 - std::string("sleighd--").size() - pid.size();
+  return "sleighd-" + std::string(host).substr(0, room) + "-" + pid;
 }
 
 void PrintConfig(const sleigh::server::ServerConfig& c) {
@@ -149,6 +164,7 @@ int Serve(int argc, char** argv) {
     }
     if (options.domain >= 0) config.domain = options.domain;
     if (!options.name.empty()) config.name = options.name;
+    if (config.name.empty()) config.name = DefaultServerName();
     server::Validate(config);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "sleighd: error: %s\n", e.what());

@@ -88,7 +88,7 @@ add_test(NAME cli.sleighd COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sleighd_cli_te
 set_tests_properties(cli.sleighd PROPERTIES LABELS cli TIMEOUT 60)
 
 sleigh_add_test(server_core_test
-  SOURCES server/world_test.cc server/scheduler_test.cc server/server_loop_test.cc
+  SOURCES server/world_test.cc server/world_servers_test.cc server/scheduler_test.cc server/server_loop_test.cc
           server/config_json_test.cc
   LIBS sleigh::server_core sleigh_server_config
   LABELS server)

@@ -36,6 +36,9 @@ QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease) {
       dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, depth, DDS_LENGTH_UNLIMITED,
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   };
+  auto catalogue_lease = [&] {
+    dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(kCatalogueLease * 1e9));
+  };
   switch (topic) {
     // Written by the simulation thread every tick (or every status_decimation ticks) for every
     // instance: best-effort, so that no reader (stopped, slow, far) can make a write block.
@@ -49,8 +52,14 @@ QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease) {
       reliable();
       keep_last(1);
       transient_local(1);
-      // kill = dispose; when the server goes away its fleet goes with it (autodispose on).
-      if (writer) dds_qset_writer_data_lifecycle(q, true);
+      if (writer) {
+        // kill = an explicit dispose. Autodispose off: a server giving up an id that another
+        // server also holds (a spawn race, world.h) unregisters it without deleting the other
+        // server's entry. A server that stops or dies still takes its fleet along: its entries
+        // turn NOT_ALIVE_NO_WRITERS (writer deleted, or its lease lapsed).
+        dds_qset_writer_data_lifecycle(q, false);
+        catalogue_lease();
+      }
       break;
     case Topic::kTorque:
       reliable();
@@ -82,6 +91,7 @@ QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease) {
       reliable();
       keep_last(1);
       transient_local(1);
+      if (writer) catalogue_lease();
       break;
   }
   return qos;

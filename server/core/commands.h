@@ -37,6 +37,12 @@ struct SetRateCommand {
   TimeMode mode = TimeMode::kKeep;
 };
 
+// What the catalogue (sleigh/instances) says about an instance of another server: `id` lives on
+// `server`, or (server empty) no longer lives anywhere: killed, or its server's catalogue lease
+// lapsed. Posted by the transport for entries that are not this server's own; the world keeps
+// ids unique across servers with it.
+struct CatalogueEntry { std::string id; std::string server; };
+
 // A request the transport could not translate: replied to and logged as an event.
 struct InvalidCommand { ErrorCode code = ErrorCode::kBadRequest; std::string message; };
 
@@ -47,7 +53,7 @@ struct PlanDone { std::shared_ptr<PlanOutcome> outcome; };
 
 using Command = std::variant<SpawnCommand, KillCommand, ResetCommand, SetParamsCommand, ListCommand,
                              TorqueCommand, GoalCommand, TorqueWriterLost, PauseCommand, ResumeCommand,
-                             StepCommand, SetRateCommand, InvalidCommand, PlanDone>;
+                             StepCommand, SetRateCommand, InvalidCommand, PlanDone, CatalogueEntry>;
 
 // A command and, for requests, where the reply goes.
 struct Envelope {

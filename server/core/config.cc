@@ -11,7 +11,7 @@ namespace sleigh::server {
 using models::ParameterError;
 
 void Validate(const ServerConfig& c) {
-  if (c.name.empty() || c.name.size() > 31) throw ParameterError("name", "must be 1..31 characters");
+  if (c.name.size() > 31) throw ParameterError("name", "must be at most 31 characters (empty: sleighd picks one)");
   models::RequirePositive("rate_hz", c.rate_hz);
   if (c.rate_hz > 10000.0) throw ParameterError("rate_hz", "must be <= 10000");
   models::RequirePositive("rtf", c.rtf);

@@ -34,7 +34,10 @@ struct InstanceDefaults {
 };
 
 struct ServerConfig {
-  std::string name = "sleighd";  // server name on the wire (Clock, Event, ServerInfo), <= 31 chars
+  // Server name on the wire (Clock, Event, ServerInfo, InstanceInfo.server, Request.server),
+  // <= 31 chars; unique among the servers of a domain. Empty: sleighd picks
+  // "sleighd-<host>-<pid>" (DefaultServerName in main.cc).
+  std::string name;
   double rate_hz = 100.0;        // [1/s] wall tick rate
   double rtf = 1.0;              // real-time factor: sim dt per tick = rtf / rate_hz
   bool as_fast_as_possible = false;

@@ -16,6 +16,9 @@ class Transport {
   virtual void PublishInstance(const InstanceSnapshot& instance) = 0;
   // The instance was killed: its catalogue entry, state and controller status go away.
   virtual void RemoveInstance(const std::string& id) = 0;
+  // This server gives up its copy of an id another server also holds (a spawn race): the entry
+  // leaves without a dispose, so the other server's copy stays in the catalogue.
+  virtual void WithdrawInstance(const std::string& id) { RemoveInstance(id); }
   virtual void PublishControllerStatus(const std::string& id, double t,
                                        const control::ControllerStatus& status) = 0;
   virtual void PublishClock(const ClockSample& clock) = 0;

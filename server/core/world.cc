@@ -79,6 +79,44 @@ Instance& World::Require(const std::string& id) {
   return *instance;
 }
 
+void World::RequireNotForeign(const std::string& id) const {
+  const auto it = foreign_.find(id);
+  if (it != foreign_.end())
+    throw CommandError(ErrorCode::kDuplicateId, "id: '" + id + "' is already in the fleet, on server '" + it->second + "'");
+}
+
+void World::Foreign(const CatalogueEntry& entry, double wall_now) {
+  if (entry.server.empty()) {
+    foreign_.erase(entry.id);
+    return;
+  }
+  if (entry.server == config_.name) return;  // our own entry (the transport filters these already)
+  foreign_[entry.id] = entry.server;
+  Instance* mine = fleet_.Find(entry.id);
+  if (mine == nullptr) return;
+  // A race: both servers spawned the id before either saw the other's entry. Each side decides
+  // from the two names alone, so both reach the same verdict without talking to each other.
+  if (config_.name < entry.server) {
+    Publish(*mine);  // ours stays; restate it so the catalogue's newest entry is ours
+    return;
+  }
+  fleet_.Remove(entry.id);
+  transport_.WithdrawInstance(entry.id);
+  Emit(Severity::kWarning, EventKind::kKilled, ErrorCode::kDuplicateId, entry.id,
+       "also spawned on server '" + entry.server + "' at the same moment; the server whose name sorts first keeps it",
+       wall_now);
+}
+
+bool World::ForeignTopicCommand(const Envelope& envelope) const {
+  if (envelope.origin) return false;  // a request addressed to this server: it gets a reply
+  std::string id;
+  if (const auto* c = std::get_if<TorqueCommand>(&envelope.command)) id = c->id;
+  else if (const auto* c = std::get_if<GoalCommand>(&envelope.command)) id = c->id;
+  else if (const auto* c = std::get_if<TorqueWriterLost>(&envelope.command)) id = c->id;
+  else return false;
+  return fleet_.Find(id) == nullptr && foreign_.count(id) > 0;
+}
+
 void World::Publish(Instance& instance) {
   transport_.PublishInstance(instance.Snapshot());
   transport_.PublishState(instance.View(tick_));
@@ -93,12 +131,15 @@ std::optional<ReplyData> World::Spawn(const InstanceSpec& spec, const std::optio
                        "the fleet is full (capacity " + std::to_string(config_.capacity) + ")");
   std::string id = spec.id;
   if (id.empty()) {
-    // "<model>-<n>": the smallest n free in the fleet and not reserved by a spawn being planned.
-    for (size_t n = 1; id.empty() || fleet_.Find(id) != nullptr || waiting_.count(id) > 0; ++n)
+    // "<model>-<n>": the smallest n free in the fleet, not reserved by a spawn being planned and
+    // not held by another server.
+    for (size_t n = 1; id.empty() || fleet_.Find(id) != nullptr || waiting_.count(id) > 0 || foreign_.count(id) > 0;
+         ++n)
       id = spec.model + "-" + std::to_string(n);
   }
   ValidateId(id);
   if (fleet_.Find(id) != nullptr) throw CommandError(ErrorCode::kDuplicateId, "id: '" + id + "' is already in the fleet");
+  RequireNotForeign(id);
   auto instance = std::make_unique<Instance>(id, spec, config_.defaults, sim_time_, wall_now);
   if (!std::holds_alternative<control::NoGoal>(spec.goal)) {
     if (in_place || planner_ == nullptr) {
@@ -196,6 +237,8 @@ void World::Finish(PlanOutcome& outcome, double wall_now) {
     ReplyData reply;
     switch (p.kind) {
       case Pending::Kind::kSpawn:
+        // Another server may have taken the id while this one was planning.
+        RequireNotForeign(p.id);
         // It starts now, in its initial state; the goal counts from the request.
         p.staged->StartAt(sim_time_, wall_now);
         p.staged->ApplyGoal(p.goal, std::move(outcome.plan));
@@ -246,6 +289,11 @@ void World::Handle(const Envelope& envelope, double wall_now) {
     if (done->outcome != nullptr) Finish(*done->outcome, wall_now);
     return;
   }
+  if (const auto* entry = std::get_if<CatalogueEntry>(&envelope.command)) {
+    Foreign(*entry, wall_now);
+    return;
+  }
+  if (ForeignTopicCommand(envelope)) return;
   const std::string target = std::visit(TargetOf{}, envelope.command);
   if (const auto it = waiting_.find(target); !target.empty() && it != waiting_.end()) {
     if (it->second.size() < kMaxWaiting) {

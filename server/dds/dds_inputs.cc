@@ -70,11 +70,12 @@ DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post pos
   request_ = MakeReader(participant, subscriber_, Topic::kRequest, &sleigh_Request_desc);
   torque_ = MakeReader(participant, subscriber_, Topic::kTorque, &sleigh_TorqueCommand_desc);
   goal_ = MakeReader(participant, subscriber_, Topic::kGoal, &sleigh_Goal_desc);
+  catalogue_ = MakeReader(participant, subscriber_, Topic::kInstances, &sleigh_InstanceInfo_desc);
   waitset_ = dds_create_waitset(participant);
   guard_ = dds_create_guardcondition(participant);
   if (waitset_ < 0 || guard_ < 0) throw std::runtime_error("cannot create the input waitset");
   // Wake on any sample, data or instance-state change (torque NOT_ALIVE_NO_WRITERS).
-  for (dds_entity_t reader : {request_, torque_, goal_}) {
+  for (dds_entity_t reader : {request_, torque_, goal_, catalogue_}) {
     const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
     if (cond < 0 || dds_waitset_attach(waitset_, cond, reader) < 0)
       throw std::runtime_error("cannot attach a read condition");
@@ -99,8 +100,8 @@ void DdsInputs::Stop() {
 
 void DdsInputs::Run() {
   for (;;) {
-    dds_attach_t triggered[4];
-    const dds_return_t n = dds_waitset_wait(waitset_, triggered, 4, DDS_INFINITY);
+    dds_attach_t triggered[5];
+    const dds_return_t n = dds_waitset_wait(waitset_, triggered, 5, DDS_INFINITY);
     if (n < 0) {
       const std::string reason = "input waitset failed: " + wire::DdsError(n);
       spdlog::error("{}; no more requests, torques or goals can be read", reason);
@@ -108,6 +109,7 @@ void DdsInputs::Run() {
       return;
     }
     bool stop = false;
+    TakeCatalogue();  // first, whatever woke us (see the header)
     for (dds_return_t i = 0; i < n; ++i) {
       const auto which = static_cast<dds_entity_t>(triggered[i]);
       if (which == guard_) stop = true;
@@ -132,6 +134,17 @@ void DdsInputs::PostGuarded(const char* what, const std::optional<RequestOrigin>
       spdlog::error("and its error could not be posted either: {}", again.what());
     }
   }
+}
+
+void DdsInputs::TakeCatalogue() {
+  TakeAll<sleigh_InstanceInfo>(catalogue_, [&](const sleigh_InstanceInfo& i, const dds_sample_info_t& info) {
+    if (info.valid_data) {
+      if (server_ == i.server) return;  // our own entry
+      PostGuarded("catalogue entry", std::nullopt, [&] { return Envelope{CatalogueEntry{i.id, i.server}, std::nullopt}; });
+    } else if (info.instance_state != DDS_IST_ALIVE) {
+      PostGuarded("catalogue entry", std::nullopt, [&] { return Envelope{CatalogueEntry{i.id, ""}, std::nullopt}; });
+    }
+  });
 }
 
 void DdsInputs::TakeRequests() {

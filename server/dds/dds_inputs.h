@@ -2,6 +2,11 @@
 // with read conditions and a guard condition for shutdown), translates every sample into a core
 // command and posts it to the simulation thread. It never touches the world itself.
 //
+// The catalogue (sleigh/instances) is read too: every entry of another server becomes a
+// CatalogueEntry for the world (ids unique across servers), and so does an entry that stops
+// being alive (killed, or its server's catalogue lease lapsed). It is taken before the requests
+// at every wake-up, so a request that follows another server's spawn sees that spawn.
+//
 // Torque samples that are not data but an instance-state change (the writer's liveliness
 // lapsed, or it was deleted: NOT_ALIVE_NO_WRITERS; or disposed) become TorqueWriterLost.
 //
@@ -40,6 +45,7 @@ class DdsInputs {
 
  private:
   void Run();
+  void TakeCatalogue();
   void TakeRequests();
   void TakeTorque();
   void TakeGoals();
@@ -51,7 +57,7 @@ class DdsInputs {
   Post post_;
   Fatal fatal_;
   dds_entity_t subscriber_ = 0;
-  dds_entity_t request_ = 0, torque_ = 0, goal_ = 0;
+  dds_entity_t request_ = 0, torque_ = 0, goal_ = 0, catalogue_ = 0;
   dds_entity_t waitset_ = 0, guard_ = 0;
   std::thread thread_;
 };

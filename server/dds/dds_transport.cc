@@ -86,6 +86,19 @@ void DdsTransport::RemoveInstance(const std::string& id) {
   }
 }
 
+void DdsTransport::WithdrawInstance(const std::string& id) {
+  // Unregister only: the catalogue writer does not autodispose (topics.h), so the instance stays
+  // alive for readers through the other server's writer. State and controller status dispose as
+  // they always do; the other server's next tick brings the state back.
+  const auto info = KeyOnly<sleigh_InstanceInfo>(id);
+  Check(dds_unregister_instance(instances_, &info), "instance unregister");
+  const auto state = KeyOnly<sleigh_State>(id);
+  Check(dds_unregister_instance(state_, &state), "state unregister");
+  const auto status = KeyOnly<sleigh_ControllerStatus>(id);
+  dds_instance_handle_t ih = dds_lookup_instance(controller_, &status);
+  if (ih != DDS_HANDLE_NIL) Check(dds_unregister_instance_ih(controller_, ih), "controller unregister");
+}
+
 void DdsTransport::PublishControllerStatus(const std::string& id, double t, const control::ControllerStatus& status) {
   ToWire(id, t, status, &status_buffer_);
   Check(dds_write(controller_, &status_buffer_.status), "controller status");

@@ -28,6 +28,7 @@ class DdsTransport final : public Transport {
   void PublishState(const StateView& state) override;
   void PublishInstance(const InstanceSnapshot& instance) override;
   void RemoveInstance(const std::string& id) override;
+  void WithdrawInstance(const std::string& id) override;
   void PublishControllerStatus(const std::string& id, double t, const control::ControllerStatus& status) override;
   void PublishClock(const ClockSample& clock) override;
   void PublishEvent(const EventRecord& event) override;

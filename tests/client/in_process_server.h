@@ -14,11 +14,13 @@ namespace sleigh::testing {
 
 class InProcessServer {
  public:
+  // A config without a name runs as "sleighd" (sleighd itself would pick sleighd-<host>-<pid>).
   InProcessServer(const server::ServerConfig& config, int domain)
-      : participant_(domain),
-        transport_(participant_.handle(), config.name),
-        loop_(config, transport_),
-        inputs_(participant_.handle(), config.name, [this](server::Envelope e) { loop_.Post(std::move(e)); }) {
+      : config_(Named(config)),
+        participant_(domain),
+        transport_(participant_.handle(), config_.name),
+        loop_(config_, transport_),
+        inputs_(participant_.handle(), config_.name, [this](server::Envelope e) { loop_.Post(std::move(e)); }) {
     loop_.world().SpawnFleet(loop_.Now());
     inputs_.Start();
     thread_ = std::thread([this] { loop_.Run(); });
@@ -30,6 +32,12 @@ class InProcessServer {
   }
 
  private:
+  static server::ServerConfig Named(server::ServerConfig c) {
+    if (c.name.empty()) c.name = "sleighd";
+    return c;
+  }
+
+  server::ServerConfig config_;
   wire::Participant participant_;
   server::dds::DdsTransport transport_;
   server::ServerLoop loop_;

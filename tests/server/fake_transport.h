@@ -39,6 +39,10 @@ class FakeTransport : public Transport {
     catalogue.erase(id);
     removed.push_back(id);
   }
+  void WithdrawInstance(const std::string& id) override {
+    catalogue.erase(id);
+    withdrawn.push_back(id);
+  }
   void PublishControllerStatus(const std::string& id, double, const control::ControllerStatus&) override {
     controller_status.push_back(id);
   }
@@ -65,7 +69,8 @@ class FakeTransport : public Transport {
   std::vector<StateCopy> states;
   std::map<std::string, InstanceSnapshot> catalogue;  // the newest entry of each id
   size_t instance_publishes = 0;                       // PublishInstance calls (catalogue changes)
-  std::vector<std::string> removed;
+  std::vector<std::string> removed;                    // killed: disposed
+  std::vector<std::string> withdrawn;                  // given up to another server: not disposed
   std::vector<std::string> controller_status;
   std::vector<ClockSample> clocks;
   std::vector<EventRecord> events;

@@ -3,7 +3,8 @@
 //
 //  topic              reliability  durability       history        notes
 //  sleigh/state       best-effort  volatile         keep-last 1    the sim thread never blocks on a reader
-//  sleigh/instances   reliable     transient-local  keep-last 1    kill = dispose; durability service depth 1
+//  sleigh/instances   reliable     transient-local  keep-last 1    kill = dispose; durability service depth 1;
+//                                                                  writers: AUTOMATIC lease kCatalogueLease, autodispose off
 //  sleigh/torque      reliable     volatile         keep-last 1    writers: MANUAL_BY_TOPIC lease, autodispose off
 //  sleigh/goal        reliable     volatile         keep-last 1
 //  sleigh/request     reliable     volatile         keep-all       keyed by client GUID (guide §5)
@@ -11,7 +12,7 @@
 //  sleigh/clock       best-effort  volatile         keep-last 1
 //  sleigh/controller  best-effort  volatile         keep-last 1    like state: the sim thread never blocks
 //  sleigh/events      reliable     transient-local  keep-last 64   durability service depth 64 (guide §3.1)
-//  sleigh/servers     reliable     transient-local  keep-last 1
+//  sleigh/servers     reliable     transient-local  keep-last 1    writers: AUTOMATIC lease kCatalogueLease
 //
 // No DEADLINE QoS anywhere: Cyclone 0.10.2 loses track of a writer once a reader deadline is
 // missed (guide §3.4); the server tracks "last command" itself (command timeout).
@@ -34,6 +35,12 @@ inline constexpr int kEventHistory = 64;
 
 // Writer liveliness lease of torque writers unless the client chooses another one [s].
 inline constexpr double kDefaultTorqueLease = 0.5;
+
+// Writer liveliness lease of a server's catalogue entries and ServerInfo [s]. A server that dies
+// without a goodbye (kill -9, a lost host) has its instances and its ServerInfo turn
+// NOT_ALIVE_NO_WRITERS in every reader one lease after its last liveliness assertion (its DDS
+// stack asserts AUTOMATIC liveliness by itself), instead of after the participant lease (10 s).
+inline constexpr double kCatalogueLease = 1.0;
 
 struct QosDeleter {
   void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
