@@ -122,7 +122,7 @@ sleigh_add_dds_test(dds_inputs_test
   LABELS dds)
 
 sleigh_add_dds_test(client_test
-  SOURCES client/client_test.cc
+  SOURCES client/client_test.cc client/placement_test.cc
   LIBS sleigh::client sleigh_server_dds
   LABELS dds)
 

@@ -38,6 +38,7 @@ void Spawn(Context& c, cli::ArgScanner& args) {
   while (!args.done()) {
     const std::string a = args.Next();
     if (a == "--id") o.id = args.Value(a);
+    else if (a == "--on") o.server = args.Value(a);
     else if (a == "--param") cli::ParseAssignments(a, args.Value(a), &o.params);
     else if (a == "--init") cli::ParseAssignments(a, args.Value(a), &o.init);
     else if (a == "--torque-limit") o.torque_limit = ParseAnyNumber(a, args.Value(a));
@@ -160,10 +161,9 @@ void Rate(Context& c, cli::ArgScanner& args) {
 
 void Server(Context& c, cli::ArgScanner& args) {
   NoMoreArgs("server", args);
-  c.Client().List();  // find the server (and its name) first
-  const auto info = c.Client().Server(c.options.timeout);
-  if (!info) throw client::RequestError(client::ErrorCode::kTimeout, "no ServerInfo on sleigh/servers");
-  std::printf("%s\n", ServerJson(*info).c_str());
+  const auto servers = c.Client().Servers(c.options.timeout);
+  if (servers.empty()) throw client::RequestError(client::ErrorCode::kTimeout, "no ServerInfo on sleigh/servers");
+  for (const auto& info : servers) std::printf("%s\n", ServerJson(info).c_str());
 }
 
 }  // namespace sleigh::ctl

@@ -15,16 +15,22 @@ namespace {
 
 const char* kUsage = R"(usage: sleighctl [--domain N] [--server NAME] [--timeout S] COMMAND [args]
 
+Every sleighd on the domain shares one fleet: requests for an instance go to the server that
+holds it, spawn to the least loaded server (or --on NAME), list/echo/watch show every server's
+instances. --server NAME talks to that server only. World control (pause, resume, step, rate)
+needs --server NAME when the domain has several servers.
+
 commands:
   models                         the model catalogue as JSON (same as sleigh-analyze models)
-  spawn MODEL [--id ID] [--param k=v[,k=v]] [--init k=v[,k=v]] [--goal SPEC]
+  spawn MODEL [--id ID] [--on SERVER] [--param k=v[,k=v]] [--init k=v[,k=v]] [--goal SPEC]
         [--torque-limit T] [--command-timeout S] [--rtol R] [--atol A]
                                  prints the new instance's id
   kill ID
-  list [--format table|jsonl]    the fleet as sleigh/instances shows it to a newcomer
+  list [--format table|jsonl]    the fleet as sleigh/instances shows it to a newcomer, with
+                                 the server of each instance
   echo ID|--all [--count N] [--duration S] [--format jsonl|csv]
                                  states as they arrive (csv columns: those of sleigh-analyze
-                                 simulate; with --all: id,seq,t,x,y,theta,tau,lambda,energy,mode,status)
+                                 simulate; with --all: id,server,seq,t,x,y,theta,tau,lambda,energy,mode,status)
   torque ID VALUE                external torque [N m], held until changed (cancels a goal)
   goal ID SPEC                   server-side goal, e.g. speed:v=0.3 or path:circle:0,0,10
                                  (grammar: none | periodic:... | speed:... | path:line|circle|waypoints:... | well:...)
@@ -38,7 +44,7 @@ commands:
                                  what the server-side controllers report (plan, measured speed, errors)
   watch [--period S] [--count N] [--duration S]
                                  a live table of every instance, every S seconds (default 1)
-  server                         the server's ServerInfo as JSON
+  server                         every server's ServerInfo, one JSON line each
 
 Names of parameters and states are those of 'sleighctl models'. Without --count/--duration,
 echo and events run until interrupted. echo waits through a pause or a fault (no states then);

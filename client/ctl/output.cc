@@ -60,6 +60,7 @@ std::vector<double> StateValues(const client::State& s, const client::InstanceIn
 std::string StateJson(const client::State& s, const client::InstanceInfo& info) {
   ordered_json j;
   j["id"] = s.id;
+  j["server"] = info.server;
   j["seq"] = s.seq;
   const std::vector<std::string> cols = StateColumns(info);
   const std::vector<double> vals = StateValues(s, info);
@@ -75,10 +76,10 @@ std::string StateCsvRow(const client::State& s, const client::InstanceInfo& info
   return row;
 }
 
-std::string CommonCsvHeader() { return "id,seq,t,x,y,theta,tau,lambda,energy,mode,status"; }
+std::string CommonCsvHeader() { return "id,server,seq,t,x,y,theta,tau,lambda,energy,mode,status"; }
 
-std::string CommonCsvRow(const client::State& s) {
-  std::string row = s.id + "," + std::to_string(s.seq) + "," + Num(s.t);
+std::string CommonCsvRow(const client::State& s, const std::string& server) {
+  std::string row = s.id + "," + server + "," + std::to_string(s.seq) + "," + Num(s.t);
   for (int i = 0; i < 3; ++i) row += "," + Num(i == 2 ? models::WrapAngle(s.x[i]) : s.x[i]);
   row += "," + Num(s.tau) + "," + Num(s.lambda) + "," + Num(s.energy);
   return row + "," + protocol::ToString(s.mode) + "," + protocol::ToString(s.status);
@@ -106,13 +107,14 @@ std::string InstanceJson(const client::InstanceInfo& i) {
 std::string InstanceTable(const std::vector<client::InstanceInfo>& fleet) {
   char line[512];
   std::string out;
-  std::snprintf(line, sizeof line, "%-16s %-14s %-14s %-8s %s\n", "ID", "MODEL", "MODE", "STATUS", "PARAMS");
+  std::snprintf(line, sizeof line, "%-16s %-14s %-16s %-14s %-8s %s\n", "ID", "MODEL", "SERVER", "MODE", "STATUS",
+                "PARAMS");
   out += line;
   for (const auto& i : fleet) {
     std::string params;
     for (const auto& [name, value] : i.params) params += (params.empty() ? "" : ",") + name + "=" + Num(value);
-    std::snprintf(line, sizeof line, "%-16s %-14s %-14s %-8s %s\n", i.id.c_str(), i.model.c_str(),
-                  protocol::ToString(i.mode), protocol::ToString(i.status), params.c_str());
+    std::snprintf(line, sizeof line, "%-16s %-14s %-16s %-14s %-8s %s\n", i.id.c_str(), i.model.c_str(),
+                  i.server.c_str(), protocol::ToString(i.mode), protocol::ToString(i.status), params.c_str());
     out += line;
   }
   return out;

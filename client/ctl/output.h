@@ -17,9 +17,9 @@ std::vector<double> StateValues(const client::State& s, const client::InstanceIn
 
 std::string StateJson(const client::State& s, const client::InstanceInfo& info);
 std::string StateCsvRow(const client::State& s, const client::InstanceInfo& info);
-// --all as CSV: the columns every model shares.
+// --all as CSV: the columns every model shares, and the instance's server.
 std::string CommonCsvHeader();
-std::string CommonCsvRow(const client::State& s);
+std::string CommonCsvRow(const client::State& s, const std::string& server);
 
 std::string InstanceJson(const client::InstanceInfo& i);
 std::string InstanceTable(const std::vector<client::InstanceInfo>& fleet);

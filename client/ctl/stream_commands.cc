@@ -86,17 +86,14 @@ void Echo(Context& c, cli::ArgScanner& args) {
       continue;
     }
     last_sample = Clock::now();
-    if (format == "csv" && all) {
-      PrintLine(CommonCsvRow(*s));
-    } else {
-      auto it = infos.find(s->id);
-      if (it == infos.end()) {
-        auto info = client.Info(s->id, milliseconds(1000));
-        if (!info) continue;  // killed meanwhile
-        it = infos.emplace(s->id, *info).first;
-      }
-      PrintLine(format == "csv" ? StateCsvRow(*s, it->second) : StateJson(*s, it->second));
+    auto it = infos.find(s->id);
+    if (it == infos.end()) {
+      auto info = client.Info(s->id, milliseconds(1000));
+      if (!info) continue;  // killed meanwhile
+      it = infos.emplace(s->id, *info).first;
     }
+    if (format == "csv" && all) PrintLine(CommonCsvRow(*s, it->second.server));
+    else PrintLine(format == "csv" ? StateCsvRow(*s, it->second) : StateJson(*s, it->second));
     ++printed;
   }
 }

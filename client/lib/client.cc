@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "convert.h"
+#include "sleigh/client/placement.h"
 #include "sleigh/wire/goal_wire.h"
 #include "sleigh/wire/participant.h"
 #include "sleigh/wire/topics.h"
@@ -183,6 +184,7 @@ void CheckGoal(const control::Goal& goal) {
 void CheckSpawn(const SpawnOptions& o) {
   CheckId(o.id);
   Fits("model", o.model, 31);
+  Fits("server", o.server, 31);
   CheckValues("params", o.params);
   CheckValues("init", o.init);
   CheckGoal(o.goal);
@@ -213,9 +215,14 @@ void TorqueWriter::AssertAlive() { dds_assert_liveliness(impl_->writer); }
 const std::string& TorqueWriter::id() const { return impl_->id; }
 double TorqueWriter::lease() const { return impl_->lease; }
 
+// Several servers, one fleet. Every request is addressed to one server by name: instance
+// requests to the server that holds the instance (the catalogue's InstanceInfo.server, else the
+// server that answered this client's spawn of it), a spawn to the named or the least loaded
+// server (placement.h), world control to the named or the only one, List to every server.
+// With ClientOptions::server set, all of them go to that server only.
 struct Client::Impl {
   explicit Impl(ClientOptions o)
-      : options(std::move(o)), participant(options.domain, options.dds_config), server(options.server) {
+      : options(std::move(o)), participant(options.domain, options.dds_config), born(Clock_::now()) {
     const dds_entity_t pp = participant.handle();
     request_topic = MakeTopic(pp, Topic::kRequest, &sleigh_Request_desc);
     reply_topic = MakeTopic(pp, Topic::kReply, &sleigh_Reply_desc);
@@ -239,28 +246,33 @@ struct Client::Impl {
     const dds_entity_t cond = dds_create_readcondition(reply_reader, DDS_ANY_STATE);
     if (reply_waitset < 0 || cond < 0 || dds_waitset_attach(reply_waitset, cond, 0) < 0)
       throw std::runtime_error("cannot create the reply waitset");
-    // Transient-local readers made now, so the fleet and the server are known by first use.
+    // Transient-local readers made now, so the fleet and the servers are known by first use.
     catalogue_reader = MakeReader(pp, instances_topic, Topic::kInstances);
     servers_reader = MakeReader(pp, servers_topic, Topic::kServers);
   }
 
-  // Sends one request and waits for its reply. Throws RequestError.
-  ReplyResult Call(sleigh_RequestBody body) {
+  Clock_::time_point Deadline() const { return Clock_::now() + options.timeout; }
+
+  // Sends one request to the server `target` and waits for its reply. Throws RequestError.
+  ReplyResult Call(const sleigh_RequestBody& body, const std::string& target, Clock_::time_point deadline) {
     std::lock_guard<std::mutex> lock(mu);
-    const auto deadline = Clock_::now() + options.timeout;
-    if (!connected) Connect(deadline);
-    const uint64_t seq = Send(body);
-    if (auto r = Await(seq, deadline)) return *r;
-    connected = false;  // the server may have been replaced: handshake again next time
-    throw RequestError(ErrorCode::kTimeout, "no reply from sleighd within " + Seconds(options.timeout) +
+    if (connected.count(target) == 0) Connect(target, deadline);
+    const uint64_t s = Send(body, target);
+    {
+      std::lock_guard<std::mutex> names(state_mu);
+      last_server = target;
+    }
+    if (auto r = Await(s, target, deadline)) return *r;
+    connected.erase(target);  // the server may have been replaced: handshake again next time
+    throw RequestError(ErrorCode::kTimeout, "no reply from sleighd '" + target + "' within " + Seconds(options.timeout) +
                                                 " (DDS domain " + std::to_string(options.domain) + ")");
   }
 
-  uint64_t Send(const sleigh_RequestBody& body) {
+  uint64_t Send(const sleigh_RequestBody& body, const std::string& target) {
     sleigh_Request r{};
     std::copy(guid.begin(), guid.end(), std::begin(r.client));
     r.seq = ++seq;
-    wire::CopyBounded(r.server, Pinned());  // empty until pinned: the handshake asks any server
+    wire::CopyBounded(r.server, target);  // the other servers ignore it
     r.body = body;
     const dds_return_t rc = dds_write(request_writer, &r);
     if (rc != DDS_RETCODE_OK) throw RequestError(ErrorCode::kInternal, "request write failed: " + wire::DdsError(rc));
@@ -268,10 +280,9 @@ struct Client::Impl {
     return r.seq;
   }
 
-  // The reply to `seq`, or nullopt at the deadline. Replies to other clients and stale ones are
-  // dropped. Throws RequestError for an error reply.
-  std::optional<ReplyResult> Await(uint64_t want, Clock_::time_point deadline) {
-    const std::string server = Pinned();
+  // The reply of `target` to `want`, or nullopt at the deadline. Replies to other clients, of
+  // other servers and stale ones are dropped. Throws RequestError for an error reply.
+  std::optional<ReplyResult> Await(uint64_t want, const std::string& target, Clock_::time_point deadline) {
     for (;;) {
       std::optional<ReplyResult> result;
       std::optional<RequestError> error;
@@ -284,8 +295,7 @@ struct Client::Impl {
           const auto& r = *static_cast<const sleigh_Reply*>(buf[i]);
           if (!info[i].valid_data || r.seq != want || !std::equal(guid.begin(), guid.end(), std::begin(r.client)))
             continue;
-          if (!server.empty() && server != r.server) continue;  // not the server this client talks to
-          if (result || error) continue;  // a second server answered the handshake too
+          if (target != r.server || result || error) continue;
           if (r.code != sleigh_ERR_OK) {
             error.emplace(static_cast<ErrorCode>(r.code), r.message);
           } else {
@@ -306,14 +316,10 @@ struct Client::Impl {
     }
   }
 
-  // Waits until a server's request reader and reply writer are matched, then until it has
-  // answered one idempotent LIST: only then is our reply reader known to its reply writer (a
+  // Waits until some server's request reader and reply writer are matched, then until `target`
+  // has answered one idempotent LIST: only then is our reply reader known to its reply writer (a
   // reply written before that would be lost, the topics are volatile).
-  //
-  // The server that answers the first handshake is the one this client talks to from then on
-  // (unless options.server named one): every request carries its name, so another server on the
-  // same domain ignores it.
-  void Connect(Clock_::time_point deadline) {
+  void Connect(const std::string& target, Clock_::time_point deadline) {
     for (;;) {
       if (MatchedReaders(request_writer) > 0 && MatchedWriters(reply_reader) > 0) break;
       if (Clock_::now() >= deadline)
@@ -324,31 +330,70 @@ struct Client::Impl {
     sleigh_RequestBody ping{};
     ping._d = sleigh_OP_LIST;
     for (;;) {
-      const uint64_t s = Send(ping);
+      const uint64_t s = Send(ping, target);
       const auto retry = std::min(deadline, Clock_::now() + milliseconds(200));
-      if (const auto answer = Await(s, retry)) {
-        std::lock_guard<std::mutex> lock(server_mu);
-        if (server.empty()) server = answer->server;  // pinned
-        break;
-      }
+      if (Await(s, target, retry)) break;
       if (Clock_::now() >= deadline)
-        throw RequestError(ErrorCode::kTimeout, "sleighd on DDS domain " + std::to_string(options.domain) +
-                                                    " did not answer within " + Seconds(options.timeout));
+        throw RequestError(ErrorCode::kTimeout, "sleighd '" + target + "' on DDS domain " +
+                                                    std::to_string(options.domain) + " did not answer within " +
+                                                    Seconds(options.timeout));
     }
-    connected = true;
+    connected.insert(target);
   }
 
   static std::string Seconds(milliseconds d) { return models::FormatValue(static_cast<double>(d.count()) / 1000.0) + " s"; }
 
-  // The server this client talks to; empty until the first handshake when none was named.
-  std::string Pinned() {
-    std::lock_guard<std::mutex> lock(server_mu);  // not mu: a request may hold that for seconds
-    return server;
+  // The servers alive on sleigh/servers now, by name (a server that died leaves one catalogue
+  // lease after its last liveliness assertion).
+  std::map<std::string, ServerInfo> ServersNow() {
+    std::map<std::string, ServerInfo> out;
+    void* buf[64] = {nullptr};
+    dds_sample_info_t info[64];
+    const uint32_t mask = DDS_ANY_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ALIVE_INSTANCE_STATE;
+    const int n = dds_read_mask(servers_reader, buf, info, 64, 64, mask);
+    const Loan loan(servers_reader, buf, n);
+    for (int i = 0; i < n; ++i)
+      if (info[i].valid_data) {
+        ServerInfo s = detail::FromWire(*static_cast<const sleigh_ServerInfo*>(buf[i]));
+        out[s.name] = std::move(s);
+      }
+    return out;
   }
 
-  // Alive catalogue entries currently held by the reader (of the pinned server, once pinned).
+  // Alive ServerInfo writers matched by our reader: one per running server.
+  uint32_t AliveServerWriters() {
+    dds_liveliness_changed_status_t st{};
+    if (dds_get_liveliness_changed_status(servers_reader, &st) != DDS_RETCODE_OK) return 0;
+    return static_cast<uint32_t>(st.alive_count);
+  }
+
+  // The servers, for a choice among them (placement, world control, an unknown id): at least one,
+  // and a settled view: every alive ServerInfo writer has delivered its sample, and the client
+  // has been on the domain for kDiscoverySettle (a process that has just started may not have
+  // discovered every server yet; on loopback all of them answer its first discovery message
+  // within tens of milliseconds). Waits until `deadline`; throws RequestError(kTimeout) only
+  // when no server was seen at all.
+  std::map<std::string, ServerInfo> AwaitServers(Clock_::time_point deadline) {
+    for (;;) {
+      auto servers = ServersNow();
+      const bool settled = Clock_::now() - born >= kDiscoverySettle && servers.size() >= AliveServerWriters();
+      if (!servers.empty() && (settled || Clock_::now() >= deadline)) return servers;
+      if (Clock_::now() >= deadline)
+        throw RequestError(ErrorCode::kTimeout, "no sleighd found on DDS domain " + std::to_string(options.domain) +
+                                                    " within " + Seconds(options.timeout));
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+  }
+
+  static std::string Names(const std::map<std::string, ServerInfo>& servers) {
+    std::string s;
+    for (const auto& [name, info] : servers) s += (s.empty() ? "" : ", ") + name;
+    return s;
+  }
+
+  // Alive catalogue entries currently held by the reader: every server's, or only those of
+  // options.server when it is set.
   std::map<std::string, InstanceInfo> CatalogueNow() {
-    const std::string want = Pinned();
     std::map<std::string, InstanceInfo> out;
     std::vector<void*> buf(16384, nullptr);
     std::vector<dds_sample_info_t> info(buf.size());
@@ -358,29 +403,97 @@ struct Client::Impl {
     for (int i = 0; i < n; ++i)
       if (info[i].valid_data) {
         InstanceInfo entry = detail::FromWire(*static_cast<const sleigh_InstanceInfo*>(buf[i]));
-        if (want.empty() || entry.server == want) out[entry.id] = std::move(entry);
+        if (options.server.empty() || entry.server == options.server) out[entry.id] = std::move(entry);
       }
     return out;
   }
 
+  // World control goes to the named server, else options.server, else the only server there is.
+  std::string WorldTarget(const std::string& named, Clock_::time_point deadline) {
+    if (!named.empty()) return named;
+    if (!options.server.empty()) return options.server;
+    const auto servers = AwaitServers(deadline);
+    if (servers.size() == 1) return servers.begin()->first;
+    throw RequestError(ErrorCode::kBadRequest, "world control needs a server name: " + std::to_string(servers.size()) +
+                                                   " servers on DDS domain " + std::to_string(options.domain) + " (" +
+                                                   Names(servers) + ")");
+  }
+
+  // The server that holds `id`: the catalogue's entry, else the server that answered our spawn
+  // of it (its entry may not have arrived yet), else the only server there is.
+  std::string InstanceTarget(const std::string& id, Clock_::time_point deadline) {
+    if (!options.server.empty()) return options.server;
+    const auto catalogue = CatalogueNow();
+    if (const auto it = catalogue.find(id); it != catalogue.end()) return it->second.server;
+    {
+      std::lock_guard<std::mutex> lock(state_mu);
+      if (const auto it = spawned.find(id); it != spawned.end()) return it->second.server;
+    }
+    const auto servers = AwaitServers(deadline);
+    if (servers.size() == 1) return servers.begin()->first;
+    throw RequestError(ErrorCode::kUnknownInstance, "id: no instance '" + id + "' on any of the " +
+                                                        std::to_string(servers.size()) + " servers (" + Names(servers) + ")");
+  }
+
+  // A spawn goes to the named server, else options.server, else the least loaded one: the
+  // instances are counted from the catalogue (which every spawn updates at once; ServerInfo
+  // comes once a second) plus this client's spawns whose entry has not arrived yet.
+  std::string SpawnTarget(const std::string& named, Clock_::time_point deadline) {
+    if (!named.empty()) {
+      if (!options.server.empty() && named != options.server)
+        throw RequestError(ErrorCode::kBadRequest, "server: this client talks to '" + options.server +
+                                                       "' only, not to '" + named + "'");
+      return named;
+    }
+    if (!options.server.empty()) return options.server;
+    const auto servers = AwaitServers(deadline);
+    const auto catalogue = CatalogueNow();
+    std::map<std::string, uint64_t> count;
+    for (const auto& [id, info] : catalogue) ++count[info.server];
+    {
+      std::lock_guard<std::mutex> lock(state_mu);
+      const auto now = Clock_::now();
+      for (const auto& [id, s] : spawned)
+        if (catalogue.count(id) == 0 && now - s.at < kUnseenSpawn) ++count[s.server];
+    }
+    std::vector<ServerLoad> loads;
+    for (const auto& [name, info] : servers) loads.push_back({name, count[name], info.capacity, info.load});
+    return *PickServer(loads);
+  }
+
+  // A spawn this client made counts for its server until its catalogue entry is in, at most this
+  // long (an instance killed before its entry ever came must not count forever).
+  static constexpr auto kUnseenSpawn = std::chrono::seconds(2);
+  static constexpr auto kDiscoverySettle = std::chrono::milliseconds(300);
+  struct Spawned {
+    std::string server;
+    Clock_::time_point at;
+  };
+
   ClientOptions options;
   wire::Participant participant;
+  const Clock_::time_point born;  // when this client joined the domain
   dds_entity_t request_topic = 0, reply_topic = 0, state_topic = 0, instances_topic = 0, torque_topic = 0,
                events_topic = 0, clock_topic = 0, controller_topic = 0, servers_topic = 0, goal_topic = 0;
   dds_entity_t goal_writer = 0;  // made on first SendGoal
   dds_entity_t request_writer = 0, reply_reader = 0, reply_waitset = 0, catalogue_reader = 0, servers_reader = 0;
   std::array<uint8_t, 16> guid{};
-  std::mutex mu;
+  std::mutex mu;  // one request at a time: seq, connected
   uint64_t seq = 0;
-  bool connected = false;
-  std::mutex server_mu;
-  std::string server;  // the name every request carries: options.server, or pinned (server_mu)
+  std::set<std::string> connected;  // servers that answered our handshake
+  std::mutex state_mu;              // not mu: a request may hold that for seconds
+  std::string last_server;          // the server of the latest request (state_mu)
+  std::map<std::string, Spawned> spawned;  // id -> server that answered our spawn (state_mu)
 };
 
 Client::Client(ClientOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
 Client::~Client() = default;
 int Client::domain() const { return impl_->options.domain; }
-std::string Client::server() const { return impl_->Pinned(); }
+std::string Client::server() const {
+  if (!impl_->options.server.empty()) return impl_->options.server;
+  std::lock_guard<std::mutex> lock(impl_->state_mu);
+  return impl_->last_server;
+}
 
 std::string Client::Spawn(const SpawnOptions& o) {
   CheckSpawn(o);
@@ -401,7 +514,12 @@ std::string Client::Spawn(const SpawnOptions& o) {
   a.rtol = o.rtol.value_or(nan);
   a.atol = o.atol.value_or(nan);
   a.goal = goal.spec;
-  return impl_->Call(b).id;
+  const auto deadline = impl_->Deadline();
+  const std::string target = impl_->SpawnTarget(o.server, deadline);
+  const std::string id = impl_->Call(b, target, deadline).id;
+  std::lock_guard<std::mutex> lock(impl_->state_mu);
+  impl_->spawned[id] = {target, Clock_::now()};
+  return id;
 }
 
 void Client::Kill(const std::string& id) {
@@ -409,7 +527,10 @@ void Client::Kill(const std::string& id) {
   sleigh_RequestBody b{};
   b._d = sleigh_OP_KILL;
   wire::CopyBounded(b._u.kill, id);
-  impl_->Call(b);
+  const auto deadline = impl_->Deadline();
+  impl_->Call(b, impl_->InstanceTarget(id, deadline), deadline);
+  std::lock_guard<std::mutex> lock(impl_->state_mu);
+  impl_->spawned.erase(id);
 }
 
 void Client::Reset(const std::string& id, const models::ParamMap& init) {
@@ -419,7 +540,8 @@ void Client::Reset(const std::string& id, const models::ParamMap& init) {
   b._d = sleigh_OP_RESET;
   wire::CopyBounded(b._u.reset.id, id);
   b._u.reset.init = wire::View(values);
-  impl_->Call(b);
+  const auto deadline = impl_->Deadline();
+  impl_->Call(b, impl_->InstanceTarget(id, deadline), deadline);
 }
 
 void Client::SetParams(const std::string& id, const models::ParamMap& params) {
@@ -429,7 +551,8 @@ void Client::SetParams(const std::string& id, const models::ParamMap& params) {
   b._d = sleigh_OP_SET_PARAMS;
   wire::CopyBounded(b._u.set_params.id, id);
   b._u.set_params.params = wire::View(values);
-  impl_->Call(b);
+  const auto deadline = impl_->Deadline();
+  impl_->Call(b, impl_->InstanceTarget(id, deadline), deadline);
 }
 
 void Client::SetGoal(const std::string& id, const control::Goal& goal) {
@@ -440,7 +563,8 @@ void Client::SetGoal(const std::string& id, const control::Goal& goal) {
   b._d = sleigh_OP_SET_GOAL;
   wire::CopyBounded(b._u.goal.id, id);
   b._u.goal.goal = w.spec;
-  impl_->Call(b);
+  const auto deadline = impl_->Deadline();
+  impl_->Call(b, impl_->InstanceTarget(id, deadline), deadline);
 }
 
 void Client::SendGoal(const std::string& id, const control::Goal& goal) {
@@ -470,48 +594,66 @@ void Client::SendGoal(const std::string& id, const control::Goal& goal) {
   dds_write_flush(impl_->goal_writer);
 }
 
+
 void Client::Torque(const std::string& id, double tau) {
   CheckId(id);
   sleigh_RequestBody b{};
   b._d = sleigh_OP_TORQUE;
   wire::CopyBounded(b._u.torque.id, id);
   b._u.torque.tau = tau;
-  impl_->Call(b);
+  const auto deadline = impl_->Deadline();
+  impl_->Call(b, impl_->InstanceTarget(id, deadline), deadline);
 }
 
 std::vector<std::string> Client::List() {
   sleigh_RequestBody b{};
   b._d = sleigh_OP_LIST;
-  return impl_->Call(b).ids;
+  if (!impl_->options.server.empty()) return impl_->Call(b, impl_->options.server, impl_->Deadline()).ids;
+  std::vector<std::string> ids;
+  for (const auto& [name, info] : impl_->AwaitServers(impl_->Deadline())) {
+    try {
+      const auto more = impl_->Call(b, name, impl_->Deadline()).ids;
+      ids.insert(ids.end(), more.begin(), more.end());
+    } catch (const RequestError& e) {
+      // A server that died while we asked: its fleet left with it (its lease lapsed meanwhile).
+      if (e.code() == ErrorCode::kTimeout && impl_->ServersNow().count(name) == 0) continue;
+      throw;
+    }
+  }
+  return ids;
 }
 
-void Client::Pause() {
+void Client::Pause(const std::string& server) {
   sleigh_RequestBody b{};
   b._d = sleigh_OP_PAUSE;
-  impl_->Call(b);
+  const auto deadline = impl_->Deadline();
+  impl_->Call(b, impl_->WorldTarget(server, deadline), deadline);
 }
 
-void Client::Resume() {
+void Client::Resume(const std::string& server) {
   sleigh_RequestBody b{};
   b._d = sleigh_OP_RESUME;
-  impl_->Call(b);
+  const auto deadline = impl_->Deadline();
+  impl_->Call(b, impl_->WorldTarget(server, deadline), deadline);
 }
 
-uint64_t Client::Step(uint64_t ticks) {
+uint64_t Client::Step(uint64_t ticks, const std::string& server) {
   if (ticks > 0xffffffffu) throw RequestError(ErrorCode::kBadRequest, "step: too many ticks");
   sleigh_RequestBody b{};
   b._d = sleigh_OP_STEP;
   b._u.step = static_cast<uint32_t>(ticks);
-  return impl_->Call(b).tick;
+  const auto deadline = impl_->Deadline();
+  return impl_->Call(b, impl_->WorldTarget(server, deadline), deadline).tick;
 }
 
-void Client::SetRate(const RateOptions& rate) {
+void Client::SetRate(const RateOptions& rate, const std::string& server) {
   sleigh_RequestBody b{};
   b._d = sleigh_OP_SET_RATE;
   b._u.rate.rate_hz = rate.rate_hz;
   b._u.rate.rtf = rate.rtf;
   b._u.rate.mode = static_cast<sleigh_TimeMode>(rate.mode);
-  impl_->Call(b);
+  const auto deadline = impl_->Deadline();
+  impl_->Call(b, impl_->WorldTarget(server, deadline), deadline);
 }
 
 std::vector<InstanceInfo> Client::Catalogue() {
@@ -593,21 +735,25 @@ std::unique_ptr<ControllerStream> Client::SubscribeControllerStatus(const std::s
 std::optional<ServerInfo> Client::Server(milliseconds wait) {
   const auto deadline = Clock_::now() + wait;
   for (;;) {
-    std::optional<ServerInfo> found;
-    void* buf[16] = {nullptr};
-    dds_sample_info_t info[16];
-    const std::string want = impl_->Pinned();
-    {
-      const int n = dds_read(impl_->servers_reader, buf, info, 16, 16);
-      const Loan loan(impl_->servers_reader, buf, n);
-      for (int i = 0; i < n; ++i) {
-        if (!info[i].valid_data) continue;
-        ServerInfo s = detail::FromWire(*static_cast<const sleigh_ServerInfo*>(buf[i]));
-        if (want.empty() || s.name == want) found = std::move(s);
-      }
+    const std::string want = server();
+    const auto servers = impl_->ServersNow();
+    if (!want.empty()) {
+      if (const auto it = servers.find(want); it != servers.end()) return it->second;
+    } else if (!servers.empty()) {
+      return servers.begin()->second;
     }
-    if (found) return found;
     if (Clock_::now() >= deadline) return std::nullopt;
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+}
+
+std::vector<ServerInfo> Client::Servers(milliseconds wait) {
+  const auto deadline = Clock_::now() + wait;
+  for (;;) {
+    std::vector<ServerInfo> out;
+    for (auto& [name, info] : impl_->ServersNow())
+      if (impl_->options.server.empty() || name == impl_->options.server) out.push_back(std::move(info));
+    if (!out.empty() || Clock_::now() >= deadline) return out;
     std::this_thread::sleep_for(milliseconds(10));
   }
 }

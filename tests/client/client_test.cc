@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <thread>
 
 #include "dds_test_env.h"
 #include "in_process_server.h"
@@ -163,52 +165,54 @@ TEST_F(ClientTest, PauseStepResume) {
   ASSERT_TRUE(NextWhere<Clock>(*clock, [&](const Clock& c) { return !c.paused && c.tick > at + 10; }));
 }
 
-// Two servers on one domain (not a supported deployment: README): a client without a server
-// name pins itself to the one that answered its first request, and every later request goes to
-// that one only. Before, every request carried server "" and both servers executed it (a spawn
-// made an instance on each).
-TEST(TwoServers, AClientTalksToTheServerThatAnsweredFirst) {
-  auto config = [](const std::string& name, const std::string& id) {
+// Two servers on one domain share one fleet: a client without a server name lists both,
+// addresses each instance request to the server that holds the instance, places a spawn on the
+// less loaded server, and a named client sees only its server. (The several-process version,
+// with a server killed, is tests/e2e/multi_server_test.cc.)
+TEST(TwoServers, OneFleetAcrossBoth) {
+  auto config = [](const std::string& name, std::vector<std::string> ids) {
     server::ServerConfig c;
     c.name = name;
-    c.fleet.resize(1);
-    c.fleet[0].id = id;
-    c.fleet[0].model = "viscous";
+    for (const auto& id : ids) {
+      c.fleet.emplace_back();
+      c.fleet.back().id = id;
+      c.fleet.back().model = "viscous";
+    }
     return c;
   };
-  sleigh::testing::InProcessServer alpha(config("alpha", "a1"), sleigh::testing::TestDomain());
-  sleigh::testing::InProcessServer beta(config("beta", "b1"), sleigh::testing::TestDomain());
+  sleigh::testing::InProcessServer alpha(config("alpha", {"a1", "a2"}), sleigh::testing::TestDomain());
+  sleigh::testing::InProcessServer beta(config("beta", {"b1"}), sleigh::testing::TestDomain());
   ClientOptions named = Options();
   named.server = "alpha";
   Client to_alpha(named);
-  named.server = "beta";
-  Client to_beta(named);
-  EXPECT_EQ(to_alpha.List(), std::vector<std::string>{"a1"});
-  EXPECT_EQ(to_beta.List(), std::vector<std::string>{"b1"});
+  EXPECT_EQ(to_alpha.List(), (std::vector<std::string>{"a1", "a2"}));
 
   Client any(Options());
-  EXPECT_EQ(any.server(), "");
-  const std::vector<std::string> first = any.List();
-  const std::string pinned = any.server();
-  ASSERT_TRUE(pinned == "alpha" || pinned == "beta") << pinned;
-  EXPECT_EQ(first, std::vector<std::string>{pinned == "alpha" ? "a1" : "b1"});
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (any.Servers(1000ms).size() < 2 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
+  ASSERT_EQ(any.Servers(0ms).size(), 2u);
+  EXPECT_EQ(any.List(), (std::vector<std::string>{"a1", "a2", "b1"}));  // servers by name
+  // beta holds fewer instances for the same capacity: the spawn goes there.
   SpawnOptions o;
   o.model = "viscous";
   o.id = "x";
   ASSERT_EQ(any.Spawn(o), "x");
-  const auto on_alpha = to_alpha.List();
-  const auto on_beta = to_beta.List();
-  const bool alpha_has = std::count(on_alpha.begin(), on_alpha.end(), "x") == 1;
-  const bool beta_has = std::count(on_beta.begin(), on_beta.end(), "x") == 1;
-  EXPECT_NE(alpha_has, beta_has);  // exactly one server made it
-  EXPECT_EQ(alpha_has, pinned == "alpha");
-  for (int i = 0; i < 5; ++i) EXPECT_EQ(any.List(), pinned == "alpha" ? on_alpha : on_beta);
-  EXPECT_EQ(any.server(), pinned);
-  // What it shows of the catalogue and the server is the pinned server's.
-  for (const auto& info : any.Catalogue()) EXPECT_EQ(info.server, pinned) << info.id;
-  const auto server_info = any.Server(3000ms);
-  ASSERT_TRUE(server_info);
-  EXPECT_EQ(server_info->name, pinned);
+  EXPECT_EQ(any.server(), "beta");
+  EXPECT_EQ(CodeOf([&] { any.Spawn(o); }), ErrorCode::kDuplicateId);
+  // An instance request goes to its holder: a1 on alpha, although the client spoke to beta last.
+  any.Torque("a1", 0.5);
+  EXPECT_EQ(any.server(), "alpha");
+  std::map<std::string, std::string> where;
+  for (const auto& info : any.Catalogue()) where[info.id] = info.server;
+  EXPECT_EQ(where, (std::map<std::string, std::string>{{"a1", "alpha"}, {"a2", "alpha"}, {"b1", "beta"}, {"x", "beta"}}));
+  // World control needs a name with two servers; nothing is sent without one.
+  EXPECT_EQ(CodeOf([&] { any.Pause(); }), ErrorCode::kBadRequest);
+  any.Pause("beta");
+  EXPECT_GT(any.Step(2, "beta"), 0u);                                      // beta is paused
+  EXPECT_EQ(CodeOf([&] { any.Step(2, "alpha"); }), ErrorCode::kBadRequest);  // alpha still runs
+  // The named client sees its server only.
+  for (const auto& info : to_alpha.Catalogue()) EXPECT_EQ(info.server, "alpha") << info.id;
+  ASSERT_EQ(to_alpha.Servers(1000ms).size(), 1u);
 }
 
 TEST_F(ClientTest, NoServerOfThatNameTimesOut) {

@@ -11,14 +11,28 @@
 //
 // Requests (Spawn ... SetRate) block until the server replies or the client's timeout passes,
 // and throw RequestError with the server's typed error code (or kTimeout). The first request
-// also waits for a server to be discovered (within the same timeout). A spawn, goal or set
-// request whose goal needs a plan is answered when the plan is done (a shooting speed plan:
+// to a server also waits for it to be discovered (within the same timeout). A spawn, goal or
+// set request whose goal needs a plan is answered when the plan is done (a shooting speed plan:
 // up to about a second).
 //
-// One server per client: with ClientOptions::server empty, the client talks to the server that
-// answers its first request and addresses every later request to that server by name (the
-// catalogue and ServerInfo it shows are that server's). One DDS domain is meant to host one
-// server (see README): states, catalogue entries and controller status are keyed by instance id.
+// Several servers, one fleet. Every sleighd on the domain announces itself on sleigh/servers
+// (Servers()); ids are unique across them. With ClientOptions::server empty, the client talks to
+// all of them, each request addressed to one by name (the others ignore it):
+//   - Kill, Reset, SetParams, SetGoal, Torque go to the server that holds the instance: the
+//     catalogue's InstanceInfo::server (else the server that answered this client's spawn of
+//     it; else, with one server, that one; else UNKNOWN_INSTANCE without asking).
+//   - Spawn goes to SpawnOptions::server, else to the least loaded server (placement.h: fewest
+//     instances relative to capacity, instances counted from the catalogue; then load; then
+//     name). A spawn with an id that lives on another server is refused with DUPLICATE_ID.
+//   - List, Catalogue and CatalogueNow cover every server (List: each server's ids in its own
+//     order, servers by name).
+//   - Pause, Resume, Step, SetRate go to the server named in the call; with none named and
+//     exactly one server on the domain, to that one; with several, BAD_REQUEST (nothing sent):
+//     each server keeps its own time, so there is no world-wide pause.
+// With ClientOptions::server set, every request goes to that server only and List, Catalogue
+// and Servers show only its instances.
+// A server that dies leaves the catalogue and sleigh/servers one catalogue lease
+// (wire::kCatalogueLease, 1 s) after its last liveliness assertion.
 //
 // Torque writers (MakeTorqueWriter) have MANUAL_BY_TOPIC liveliness with a lease: every Send
 // asserts it. A writer that neither sends nor calls AssertAlive for one lease (because its
@@ -47,8 +61,7 @@ namespace sleigh::client {
 
 struct ClientOptions {
   int domain = 0;
-  // The server to talk to, by name. Empty: the first server that answers the client's first
-  // request; the client then sticks to it (Client::server() says which).
+  // Talk to this server only, by name. Empty: every server on the domain (see above).
   std::string server;
   std::chrono::milliseconds timeout{3000};   // per request (and for discovery of the server)
   std::string dds_config;                    // empty: CYCLONEDDS_URI, else built-in loopback-only
@@ -139,11 +152,12 @@ class Client {
   // EV_COMMAND_REJECTED event (for streaming goals, e.g. a moving heading reference).
   void SendGoal(const std::string& id, const control::Goal& goal);
   void Torque(const std::string& id, double tau);  // held until changed (zero-order hold)
-  std::vector<std::string> List();                 // ids in the server's order
-  void Pause();
-  void Resume();
-  uint64_t Step(uint64_t ticks);                   // paused world only; returns the tick reached
-  void SetRate(const RateOptions& rate);
+  std::vector<std::string> List();                 // ids of every server (see above)
+  // World control of one server: `server`, else ClientOptions::server, else the only one.
+  void Pause(const std::string& server = "");
+  void Resume(const std::string& server = "");
+  uint64_t Step(uint64_t ticks, const std::string& server = "");  // paused only; the tick reached
+  void SetRate(const RateOptions& rate, const std::string& server = "");
 
   // The catalogue as sleigh/instances shows it (transient-local: what any late joiner sees):
   // waits until it holds every id of List(), then returns every alive entry, List() order
@@ -160,15 +174,18 @@ class Client {
   std::unique_ptr<EventStream> SubscribeEvents();  // with the last 64 events as history
   std::unique_ptr<ClockStream> SubscribeClock();
   std::unique_ptr<ControllerStream> SubscribeControllerStatus(const std::string& id = "");
-  // The newest ServerInfo of the answering server (transient-local), waiting up to `wait`.
+  // The newest ServerInfo of server() (the first alive server by name while server() is empty),
+  // waiting up to `wait` for it.
   std::optional<ServerInfo> Server(std::chrono::milliseconds wait);
+  // Every alive server (only ClientOptions::server's, when set), by name; waits up to `wait`
+  // for at least one.
+  std::vector<ServerInfo> Servers(std::chrono::milliseconds wait);
 
   // Waits until the server's torque reader has matched (throws RequestError(kTimeout)).
   std::unique_ptr<TorqueWriter> MakeTorqueWriter(const std::string& id, double lease_s = 0.5);
 
   int domain() const;
-  // The name of the server this client talks to: ClientOptions::server, or the one that answered
-  // its first request; empty before that.
+  // ClientOptions::server, else the server this client's latest request went to; empty before.
   std::string server() const;
 
  private:

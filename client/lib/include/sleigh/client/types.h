@@ -120,7 +120,10 @@ struct ServerInfo {
 // What to spawn. Unset optionals take the server's defaults.
 struct SpawnOptions {
   std::string model;
-  std::string id;  // empty: the server picks "<model>-<n>"
+  std::string id;  // empty: the server picks "<model>-<n>", unique across the servers it knows of
+  // The server to spawn on. Empty: ClientOptions::server, else the least loaded server
+  // (placement.h: fewest instances relative to capacity, then load, then name).
+  std::string server;
   models::ParamMap params;
   models::ParamMap init;
   std::optional<double> torque_limit;     // [N m]
