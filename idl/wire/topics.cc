@@ -37,7 +37,7 @@ QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease) {
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   };
   auto catalogue_lease = [&] {
-    dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(kCatalogueLease * 1e9));
+    dds_qset_liveliness(q, DDS_LIVELINESS_MANUAL_BY_PARTICIPANT, static_cast<dds_duration_t>(kCatalogueLease * 1e9));
   };
   switch (topic) {
     // Written by the simulation thread every tick (or every status_decimation ticks) for every

@@ -7,6 +7,10 @@ namespace sleigh::server {
 namespace {
 
 constexpr double kServerInfoPeriod = 1.0;  // [s] wall
+// Every catalogue entry is written again this often [s wall]: a reader that saw this server's
+// liveliness lapse for a moment (its own process starved past the lease, a lost liveliness
+// message) holds the entries as not alive until they are written again; this bounds that.
+constexpr double kCatalogueRefreshPeriod = 5.0;
 constexpr uint64_t kMaxStep = 1000000;     // ticks in one step request
 
 bool IsWorldControl(const Command& c) {
@@ -54,13 +58,14 @@ void ServerLoop::Run() {
               world_.config().name + " started with " + std::to_string(world_.fleet().size()) + " instances",
               Now());
   double next_info = 0.0;
+  double next_refresh = kCatalogueRefreshPeriod;
   std::deque<Envelope> batch;
   for (;;) {
     {
       std::unique_lock<std::mutex> lock(mu_);
       for (;;) {
         if (stop_ || !queue_.empty()) break;
-        const double due = std::min(scheduler_.NextTickAt(), next_info);
+        const double due = std::min({scheduler_.NextTickAt(), next_info, next_refresh});
         const double now = Now();
         if (due <= now) break;
         wake_.wait_until(lock, start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -90,6 +95,11 @@ void ServerLoop::Run() {
       PublishServerInfo(now);
       world_.transport().Flush();
       next_info = now + kServerInfoPeriod;
+    }
+    if (now >= next_refresh) {
+      world_.RepublishCatalogue();
+      world_.transport().Flush();
+      next_refresh = now + kCatalogueRefreshPeriod;
     }
   }
   world_.Emit(Severity::kInfo, EventKind::kServerStopping, ErrorCode::kOk, "", world_.config().name + " stopping",

@@ -395,6 +395,10 @@ void World::Tick(double dt, double wall_now) {
   }
 }
 
+void World::RepublishCatalogue() {
+  for (const auto& instance : fleet_.instances()) transport_.PublishInstance(instance->Snapshot());
+}
+
 void World::RestartWatchdogs(double wall_now) {
   for (const auto& instance : fleet_.instances()) instance->RestartWatchdog(wall_now);
 }

@@ -70,6 +70,9 @@ class World {
   void Reject(const std::optional<RequestOrigin>& origin, const std::string& id, const Result& result,
               double wall_now);
 
+  // Writes every instance's catalogue entry again, unchanged (ServerLoop: a periodic refresh).
+  void RepublishCatalogue();
+
   // When the world moves again after a pause (resume, or a step): watchdogs count from now.
   void RestartWatchdogs(double wall_now);
 

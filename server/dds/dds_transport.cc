@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <stdexcept>
 
 #include "sleigh/wire/goal_wire.h"
@@ -49,9 +50,31 @@ DdsTransport::DdsTransport(dds_entity_t participant, std::string server_name) : 
   events_ = MakeWriter(participant, publisher_, Topic::kEvents, &sleigh_Event_desc);
   servers_ = MakeWriter(participant, publisher_, Topic::kServers, &sleigh_ServerInfo_desc);
   reply_ = MakeWriter(participant, publisher_, Topic::kReply, &sleigh_Reply_desc);
+  live_ = std::thread([this, participant] { AssertLiveliness(participant); });
 }
 
-DdsTransport::~DdsTransport() { dds_delete(publisher_); }
+DdsTransport::~DdsTransport() {
+  {
+    std::lock_guard<std::mutex> lock(live_mu_);
+    live_stop_ = true;
+  }
+  live_wake_.notify_one();
+  live_.join();
+  dds_delete(publisher_);
+}
+
+void DdsTransport::AssertLiveliness(dds_entity_t participant) {
+  const auto period = std::chrono::duration<double>(wire::kCatalogueAssertPeriod);
+  std::unique_lock<std::mutex> lock(live_mu_);
+  bool warned = false;
+  while (!live_wake_.wait_for(lock, period, [this] { return live_stop_; })) {
+    const dds_return_t rc = dds_assert_liveliness(participant);
+    if (rc != DDS_RETCODE_OK && !warned) {
+      spdlog::warn("cannot assert the participant's liveliness: {}; the catalogue may lapse", wire::DdsError(rc));
+      warned = true;
+    }
+  }
+}
 
 void DdsTransport::Check(dds_return_t rc, const char* what) {
   if (rc == DDS_RETCODE_OK) return;

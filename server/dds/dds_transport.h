@@ -5,12 +5,19 @@
 // them on Flush (once per tick and after each batch of commands), instead of one datagram
 // (one sendmsg) per sample. It makes the state of a large fleet cheap to publish; the DDS
 // adapter turns it on for sleighd only (dds_write_set_batch is process-wide).
+//
+// Liveliness: the catalogue and ServerInfo writers are MANUAL_BY_PARTICIPANT (topics.h); a
+// thread of the transport asserts the participant every wire::kCatalogueAssertPeriod, so the
+// entries stay alive while the process lives, however busy or idle its simulation thread is.
 #pragma once
 
 #include <dds/dds.h>
 
+#include <condition_variable>
 #include <cstdint>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "core/transport.h"
 #include "translate.h"
@@ -40,6 +47,7 @@ class DdsTransport final : public Transport {
 
  private:
   void Check(dds_return_t rc, const char* what);
+  void AssertLiveliness(dds_entity_t participant);
 
   std::string server_;
   dds_entity_t publisher_ = 0;
@@ -49,6 +57,10 @@ class DdsTransport final : public Transport {
   ServerInfoBuffer server_buffer_;
   ReplyBuffer reply_buffer_;
   uint64_t write_failures_ = 0;
+  std::mutex live_mu_;
+  std::condition_variable live_wake_;
+  bool live_stop_ = false;
+  std::thread live_;  // last: started when everything else exists
 };
 
 }  // namespace sleigh::server::dds

@@ -32,7 +32,7 @@
 // With ClientOptions::server set, every request goes to that server only and List, Catalogue
 // and Servers show only its instances.
 // A server that dies leaves the catalogue and sleigh/servers one catalogue lease
-// (wire::kCatalogueLease, 1 s) after its last liveliness assertion.
+// (wire::kCatalogueLease, 2 s) after its last liveliness assertion.
 //
 // Torque writers (MakeTorqueWriter) have MANUAL_BY_TOPIC liveliness with a lease: every Send
 // asserts it. A writer that neither sends nor calls AssertAlive for one lease (because its
