@@ -1,5 +1,7 @@
 #include "e2e_support.h"
 
+#include <nlohmann/json.hpp>
+
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -9,9 +11,12 @@ namespace sleigh::testing {
 Sleighd::Sleighd(const std::string& config_json) : config_(config_json) {
   process_ = std::make_unique<Process>(std::vector<std::string>{
       Bin("sleighd"), "--config", config_.path(), "--domain", std::to_string(TestDomain()), "--log-level", "info"});
-  // Up when it answers a request (discovery on loopback takes well under a second).
+  // Up when it answers a request (discovery on loopback takes well under a second); when the
+  // config names the server, that server must answer (other servers may share the domain).
   client::ClientOptions o = TestClientOptions();
   o.timeout = std::chrono::seconds(10);
+  const auto config = nlohmann::json::parse(config_json);
+  if (config.contains("name")) o.server = config["name"].get<std::string>();
   client::Client probe(o);
   try {
     probe.List();

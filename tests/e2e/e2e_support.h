@@ -15,7 +15,8 @@
 
 namespace sleigh::testing {
 
-// sleighd --config <json> --domain <test domain>, started and answering (a List succeeded).
+// sleighd --config <json> --domain <test domain>, started and answering (a List succeeded; of
+// the server the config names, if it names one).
 class Sleighd {
  public:
   explicit Sleighd(const std::string& config_json);
