@@ -419,8 +419,27 @@ struct Client::Impl {
                                                    Names(servers) + ")");
   }
 
+  // Every server's LIST answer, servers by name. A server that dies while asked (it times out
+  // and its lease lapsed meanwhile) is left out: its fleet left with it.
+  std::vector<std::pair<std::string, std::vector<std::string>>> ListEach(Clock_::time_point deadline) {
+    sleigh_RequestBody b{};
+    b._d = sleigh_OP_LIST;
+    std::vector<std::pair<std::string, std::vector<std::string>>> out;
+    for (const auto& [name, info] : AwaitServers(deadline)) {
+      try {
+        out.emplace_back(name, Call(b, name, Deadline()).ids);
+      } catch (const RequestError& e) {
+        if (e.code() == ErrorCode::kTimeout && ServersNow().count(name) == 0) continue;
+        throw;
+      }
+    }
+    return out;
+  }
+
   // The server that holds `id`: the catalogue's entry, else the server that answered our spawn
-  // of it (its entry may not have arrived yet), else the only server there is.
+  // of it, else the only server there is, else the server whose LIST has it (a process that has
+  // just started may not hold every server's catalogue yet: transient-local history arrives
+  // after discovery).
   std::string InstanceTarget(const std::string& id, Clock_::time_point deadline) {
     if (!options.server.empty()) return options.server;
     const auto catalogue = CatalogueNow();
@@ -431,13 +450,16 @@ struct Client::Impl {
     }
     const auto servers = AwaitServers(deadline);
     if (servers.size() == 1) return servers.begin()->first;
+    for (const auto& [name, ids] : ListEach(deadline))
+      if (std::find(ids.begin(), ids.end(), id) != ids.end()) return name;
     throw RequestError(ErrorCode::kUnknownInstance, "id: no instance '" + id + "' on any of the " +
                                                         std::to_string(servers.size()) + " servers (" + Names(servers) + ")");
   }
 
   // A spawn goes to the named server, else options.server, else the least loaded one: the
   // instances are counted from the catalogue (which every spawn updates at once; ServerInfo
-  // comes once a second) plus this client's spawns whose entry has not arrived yet.
+  // comes once a second) plus this client's spawns whose entry has not arrived yet, and at
+  // least ServerInfo's count.
   std::string SpawnTarget(const std::string& named, Clock_::time_point deadline) {
     if (!named.empty()) {
       if (!options.server.empty() && named != options.server)
@@ -457,7 +479,10 @@ struct Client::Impl {
         if (catalogue.count(id) == 0 && now - s.at < kUnseenSpawn) ++count[s.server];
     }
     std::vector<ServerLoad> loads;
-    for (const auto& [name, info] : servers) loads.push_back({name, count[name], info.capacity, info.load});
+    // Both counts can only be behind the truth (the catalogue of a process that has just started
+    // may still be arriving; ServerInfo is up to a second old): take the larger.
+    for (const auto& [name, info] : servers)
+      loads.push_back({name, std::max<uint64_t>(count[name], info.instances), info.capacity, info.load});
     return *PickServer(loads);
   }
 
@@ -610,16 +635,7 @@ std::vector<std::string> Client::List() {
   b._d = sleigh_OP_LIST;
   if (!impl_->options.server.empty()) return impl_->Call(b, impl_->options.server, impl_->Deadline()).ids;
   std::vector<std::string> ids;
-  for (const auto& [name, info] : impl_->AwaitServers(impl_->Deadline())) {
-    try {
-      const auto more = impl_->Call(b, name, impl_->Deadline()).ids;
-      ids.insert(ids.end(), more.begin(), more.end());
-    } catch (const RequestError& e) {
-      // A server that died while we asked: its fleet left with it (its lease lapsed meanwhile).
-      if (e.code() == ErrorCode::kTimeout && impl_->ServersNow().count(name) == 0) continue;
-      throw;
-    }
-  }
+  for (const auto& [name, more] : impl_->ListEach(impl_->Deadline())) ids.insert(ids.end(), more.begin(), more.end());
   return ids;
 }
 

@@ -20,10 +20,12 @@
 // all of them, each request addressed to one by name (the others ignore it):
 //   - Kill, Reset, SetParams, SetGoal, Torque go to the server that holds the instance: the
 //     catalogue's InstanceInfo::server (else the server that answered this client's spawn of
-//     it; else, with one server, that one; else UNKNOWN_INSTANCE without asking).
+//     it; else, with one server, that one; else the server whose LIST holds it; else
+//     UNKNOWN_INSTANCE).
 //   - Spawn goes to SpawnOptions::server, else to the least loaded server (placement.h: fewest
-//     instances relative to capacity, instances counted from the catalogue; then load; then
-//     name). A spawn with an id that lives on another server is refused with DUPLICATE_ID.
+//     instances relative to capacity, instances counted from the catalogue and at least
+//     ServerInfo's count; then load; then name). A spawn with an id that lives on another server
+//     is refused with DUPLICATE_ID.
 //   - List, Catalogue and CatalogueNow cover every server (List: each server's ids in its own
 //     order, servers by name).
 //   - Pause, Resume, Step, SetRate go to the server named in the call; with none named and
