@@ -30,5 +30,18 @@ out=$(env -u CYCLONEDDS_URI "$sleighd" --print-config 2>/dev/null)
 for id in cruiser circler tumbler; do
   echo "$out" | grep -q "$id" || { echo "FAIL default fleet lacks $id: $out"; fail=1; }
 done
+# Several servers share a domain and are told apart by name: without --name or a config name,
+# each process gets its own (sleighd-<host>-<pid>); --name and the config's name win.
+name1=$(env -u CYCLONEDDS_URI "$sleighd" --print-config 2>/dev/null | head -1 | sed 's/^name \([^,]*\),.*/\1/')
+name2=$(env -u CYCLONEDDS_URI "$sleighd" --print-config 2>/dev/null | head -1 | sed 's/^name \([^,]*\),.*/\1/')
+case "$name1" in sleighd-?*-[0-9]*) ;; *) echo "FAIL default name '$name1'"; fail=1 ;; esac
+[ "${#name1}" -le 31 ] || { echo "FAIL default name longer than 31: '$name1'"; fail=1; }
+[ "$name1" != "$name2" ] || { echo "FAIL two processes got the same default name '$name1'"; fail=1; }
+env -u CYCLONEDDS_URI "$sleighd" --print-config --name lab-2 2>/dev/null | grep -q "^name lab-2," ||
+  { echo "FAIL --name"; fail=1; }
+echo '{"name": "lab-3", "fleet": []}' > "$dir/named.json"
+env -u CYCLONEDDS_URI "$sleighd" --config "$dir/named.json" --print-config 2>/dev/null | grep -q "^name lab-3," ||
+  { echo "FAIL config name"; fail=1; }
+expect_error long-name "'name': must be at most 31 characters" --name "$(printf 'x%.0s' $(seq 1 32))"
 "$sleighd" --help | grep -q "SIGTERM" || { echo "FAIL help"; fail=1; }
 exit $fail
