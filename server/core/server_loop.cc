@@ -9,6 +9,10 @@ namespace {
 
 constexpr double kServerInfoPeriod = 1.0;  // [s] wall
 constexpr double kNever = std::numeric_limits<double>::infinity();
+// Every catalogue entry is written again this often [s wall]: a reader that saw this server's
+// liveliness lapse for a moment (its own process starved past the lease, a lost liveliness
+// message) holds the entries as not alive until they are written again; this bounds that.
+constexpr double kCatalogueRefreshPeriod = 5.0;
 constexpr uint64_t kMaxStep = 1000000;     // ticks in one step request
 // [s] wall: how long a gated tick waits for its controllers before the unanswered states are
 // published again (a lost best-effort sample must not stall the barrier until its timeout).
@@ -76,6 +80,7 @@ void ServerLoop::Run() {
               Now());
   double next_info = 0.0;
   double next_republish = Now() + kRepublishPeriod;
+  double next_refresh = kCatalogueRefreshPeriod;
   std::deque<Envelope> batch;
   for (;;) {
     {
@@ -83,7 +88,7 @@ void ServerLoop::Run() {
       for (;;) {
         if (stop_ || !queue_.empty()) break;
         const double waiting = scheduler_.gated() && !world_.BarrierComplete() ? next_republish : kNever;
-        const double due = std::min({TickDueAt(), next_info, waiting});
+        const double due = std::min({TickDueAt(), next_info, waiting, next_refresh});
         const double now = Now();
         if (due <= now) break;
         wake_.wait_until(lock, start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -121,6 +126,11 @@ void ServerLoop::Run() {
       PublishServerInfo(now);
       world_.transport().Flush();
       next_info = now + kServerInfoPeriod;
+    }
+    if (now >= next_refresh) {
+      world_.RepublishCatalogue();
+      world_.transport().Flush();
+      next_refresh = now + kCatalogueRefreshPeriod;
     }
   }
   world_.Emit(Severity::kInfo, EventKind::kServerStopping, ErrorCode::kOk, "", world_.config().name + " stopping",

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <stdexcept>
 
 #include "sleigh/wire/goal_wire.h"
@@ -49,9 +50,31 @@ DdsTransport::DdsTransport(dds_entity_t participant, std::string server_name) : 
   events_ = MakeWriter(participant, publisher_, Topic::kEvents, &sleigh_Event_desc);
   servers_ = MakeWriter(participant, publisher_, Topic::kServers, &sleigh_ServerInfo_desc);
   reply_ = MakeWriter(participant, publisher_, Topic::kReply, &sleigh_Reply_desc);
+  live_ = std::thread([this, participant] { AssertLiveliness(participant); });
 }
 
-DdsTransport::~DdsTransport() { dds_delete(publisher_); }
+DdsTransport::~DdsTransport() {
+  {
+    std::lock_guard<std::mutex> lock(live_mu_);
+    live_stop_ = true;
+  }
+  live_wake_.notify_one();
+  live_.join();
+  dds_delete(publisher_);
+}
+
+void DdsTransport::AssertLiveliness(dds_entity_t participant) {
+  const auto period = std::chrono::duration<double>(wire::kCatalogueAssertPeriod);
+  std::unique_lock<std::mutex> lock(live_mu_);
+  bool warned = false;
+  while (!live_wake_.wait_for(lock, period, [this] { return live_stop_; })) {
+    const dds_return_t rc = dds_assert_liveliness(participant);
+    if (rc != DDS_RETCODE_OK && !warned) {
+      spdlog::warn("cannot assert the participant's liveliness: {}; the catalogue may lapse", wire::DdsError(rc));
+      warned = true;
+    }
+  }
+}
 
 void DdsTransport::Check(dds_return_t rc, const char* what) {
   if (rc == DDS_RETCODE_OK) return;
@@ -84,6 +107,19 @@ void DdsTransport::RemoveInstance(const std::string& id) {
     Check(dds_dispose_ih(controller_, ih), "controller dispose");
     Check(dds_unregister_instance_ih(controller_, ih), "controller unregister");
   }
+}
+
+void DdsTransport::WithdrawInstance(const std::string& id) {
+  // Unregister only: the catalogue writer does not autodispose (topics.h), so the instance stays
+  // alive for readers through the other server's writer. State and controller status dispose as
+  // they always do; the other server's next tick brings the state back.
+  const auto info = KeyOnly<sleigh_InstanceInfo>(id);
+  Check(dds_unregister_instance(instances_, &info), "instance unregister");
+  const auto state = KeyOnly<sleigh_State>(id);
+  Check(dds_unregister_instance(state_, &state), "state unregister");
+  const auto status = KeyOnly<sleigh_ControllerStatus>(id);
+  dds_instance_handle_t ih = dds_lookup_instance(controller_, &status);
+  if (ih != DDS_HANDLE_NIL) Check(dds_unregister_instance_ih(controller_, ih), "controller unregister");
 }
 
 void DdsTransport::PublishControllerStatus(const std::string& id, double t, const control::ControllerStatus& status) {
