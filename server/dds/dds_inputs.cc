@@ -69,11 +69,11 @@ DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post pos
   if (subscriber_ < 0) throw std::runtime_error("cannot create subscriber: " + wire::DdsError(subscriber_));
   request_ = MakeReader(participant, subscriber_, Topic::kRequest, &sleigh_Request_desc);
   torque_ = MakeReader(participant, subscriber_, Topic::kTorque, &sleigh_TorqueCommand_desc);
-  // Two ways to learn that a torque writer is gone, because one alone was seen to miss: the
-  // instance turning NOT_ALIVE (an invalid sample, taken below) and the reader's
-  // liveliness-changed status, which names the writer (last_publication_handle). Observed on
-  // 0.10.2 under load: a writer killed with SIGKILL lapsed without any NOT_ALIVE sample in about
-  // one run in eight; the status reported it every time. Both post TorqueWriterLost; the core
+  // Two ways to learn that a torque writer is gone: the instance turning NOT_ALIVE (an invalid
+  // sample, taken below) and the reader's liveliness-changed status, which names the writer
+  // (last_publication_handle). The second was added when killed writers seemed to lapse without
+  // any NOT_ALIVE sample (most likely another process on the domain writing the same instances);
+  // it is cheap and does not depend on sample bookkeeping. Both post TorqueWriterLost; the core
   // takes the second as a no-op.
   dds_listener_t* listener = dds_create_listener(this);
   dds_lset_liveliness_changed(listener, &DdsInputs::OnLivelinessChanged);

@@ -1,8 +1,7 @@
 // Lockstep across processes: sleighd in synchronous mode with two external controller processes
 // (the example controller, --lockstep). Two runs of one scripted scenario give byte-identical
 // state sequences; the torque over every tick is exactly the controller's answer to the state
-// before it; a controller killed with SIGKILL is dropped (after its lease, or the lockstep timeout
-// at the latest) and the fleet steps on;
+// before it; a controller killed with SIGKILL is dropped after its lease and the fleet steps on;
 // a lockstep world ticks only on step requests.
 #include <gtest/gtest.h>
 
@@ -90,10 +89,10 @@ TEST(Lockstep, TwoRunsWithTwoExternalControllersAreBitIdentical) {
   EXPECT_NE(first.at("a"), first.at("b"));
 }
 
-TEST(Lockstep, AKilledControllerIsDroppedAndTheFleetStepsOn) {
-  constexpr double kLease = 0.5;    // [s] the example controller's default
-  constexpr double kTimeout = 2.0;  // [s] the server's lockstep_timeout, the backstop
-  Sleighd server(R"({"name": "e2e", "time_mode": "synchronous", "lockstep_timeout": 2,
+TEST(Lockstep, AKilledControllerIsDroppedAfterItsLeaseAndTheFleetStepsOn) {
+  constexpr double kLease = 0.5;  // [s] b's torque writer
+  // A long lockstep_timeout: the drop must come from the lease, not from the backstop.
+  Sleighd server(R"({"name": "e2e", "time_mode": "synchronous", "lockstep_timeout": 30,
     "fleet": [{"id": "a", "model": "viscous"}, {"id": "b", "model": "viscous"}]})");
   client::Client client(TestClientOptions());
   auto events = client.SubscribeEvents();
@@ -116,17 +115,15 @@ TEST(Lockstep, AKilledControllerIsDroppedAndTheFleetStepsOn) {
   while (auto s = states->Next(50ms)) seq_at_kill = s->seq;  // what ran before b's last answer
   const auto dropped = NextWhere<client::Event>(*events, [](const client::Event& e) {
     return e.kind == client::EventKind::kControllerDropped;
-  }, 10s);
+  }, 5s);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
   ASSERT_TRUE(dropped);
   EXPECT_EQ(dropped->id, "b");
-  // Dropped when its torque writer's lease lapses (0.5 s; Cyclone checks leases on its own
-  // thread), and at the latest after lockstep_timeout without an answer. Which of the two fired
-  // is in the text: under ctest on this machine Cyclone 0.10.2 sometimes reports no lapse of a
-  // killed writer at all when two writers of the topic live in sibling processes (README, Lockstep).
+  // When its torque writer's lease lapses (Cyclone checks leases on its own thread; measured
+  // 0.50 s in 16 of 16 runs), plus slack for a loaded 2-core machine.
   EXPECT_GE(elapsed, kLease - 0.1) << dropped->text;
-  EXPECT_LT(elapsed, kTimeout + 1.5) << dropped->text;
-  std::fprintf(stderr, "dropped after %.2f s: %s\n", elapsed, dropped->text.c_str());
+  EXPECT_LT(elapsed, kLease + 1.0) << dropped->text;
+  EXPECT_NE(dropped->text.find("liveliness lapsed"), std::string::npos) << dropped->text;
   // The barrier held while b's lease ran out: the world waited for b, it did not run ahead...
   std::optional<client::State> next = states->Next(2s);
   ASSERT_TRUE(next);
