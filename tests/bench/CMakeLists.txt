@@ -9,11 +9,17 @@ target_link_libraries(bench_harmonic_balance PRIVATE sleigh::models nlohmann_jso
 set_target_properties(bench_integration bench_harmonic_balance PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
-# The fleet benchmark: N viscous instances at 100 Hz, all states to one subscriber process
-# (real sleighd, real DDS on loopback), with ddsperf as the transport baseline.
-add_executable(sleigh-fleet-bench fleet_bench.cc ../e2e/process.cc)
-target_include_directories(sleigh-fleet-bench PRIVATE ../e2e)
-target_link_libraries(sleigh-fleet-bench PRIVATE sleigh::client nlohmann_json::nlohmann_json sleigh::warnings)
-target_compile_definitions(sleigh-fleet-bench PRIVATE SLEIGH_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-set_target_properties(sleigh-fleet-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
-add_dependencies(sleigh-fleet-bench sleighd)
+# The DDS benchmarks: a real sleighd and real DDS on loopback, ddsperf as the transport
+# baseline in the same run. Fleet: N viscous instances at 100 Hz, all states to one subscriber
+# process. Latency: torque write to the first state that carries it. Memory: RSS per instance
+# and its growth over a long run.
+add_library(sleigh_bench_dds STATIC dds_bench.cc ../e2e/process.cc)
+target_include_directories(sleigh_bench_dds PUBLIC ../e2e)
+target_link_libraries(sleigh_bench_dds PUBLIC nlohmann_json::nlohmann_json PRIVATE sleigh::warnings)
+target_compile_definitions(sleigh_bench_dds PRIVATE SLEIGH_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+foreach(b fleet latency memory)
+  add_executable(sleigh-${b}-bench ${b}_bench.cc)
+  target_link_libraries(sleigh-${b}-bench PRIVATE sleigh_bench_dds sleigh::client sleigh::warnings)
+  set_target_properties(sleigh-${b}-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(sleigh-${b}-bench sleighd)
+endforeach()

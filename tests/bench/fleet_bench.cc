@@ -11,7 +11,11 @@
 // pattern (best-effort, bursts of N samples of the state's size at 100 Hz) and, reliable, as
 // fast as it can; the fleet's delivered state rate is reported as ratios to both.
 //
-//   sleigh-fleet-bench --domain D [--start 50] [--max 6400] [--window 10] [--warmup 3] [--bisect 3]
+// With --sweep 1 (default) it also measures ddsperf's reliable throughput with 64-byte samples
+// and batches of 10..1000 of them, for the batched fleet-state topic decision (README).
+//
+//   sleigh-fleet-bench --domain D [--sleighd PATH] [--start 50] [--max 6400] [--window 10] [--warmup 3] [--bisect 3]
+//                      [--sweep 0|1]
 #include <sys/sysinfo.h>
 
 #include <nlohmann/json.hpp>
@@ -19,13 +23,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <map>
-#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "dds_bench.h"
 #include "process.h"
 #include "sleigh/client/client.h"
 
@@ -40,11 +43,13 @@ using Clock = std::chrono::steady_clock;
 
 struct Options {
   int domain = 0;
+  std::string sleighd = Bin("sleighd");  // --sleighd: another build, for before/after runs
   int start = 50;
   int max = 6400;
   double window = 10.0;  // [s]
   double warmup = 3.0;   // [s]
   int bisect = 3;
+  bool sweep = true;  // ddsperf throughput by sample size (the batched-topic question)
 };
 
 // The serialized size of one State of the viscous sleigh with a short id: CDR header 4, id
@@ -52,19 +57,12 @@ struct Options {
 // tau lambda energy 24, mode and status 8: 116 bytes, rounded to ddsperf's granularity.
 constexpr int kStateBytes = 120;
 
-double LoadAverage() {
-  double load[3] = {0, 0, 0};
-  std::ifstream in("/proc/loadavg");
-  in >> load[0] >> load[1] >> load[2];
-  return load[0];
-}
-
 json RunFleet(int n, const Options& o) {
   json fleet = json::array();
   for (int i = 0; i < n; ++i)
     fleet.push_back({{"id", "v" + std::to_string(i)}, {"model", "viscous"}, {"goal", "periodic:A=2,Omega=1"}});
   TempFile config(json{{"name", "bench"}, {"rate_hz", 100}, {"capacity", n}, {"fleet", fleet}}.dump());
-  Process server({Bin("sleighd"), "--config", config.path(), "--domain", std::to_string(o.domain), "--log-level", "warn"});
+  Process server({o.sleighd, "--config", config.path(), "--domain", std::to_string(o.domain), "--log-level", "warn"});
 
   sleigh::client::ClientOptions co;
   co.domain = o.domain;
@@ -84,7 +82,7 @@ json RunFleet(int n, const Options& o) {
   }
   if (!clock) throw std::runtime_error("no clock from sleighd");
   const sleigh::client::Clock c0 = *clock;
-  const double load0 = LoadAverage();
+  const double load0 = sleigh::bench::LoadAverage1();
   std::vector<uint32_t> per_tick(static_cast<size_t>(o.window * 100 * 1.5) + 1000, 0);
   uint64_t outside = 0;
   auto count = [&](const sleigh::client::State& s) {
@@ -121,50 +119,11 @@ json RunFleet(int n, const Options& o) {
     r["server_load"] = info->load;  // busy fraction of the simulation thread
   }
   r["loadavg_1min_before"] = load0;
+  r["loadavg_1min_after"] = sleigh::bench::LoadAverage1();
   r["ok"] = r["missed_fraction"].get<double>() < 0.01;
   std::fprintf(stderr, "fleet N=%d: missed %.3f %%, received %.3f %%, p99 %.2f ms, load %.2f\n", n,
                100.0 * r["missed_fraction"].get<double>(), 100.0 * r["received_fraction"].get<double>(),
                r.value("lateness_p99_ms", 0.0), r.value("server_load", 0.0));
-  return r;
-}
-
-// Mean sub rate [samples/s] over the full seconds of a ddsperf sub run (first and last dropped).
-// `common` goes to both sides (reliability, number of keys).
-json DdsPerf(const std::vector<std::string>& common, const std::vector<std::string>& pub_args, const Options& o,
-             double seconds) {
-  std::vector<std::string> sub_argv{"/usr/bin/ddsperf", "-i", std::to_string(o.domain), "-D",
-                                    std::to_string(static_cast<int>(seconds) + 2)};
-  sub_argv.insert(sub_argv.end(), common.begin(), common.end());
-  sub_argv.push_back("sub");
-  Process sub(sub_argv);
-  std::this_thread::sleep_for(500ms);
-  std::vector<std::string> pub{"/usr/bin/ddsperf", "-i", std::to_string(o.domain), "-D",
-                               std::to_string(static_cast<int>(seconds))};
-  pub.insert(pub.end(), common.begin(), common.end());
-  pub.insert(pub.end(), pub_args.begin(), pub_args.end());
-  Process p(pub);
-  p.Wait(std::chrono::seconds(static_cast<int>(seconds) + 10));
-  sub.Wait(std::chrono::seconds(static_cast<int>(seconds) + 10));
-  const std::regex line(R"(size (\d+) total \d+ lost (\d+) delta (\d+) lost (\d+) rate ([0-9.]+) kS/s)");
-  std::vector<double> rates;
-  uint64_t lost = 0, delivered = 0;
-  const std::string text = sub.out();
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), line); it != std::sregex_iterator(); ++it) {
-    rates.push_back(std::stod((*it)[5]) * 1e3);
-    lost += std::stoull((*it)[4]);
-    delivered += std::stoull((*it)[3]);
-  }
-  json r;
-  r["options"] = common;
-  r["pub"] = pub_args;
-  if (rates.size() >= 3) {
-    double sum = 0.0;
-    for (size_t i = 1; i + 1 < rates.size(); ++i) sum += rates[i];
-    r["samples_per_s"] = sum / static_cast<double>(rates.size() - 2);
-  } else {
-    r["samples_per_s"] = nullptr;
-  }
-  r["lost_fraction"] = delivered + lost > 0 ? static_cast<double>(lost) / static_cast<double>(delivered + lost) : 0.0;
   return r;
 }
 
@@ -175,17 +134,20 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--domain") o.domain = std::stoi(v);
+    else if (a == "--sleighd") o.sleighd = v;
     else if (a == "--start") o.start = std::stoi(v);
     else if (a == "--max") o.max = std::stoi(v);
     else if (a == "--window") o.window = std::stod(v);
     else if (a == "--warmup") o.warmup = std::stod(v);
     else if (a == "--bisect") o.bisect = std::stoi(v);
+    else if (a == "--sweep") o.sweep = v != "0";
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
     }
   }
   try {
+    const json load_start = sleigh::bench::LoadAverage();
     json runs = json::array();
     int good = 0, bad = 0;
     for (int n = o.start; n <= o.max; n *= 2) {
@@ -211,16 +173,21 @@ int main(int argc, char** argv) {
     out["rate_hz"] = 100;
     out["model"] = "viscous, periodic:A=2,Omega=1";
     out["cpus"] = get_nprocs();
+    out["sleighd"] = o.sleighd;
+    out["window_s"] = o.window;
+    out["warmup_s"] = o.warmup;
+    out["loadavg_start"] = load_start;
     out["largest_instances_under_1pct_missed"] = good;
     out["first_failing_instances"] = bad;
     out["runs"] = runs;
     if (good > 0) {
       const double fleet_rate = best["states_per_s"];
       // The same traffic pattern through ddsperf: bursts of `good` samples at 100 Hz.
-      json same = DdsPerf({"-u", "-n", std::to_string(good)},
-                          {"pub", "100Hz", "burst", std::to_string(good), "size", std::to_string(kStateBytes)}, o, 8.0);
+      json same = sleigh::bench::DdsPerfThroughput(
+          o.domain, {"-u", "-n", std::to_string(good)},
+          {"pub", "100Hz", "burst", std::to_string(good), "size", std::to_string(kStateBytes)}, 8.0);
       // The ceiling: reliable (no loss, flow-controlled), as fast as possible, same size.
-      json ceiling = DdsPerf({}, {"pub", "size", std::to_string(kStateBytes)}, o, 8.0);
+      json ceiling = sleigh::bench::DdsPerfThroughput(o.domain, {}, {"pub", "size", std::to_string(kStateBytes)}, 8.0);
       out["ddsperf_same_pattern"] = same;
       out["ddsperf_as_fast_as_possible"] = ceiling;
       if (same["samples_per_s"].is_number())
@@ -228,6 +195,25 @@ int main(int argc, char** argv) {
       if (ceiling["samples_per_s"].is_number())
         out["ratio_fleet_to_ddsperf_ceiling"] = fleet_rate / ceiling["samples_per_s"].get<double>();
     }
+    if (o.sweep) {
+      // Could a batched fleet-state topic (many states per sample) carry 10 000 instances at
+      // 100 Hz (1e6 states/s)? ddsperf as fast as possible, reliable, with samples of one
+      // 64-byte state and of batches of 10, 100 and 1000 of them; states/s = bytes/s / 64.
+      json sweep = json::array();
+      for (int states_per_sample : {1, 10, 100, 1000}) {
+        const int bytes = 64 * states_per_sample;
+        json r = sleigh::bench::DdsPerfThroughput(o.domain, {}, {"pub", "size", std::to_string(bytes)}, 8.0);
+        r["states_per_sample"] = states_per_sample;
+        if (r["samples_per_s"].is_number())
+          r["states_per_s"] = r["samples_per_s"].get<double>() * states_per_sample;
+        std::fprintf(stderr, "ddsperf %d B: %.0f samples/s = %.0f states/s\n", bytes,
+                     r["samples_per_s"].is_number() ? r["samples_per_s"].get<double>() : 0.0,
+                     r.value("states_per_s", 0.0));
+        sweep.push_back(r);
+      }
+      out["ddsperf_by_size"] = sweep;
+    }
+    out["loadavg_end"] = sleigh::bench::LoadAverage();
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   } catch (const std::exception& e) {

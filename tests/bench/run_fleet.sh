@@ -8,5 +8,5 @@ export CYCLONEDDS_URI="file://$root/server/config/cyclonedds-loopback.xml"
 build="${SLEIGH_BUILD_DIR:-$root/build}"
 cmake --build "$build" --target sleigh-fleet-bench sleighd -j 2
 mkdir -p "$build/bench"
-"$build/bench/sleigh-fleet-bench" --domain "${SLEIGH_BENCH_DOMAIN:-90}" "$@" > "$build/bench/fleet.json"
+"$build/bench/sleigh-fleet-bench" --domain "${SLEIGH_BENCH_DOMAIN:-216}" "$@" > "$build/bench/fleet.json"
 echo "wrote $build/bench/fleet.json"

@@ -1,0 +1,146 @@
+// Memory benchmark (JSON on stdout; run by tests/bench/run_memory.sh, not by ctest).
+//
+// 1. Resident set per instance: sleighd starts with an empty fleet (100 Hz, real time); this
+//    process subscribes to every state, reads VmRSS of sleighd from /proc/<pid>/status, spawns
+//    N viscous instances (the fleet benchmark's open-loop input) by request, lets every instance
+//    publish for a few seconds (so DDS has its per-instance state), reads VmRSS again:
+//    (after - before) / N.
+// 2. Growth: the same server keeps stepping and publishing the N instances for --duration
+//    seconds while this process receives every state; VmRSS is sampled every --sample seconds.
+//    Reported: the samples, their least-squares slope [kB/min] and last - first. Flat means the
+//    slope times the run is small against one instance's share (nothing grows per tick).
+//
+//   sleigh-memory-bench --domain D [--sleighd PATH] [--instances 900] [--duration 60] [--sample 5] [--settle 5]
+#include <sys/sysinfo.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "dds_bench.h"
+#include "process.h"
+#include "sleigh/client/client.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+using sleigh::testing::Bin;
+using sleigh::testing::Process;
+using sleigh::testing::TempFile;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  int domain = 0;
+  std::string sleighd = Bin("sleighd");  // --sleighd: another build, for before/after runs
+  int instances = 900;
+  double duration = 60.0;  // [s] of the growth run
+  double sample = 5.0;     // [s] between RSS samples
+  double settle = 5.0;     // [s] after the spawns, before the "after" reading
+};
+
+Clock::duration Seconds(double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--domain") o.domain = std::stoi(v);
+    else if (a == "--sleighd") o.sleighd = v;
+    else if (a == "--instances") o.instances = std::stoi(v);
+    else if (a == "--duration") o.duration = std::stod(v);
+    else if (a == "--sample") o.sample = std::stod(v);
+    else if (a == "--settle") o.settle = std::stod(v);
+    else {
+      std::fprintf(stderr, "unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  try {
+    json out;
+    out["benchmark"] = "memory";
+    out["cpus"] = get_nprocs();
+    out["sleighd"] = o.sleighd;
+    out["instances"] = o.instances;
+    out["loadavg_before"] = sleigh::bench::LoadAverage();
+    TempFile config(json{{"name", "memory"}, {"rate_hz", 100}, {"capacity", o.instances}, {"fleet", json::array()}}.dump());
+    Process server({o.sleighd, "--config", config.path(), "--domain", std::to_string(o.domain), "--log-level", "warn"});
+    sleigh::client::ClientOptions co;
+    co.domain = o.domain;
+    co.timeout = 30s;
+    sleigh::client::Client client(co);
+    client.List();
+    auto states = client.SubscribeState("", 4);
+    uint64_t received = 0;
+    // Receives states until `until`; the subscriber keeps up all the time, as in the fleet bench.
+    auto drain_until = [&](Clock::time_point until) {
+      while (Clock::now() < until)
+        if (states->Next(5ms)) ++received;
+    };
+    drain_until(Clock::now() + 2s);  // the empty server's DDS is up and matched
+    const long before_kb = sleigh::bench::StatusKb(server.pid());
+
+    const auto spawn_start = Clock::now();
+    sleigh::client::SpawnOptions spawn;
+    spawn.model = "viscous";
+    sleigh::control::PeriodicGoal periodic;
+    periodic.torque.A = 2.0;  // [N m], as the fleet benchmark's periodic:A=2,Omega=1
+    periodic.torque.Omega = 1.0;
+    spawn.goal = periodic;
+    for (int i = 0; i < o.instances; ++i) {
+      spawn.id = "m" + std::to_string(i);
+      client.Spawn(spawn);
+      while (states->Next(0ms)) ++received;
+    }
+    const double spawn_s = std::chrono::duration<double>(Clock::now() - spawn_start).count();
+    drain_until(Clock::now() + Seconds(o.settle));
+    const long after_kb = sleigh::bench::StatusKb(server.pid());
+    out["rss_before_kb"] = before_kb;
+    out["rss_after_kb"] = after_kb;
+    out["spawn_s"] = spawn_s;
+    out["rss_per_instance_kb"] = static_cast<double>(after_kb - before_kb) / o.instances;
+
+    // Growth at this fleet size: samples [s since the first, kB].
+    json samples = json::array();
+    std::vector<double> ts, kbs;
+    const auto run_start = Clock::now();
+    const uint64_t received0 = received;
+    for (int k = 0;; ++k) {
+      const auto at = run_start + Seconds(k * o.sample);
+      if (at > run_start + Seconds(o.duration)) break;
+      drain_until(at);
+      const double t = std::chrono::duration<double>(Clock::now() - run_start).count();
+      const long kb = sleigh::bench::StatusKb(server.pid());
+      samples.push_back({{"t_s", t}, {"rss_kb", kb}});
+      ts.push_back(t);
+      kbs.push_back(static_cast<double>(kb));
+    }
+    const double run_s = std::chrono::duration<double>(Clock::now() - run_start).count();
+    const auto info = client.Server(2s);
+    out["duration_s"] = run_s;
+    out["rss_samples"] = samples;
+    out["rss_slope_kb_per_min"] = 60.0 * sleigh::bench::Slope(ts, kbs);
+    out["rss_growth_kb"] = kbs.empty() ? 0.0 : kbs.back() - kbs.front();
+    out["rss_hwm_kb"] = sleigh::bench::StatusKb(server.pid(), "VmHWM");
+    out["states_received_per_s"] = run_s > 0 ? static_cast<double>(received - received0) / run_s : 0.0;
+    if (info) {
+      out["server_ticks"] = info->ticks;
+      out["server_missed_ticks"] = info->missed_ticks;
+      out["server_lateness_p99_ms"] = info->lateness_p99 * 1e3;
+    }
+    out["loadavg_after"] = sleigh::bench::LoadAverage();
+    std::fprintf(stderr, "memory N=%d: %.1f kB/instance, slope %.1f kB/min over %.0f s (growth %.0f kB)\n",
+                 o.instances, out["rss_per_instance_kb"].get<double>(), out["rss_slope_kb_per_min"].get<double>(),
+                 run_s, out["rss_growth_kb"].get<double>());
+    std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sleigh-memory-bench: %s\n", e.what());
+    return 1;
+  }
+}
