@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "sleigh/wire/goal_wire.h"
@@ -49,28 +50,92 @@ DdsTransport::DdsTransport(dds_entity_t participant, std::string server_name) : 
   events_ = MakeWriter(participant, publisher_, Topic::kEvents, &sleigh_Event_desc);
   servers_ = MakeWriter(participant, publisher_, Topic::kServers, &sleigh_ServerInfo_desc);
   reply_ = MakeWriter(participant, publisher_, Topic::kReply, &sleigh_Reply_desc);
+  writer_ = std::thread([this] { WriterLoop(); });
 }
 
-DdsTransport::~DdsTransport() { dds_delete(publisher_); }
+DdsTransport::~DdsTransport() {
+  Drain();
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  work_.notify_one();
+  writer_.join();
+  dds_delete(publisher_);
+}
 
 void DdsTransport::Check(dds_return_t rc, const char* what) {
   if (rc == DDS_RETCODE_OK) return;
-  // Never throw into the simulation thread: count, and log the first and every 1000th.
-  if (write_failures_++ % 1000 == 0)
-    spdlog::warn("dds write of {} failed: {} ({} failures so far)", what, wire::DdsError(rc), write_failures_);
+  // Never throw into the simulation (or writer) thread: count, and log the first and every 1000th.
+  const uint64_t n = write_failures_++;
+  if (n % 1000 == 0) spdlog::warn("dds write of {} failed: {} ({} failures so far)", what, wire::DdsError(rc), n + 1);
+}
+
+void DdsTransport::Handover() {
+  if (filling_.empty()) return;
+  std::unique_lock<std::mutex> lock(mu_);
+  done_.wait(lock, [this] { return !busy_; });
+  std::swap(filling_, sending_);
+  busy_ = true;
+  lock.unlock();
+  work_.notify_one();
+  filling_.clear();
+}
+
+void DdsTransport::Drain() {
+  Handover();
+  std::unique_lock<std::mutex> lock(mu_);
+  done_.wait(lock, [this] { return !busy_; });
+}
+
+void DdsTransport::WriterLoop() {
+  for (;;) {
+    std::unique_lock<std::mutex> lock(mu_);
+    work_.wait(lock, [this] { return busy_ || stop_; });
+    if (!busy_) return;  // stop_, nothing left to write
+    lock.unlock();
+    Write(sending_);
+    lock.lock();
+    busy_ = false;
+    lock.unlock();
+    done_.notify_all();
+  }
+}
+
+void DdsTransport::Write(Batch& batch) {
+  // States first, the clock last: a reader that sees tick k's clock has been sent its states.
+  for (size_t i = 0; i < batch.state_count; ++i) {
+    Batch::StateSample& b = batch.states[i];
+    b.state.shape._buffer = b.values;
+    b.state.velocity._buffer = b.values + 16;
+    Check(dds_write(state_, &b.state), "state");
+  }
+  for (size_t i = 0; i < batch.status_count; ++i) {
+    ControllerStatusBuffer& b = batch.statuses[i];
+    b.status.plan = wire::View(b.plan);  // the vector may have moved since ToWire
+    Check(dds_write(controller_, &b.status), "controller status");
+  }
+  for (const sleigh_Clock& c : batch.clocks) Check(dds_write(clock_, &c), "clock");
+  for (dds_entity_t w : {state_, controller_, clock_}) dds_write_flush(w);
 }
 
 void DdsTransport::PublishState(const StateView& state) {
-  const sleigh_State s = ToWire(state);
-  Check(dds_write(state_, &s), "state");
+  if (filling_.state_count == filling_.states.size()) filling_.states.emplace_back();
+  Batch::StateSample& b = filling_.states[filling_.state_count++];
+  b.state = ToWire(state);
+  // Copy the sequences: the view's memory is the instance's, reused next tick (<= 16 each).
+  std::copy_n(b.state.shape._buffer, b.state.shape._length, b.values);
+  std::copy_n(b.state.velocity._buffer, b.state.velocity._length, b.values + 16);
 }
 
 void DdsTransport::PublishInstance(const InstanceSnapshot& instance) {
+  Drain();
   ToWire(instance, server_, &info_buffer_);
   Check(dds_write(instances_, &info_buffer_.info), "instance");
 }
 
 void DdsTransport::RemoveInstance(const std::string& id) {
+  Drain();  // no queued state may re-register the instance after its dispose
   const auto info = KeyOnly<sleigh_InstanceInfo>(id);
   Check(dds_dispose(instances_, &info), "instance dispose");
   Check(dds_unregister_instance(instances_, &info), "instance unregister");
@@ -87,16 +152,14 @@ void DdsTransport::RemoveInstance(const std::string& id) {
 }
 
 void DdsTransport::PublishControllerStatus(const std::string& id, double t, const control::ControllerStatus& status) {
-  ToWire(id, t, status, &status_buffer_);
-  Check(dds_write(controller_, &status_buffer_.status), "controller status");
+  if (filling_.status_count == filling_.statuses.size()) filling_.statuses.emplace_back();
+  ToWire(id, t, status, &filling_.statuses[filling_.status_count++]);
 }
 
-void DdsTransport::PublishClock(const ClockSample& clock) {
-  const sleigh_Clock c = ToWire(clock, server_);
-  Check(dds_write(clock_, &c), "clock");
-}
+void DdsTransport::PublishClock(const ClockSample& clock) { filling_.clocks.push_back(ToWire(clock, server_)); }
 
 void DdsTransport::PublishEvent(const EventRecord& event) {
+  Drain();
   const sleigh_Event e = ToWire(event, server_);
   Check(dds_write(events_, &e), "event");
   const std::string who = event.id.empty() ? "" : "[" + event.id + "] ";
@@ -109,11 +172,13 @@ void DdsTransport::PublishEvent(const EventRecord& event) {
 }
 
 void DdsTransport::PublishServerInfo(const ServerSnapshot& info) {
+  Drain();
   ToWire(info, &server_buffer_);
   Check(dds_write(servers_, &server_buffer_.info), "server info");
 }
 
 void DdsTransport::Reply(const RequestOrigin& origin, const ReplyData& reply) {
+  Drain();
   ToWire(origin, reply, server_, &reply_buffer_);
   Check(dds_write(reply_, &reply_buffer_.reply), "reply");
   spdlog::debug("reply seq {} op {}: {} {}", origin.seq, origin.op, protocol::ToString(reply.result.code),
@@ -121,7 +186,8 @@ void DdsTransport::Reply(const RequestOrigin& origin, const ReplyData& reply) {
 }
 
 void DdsTransport::Flush() {
-  for (dds_entity_t w : {state_, clock_, controller_, instances_, events_, servers_, reply_}) dds_write_flush(w);
+  Handover();  // the writer thread flushes the state, controller and clock writers
+  for (dds_entity_t w : {instances_, events_, servers_, reply_}) dds_write_flush(w);
 }
 
 }  // namespace sleigh::server::dds

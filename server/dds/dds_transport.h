@@ -5,12 +5,25 @@
 // them on Flush (once per tick and after each batch of commands), instead of one datagram
 // (one sendmsg) per sample. It makes the state of a large fleet cheap to publish; the DDS
 // adapter turns it on for sleighd only (dds_write_set_batch is process-wide).
+//
+// Writer thread: the per-tick best-effort samples (states, controller status, clock) are copied
+// into a batch on the simulation thread and written by the transport's own thread, so that the
+// simulation thread steps the next tick while the last one's samples are serialized and sent
+// (dds_write is about a third of a tick's work for a large fleet). Flush hands the batch over;
+// at most one batch is in flight (Flush waits for the previous one). Every other call (catalogue,
+// events, replies, server info, dispose) first waits until the writer thread has written all
+// that came before it, so the order of everything a reader sees is what the core called.
 #pragma once
 
 #include <dds/dds.h>
 
+#include <atomic>
+#include <condition_variable>
 #include <cstdint>
+#include <mutex>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "core/transport.h"
 #include "translate.h"
@@ -38,7 +51,26 @@ class DdsTransport final : public Transport {
   uint64_t write_failures() const { return write_failures_; }
 
  private:
+  // One tick's best-effort samples; cleared without freeing, so a steady fleet allocates nothing.
+  struct Batch {
+    struct StateSample {
+      sleigh_State state;
+      double values[32];  // shape then velocity: the sample's sequences point here when written
+    };
+    std::vector<StateSample> states;
+    size_t state_count = 0;
+    std::vector<ControllerStatusBuffer> statuses;
+    size_t status_count = 0;
+    std::vector<sleigh_Clock> clocks;
+    bool empty() const { return state_count == 0 && status_count == 0 && clocks.empty(); }
+    void clear() { state_count = status_count = 0, clocks.clear(); }
+  };
+
   void Check(dds_return_t rc, const char* what);
+  void Handover();  // simulation thread: gives the filled batch to the writer thread
+  void Drain();     // simulation thread: Handover, then wait until it is written
+  void WriterLoop();
+  void Write(Batch& batch);
 
   std::string server_;
   dds_entity_t publisher_ = 0;
@@ -47,7 +79,15 @@ class DdsTransport final : public Transport {
   ControllerStatusBuffer status_buffer_;
   ServerInfoBuffer server_buffer_;
   ReplyBuffer reply_buffer_;
-  uint64_t write_failures_ = 0;
+  std::atomic<uint64_t> write_failures_{0};
+
+  Batch filling_;   // simulation thread only
+  Batch sending_;   // the writer thread's while busy_
+  std::mutex mu_;
+  std::condition_variable work_, done_;
+  bool busy_ = false;
+  bool stop_ = false;
+  std::thread writer_;  // last: started when everything above exists
 };
 
 }  // namespace sleigh::server::dds
