@@ -7,8 +7,9 @@
 //    (after - before) / N.
 // 2. Growth: the same server keeps stepping and publishing the N instances for --duration
 //    seconds while this process receives every state; VmRSS is sampled every --sample seconds.
-//    Reported: the samples, their least-squares slope [kB/min] and last - first. Flat means the
-//    slope times the run is small against one instance's share (nothing grows per tick).
+//    Reported: the samples, their least-squares slope [kB/min] over the whole run and over its
+//    second half, and last - first. Flat means the slope times the run is small against one
+//    instance's share (nothing grows per tick).
 //
 //   sleigh-memory-bench --domain D [--sleighd PATH] [--instances 900] [--duration 60] [--sample 5] [--settle 5]
 #include <sys/sysinfo.h>
@@ -126,6 +127,12 @@ int main(int argc, char** argv) {
     out["rss_samples"] = samples;
     out["rss_slope_kb_per_min"] = 60.0 * sleigh::bench::Slope(ts, kbs);
     out["rss_growth_kb"] = kbs.empty() ? 0.0 : kbs.back() - kbs.front();
+    // The first minutes grow in steps (allocator and DDS pools warming up under the load);
+    // the second half's slope is the one a long run extrapolates.
+    const size_t half = ts.size() / 2;
+    out["rss_slope_second_half_kb_per_min"] =
+        60.0 * sleigh::bench::Slope(std::vector<double>(ts.begin() + half, ts.end()),
+                                    std::vector<double>(kbs.begin() + half, kbs.end()));
     out["rss_hwm_kb"] = sleigh::bench::StatusKb(server.pid(), "VmHWM");
     out["states_received_per_s"] = run_s > 0 ? static_cast<double>(received - received0) / run_s : 0.0;
     if (info) {

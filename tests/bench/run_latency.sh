@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs the command latency benchmark (torque write to the first state carrying it, beside ddsperf ping) on the loopback-only DDS config and writes build/bench/latency.json.
+# Runs the command latency benchmark (torque write to the first state carrying it,
+# beside ddsperf ping) on the loopback-only DDS config; writes build/bench/latency.json.
 # Usage: tests/bench/run_latency.sh [--commands 500] [--background N]
 # About 20 s. Run it on a quiet machine; the JSON records the load average it saw.
 set -euo pipefail
