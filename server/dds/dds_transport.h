@@ -76,7 +76,6 @@ class DdsTransport final : public Transport {
   dds_entity_t publisher_ = 0;
   dds_entity_t state_ = 0, instances_ = 0, controller_ = 0, clock_ = 0, events_ = 0, servers_ = 0, reply_ = 0;
   InstanceInfoBuffer info_buffer_;
-  ControllerStatusBuffer status_buffer_;
   ServerInfoBuffer server_buffer_;
   ReplyBuffer reply_buffer_;
   std::atomic<uint64_t> write_failures_{0};
