@@ -14,8 +14,9 @@ void Barrier::Answer(const std::string& id, uint64_t answers, uint64_t tick, dou
   const auto it = entries_.find(id);
   if (it == entries_.end()) return;
   Entry& e = it->second;
-  // answers = 0 names no state: it answers only before the first tick.
-  if (answers == 0 && tick != 0) return;
+  // answers = 0 names no state: it answers only before the first tick. A seq beyond the current
+  // tick cannot be an answer (a controller left from another run): it would pre-answer ticks.
+  if ((answers == 0 && tick != 0) || answers > tick) return;
   if (!e.answered_any || answers > e.answered) e.answered = answers;
   e.answered_any = true;
   e.waiting_since = wall_now;

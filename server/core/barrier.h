@@ -4,8 +4,9 @@
 //
 // One entry per instance (a controller registers for the instance it drives). After tick k the
 // world publishes states with seq k; the controller of an instance has answered tick k when a
-// torque command for that instance with answers >= k arrived. TorqueCommand.answers = 0 means "no
-// particular state" on the wire, so at tick 0 (nothing stepped yet) any torque command answers.
+// torque command for that instance with answers = k arrived (answers beyond the current tick are
+// ignored). TorqueCommand.answers = 0 means "no particular state" on the wire, so at tick 0
+// (nothing stepped yet) any torque command answers.
 // A rejected torque (NaN, over the limit) still counts as the answer: the instance keeps its
 // previous torque and the rejection is an event, but the fleet does not stall on it.
 //

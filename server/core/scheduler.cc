@@ -44,8 +44,9 @@ void Scheduler::EndTick(double now) { busy_ += now - tick_start_; }
 void Scheduler::Pause() { paused_ = true; }
 
 void Scheduler::Resume(double now) {
+  // Pending steps stay: the next ticks take them (in lockstep, they are the only ticks), so
+  // their step requests are answered.
   paused_ = false;
-  pending_steps_ = 0;
   base_ = now;
   k_ = 0;
 }

@@ -12,8 +12,8 @@
 // is pending; a synchronous tick whenever the world is not paused (or a step is pending). The
 // loop runs a due gated tick only when the lockstep barrier (barrier.h) is complete.
 // Start, Resume, a rate change and leaving as-fast-as-possible or a gated mode restart the
-// deadline grid at `now`. Steps still pending when a gated world goes back to real time are
-// taken by the next ticks (so their requests are answered).
+// deadline grid at `now`. Steps still pending on a resume or when a gated world goes back to
+// real time are taken by the next ticks (so their requests are answered).
 #pragma once
 
 #include <cstddef>

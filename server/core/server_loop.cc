@@ -103,8 +103,10 @@ void ServerLoop::Run() {
 
     const double now = Now();
     if (TickDueAt() <= now) {
-      // In lockstep only simulated time counts: the wall time spent waiting for controllers and
-      // steps is not a command timeout.
+      // Command timeouts (wall seconds) do not run in lockstep: a tick may wait any time for its
+      // controllers or a step, and wall time must not enter a lockstep run. There the fail-safes
+      // are the torque writers' liveliness and the barrier's lockstep_timeout; the watchdogs
+      // count again from the switch back to real time.
       if (scheduler_.gated()) world_.RestartWatchdogs(now);
       const double dt = scheduler_.BeginTick(now);
       world_.Tick(dt, now);

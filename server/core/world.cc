@@ -102,6 +102,8 @@ void World::Foreign(const CatalogueEntry& entry, double wall_now) {
     Publish(*mine);  // ours stays; restate it so the catalogue's newest entry is ours
     return;
   }
+  LeaveBarrier(entry.id, EventKind::kControllerUnregistered, "instance withdrawn (kept by '" + entry.server + "')",
+               wall_now);
   fleet_.Remove(entry.id);
   transport_.WithdrawInstance(entry.id);
   Emit(Severity::kWarning, EventKind::kKilled, ErrorCode::kDuplicateId, entry.id,
@@ -398,6 +400,8 @@ void World::Tick(double dt, double wall_now) {
       Emit(Severity::kError, EventKind::kFault, ErrorCode::kFaulted, instance->id(),
            "integration failed at t = " + models::FormatValue(instance->time()) + ": " + instance->fault_reason(),
            wall_now);
+      // It is no longer stepped, so nothing it answers moves it: the fleet must not wait for it.
+      LeaveBarrier(instance->id(), EventKind::kControllerDropped, "instance faulted", wall_now);
       transport_.PublishInstance(instance->Snapshot());
       transport_.PublishState(instance->View(tick_ + 1));  // once, with status FAULT
     }
@@ -409,7 +413,9 @@ void World::Tick(double dt, double wall_now) {
   const bool statuses = tick_ % static_cast<uint64_t>(config_.status_decimation) == 0;
   for (const auto& instance : fleet_.instances()) {
     if (instance->status() == InstanceStatus::kFault) continue;
-    if (states) transport_.PublishState(instance->View(tick_));
+    // A registered controller answers every tick, so it must see every state.
+    if (states || (!barrier_.empty() && barrier_.Registered(instance->id())))
+      transport_.PublishState(instance->View(tick_));
     if (statuses && instance->has_controller())
       transport_.PublishControllerStatus(instance->id(), sim_time_, instance->ControllerStatus());
   }
@@ -431,8 +437,10 @@ void World::LockstepWait(double wall_now, double timeout) {
              models::FormatValue(timeout) + " s" + (zeroed ? "; zero torque" : ""),
          wall_now);
   }
-  for (const std::string& id : barrier_.Unanswered(tick_))
+  for (const std::string& id : barrier_.Unanswered(tick_)) {
     if (Instance* instance = fleet_.Find(id)) transport_.PublishState(instance->View(tick_));
+    else LeaveBarrier(id, EventKind::kControllerUnregistered, "its instance is gone", wall_now);  // never wait for it
+  }
 }
 
 void World::RepublishCatalogue() {

@@ -171,9 +171,11 @@ void DdsInputs::TakeRequests() {
 void DdsInputs::TakeTorque() {
   TakeAll<sleigh_TorqueCommand>(torque_, [&](const sleigh_TorqueCommand& t, const dds_sample_info_t& info) {
     if (info.valid_data) {
+      {  // before the post: a loss reported in between must find the writer
+        std::lock_guard<std::mutex> lock(writers_mu_);
+        writer_ids_[info.publication_handle].insert(t.id);
+      }
       PostGuarded("torque command", std::nullopt, [&] { return FromWire(t); });
-      std::lock_guard<std::mutex> lock(writers_mu_);
-      writer_ids_[info.publication_handle].insert(t.id);
     }
     // A writer that lapses while its last sample is still unread marks that sample, not a new
     // invalid one: the loss can come with valid data too.
@@ -186,8 +188,14 @@ void DdsInputs::TakeTorque() {
 }
 
 void DdsInputs::OnLivelinessChanged(dds_entity_t, const dds_liveliness_changed_status_t status, void* self) {
-  if (status.not_alive_count_change > 0 || status.alive_count_change < 0)
-    static_cast<DdsInputs*>(self)->WriterNotAlive(status.last_publication_handle);
+  try {  // a C callback on Cyclone's thread: nothing may escape it
+    if (status.not_alive_count_change > 0 || status.alive_count_change < 0)
+      static_cast<DdsInputs*>(self)->WriterNotAlive(status.last_publication_handle);
+  } catch (const std::exception& e) {
+    spdlog::error("torque writer liveliness change could not be handled: {}", e.what());
+  } catch (...) {
+    spdlog::error("torque writer liveliness change could not be handled");
+  }
 }
 
 void DdsInputs::WriterNotAlive(dds_instance_handle_t writer) {

@@ -25,6 +25,8 @@ TEST(Barrier, EmptyIsCompleteAndEveryEntryMustAnswerTheCurrentTick) {
   EXPECT_TRUE(b.Complete(7));
   EXPECT_FALSE(b.Complete(8));  // the next tick needs new answers
   EXPECT_EQ(b.Unanswered(8), (Ids{"a", "b"}));  // in id order
+  b.Answer("a", 9, 8, 0.1);  // a seq from the future (another run) answers nothing
+  EXPECT_EQ(b.Unanswered(8), (Ids{"a", "b"}));
   b.Answer("c", 8, 8, 0.1);  // not registered: ignored
   EXPECT_EQ(b.size(), 2u);
 }

@@ -111,6 +111,13 @@ TEST(Scheduler, LockstepTicksOnlyOnStepsAndSynchronousWheneverRunning) {
   EXPECT_EQ(s.NextTickAt(), kInf);
   EXPECT_EQ(s.missed_ticks(), 0u);  // however long the wall wait
 
+  // A resume (harmless in real time) keeps lockstep steps: they are its only ticks.
+  s.AddSteps(3);
+  s.Resume(55.0);
+  EXPECT_EQ(s.pending_steps(), 3u);
+  EXPECT_EQ(s.NextTickAt(), -kInf);
+  for (int i = 0; i < 3; ++i) s.BeginTick(55.0);
+
   s.SetMode(protocol::TimeMode::kSynchronous, 60.0);
   EXPECT_EQ(s.NextTickAt(), -kInf);  // due; the loop also waits for the barrier
   s.Pause();
