@@ -14,6 +14,7 @@
 #include "convert.h"
 #include "sleigh/client/placement.h"
 #include "sleigh/wire/goal_wire.h"
+#include "sleigh/wire/loan.h"
 #include "sleigh/wire/participant.h"
 #include "sleigh/wire/topics.h"
 
@@ -53,21 +54,7 @@ dds_entity_t MakeReader(dds_entity_t pp, dds_entity_t topic, Topic t, int depth 
   return r;
 }
 
-// A loan of samples, returned however the scope is left (a conversion may throw).
-class Loan {
- public:
-  Loan(dds_entity_t reader, void** buf, int n) : reader_(reader), buf_(buf), n_(n) {}
-  ~Loan() {
-    if (n_ > 0) dds_return_loan(reader_, buf_, n_);
-  }
-  Loan(const Loan&) = delete;
-  Loan& operator=(const Loan&) = delete;
-
- private:
-  dds_entity_t reader_;
-  void** buf_;
-  int n_;
-};
+using wire::Loan;
 
 // How many readers a writer matches / writers a reader matches now. Throws std::runtime_error
 // when DDS cannot tell (the status would otherwise be read uninitialised).

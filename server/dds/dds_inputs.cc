@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "sleigh/wire/loan.h"
 #include "sleigh/wire/participant.h"
 #include "sleigh/wire/topics.h"
 #include "translate.h"
@@ -31,21 +32,7 @@ dds_entity_t MakeReader(dds_entity_t participant, dds_entity_t subscriber, Topic
   return reader;
 }
 
-// A loan of samples, returned however the scope is left.
-class Loan {
- public:
-  Loan(dds_entity_t reader, void** buf, int n) : reader_(reader), buf_(buf), n_(n) {}
-  ~Loan() {
-    if (n_ > 0) dds_return_loan(reader_, buf_, n_);
-  }
-  Loan(const Loan&) = delete;
-  Loan& operator=(const Loan&) = delete;
-
- private:
-  dds_entity_t reader_;
-  void** buf_;
-  int n_;
-};
+using wire::Loan;
 
 // Takes everything available from `reader` in batches and calls f(sample, info) for each.
 template <class Sample, class F>
