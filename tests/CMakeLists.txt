@@ -121,6 +121,11 @@ sleigh_add_dds_test(dds_inputs_test
   LIBS sleigh_server_dds sleigh::wire
   LABELS dds)
 
+sleigh_add_dds_test(dds_transport_test
+  SOURCES server/dds_transport_test.cc
+  LIBS sleigh_server_dds sleigh::wire
+  LABELS dds)
+
 sleigh_add_dds_test(client_test
   SOURCES client/client_test.cc client/placement_test.cc
   LIBS sleigh::client sleigh_server_dds

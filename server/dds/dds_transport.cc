@@ -5,6 +5,7 @@
 #include <chrono>
 #include <algorithm>
 #include <stdexcept>
+#include <unordered_set>
 
 #include "sleigh/wire/goal_wire.h"
 #include "sleigh/wire/participant.h"
@@ -149,14 +150,23 @@ void DdsTransport::PublishState(const StateView& state) {
   std::copy_n(b.state.velocity._buffer, b.state.velocity._length, b.values + 16);
 }
 
+void DdsTransport::RegisterState(const std::string& id) {
+  if (!registered_.insert(id).second) return;
+  const auto key = KeyOnly<sleigh_State>(id);
+  dds_instance_handle_t handle = DDS_HANDLE_NIL;
+  Check(dds_register_instance(state_, &handle, &key), "state register");
+}
+
 void DdsTransport::PublishInstance(const InstanceSnapshot& instance) {
   Drain();
   ToWire(instance, server_, &info_buffer_);
   Check(dds_write(instances_, &info_buffer_.info), "instance");
+  RegisterState(instance.id);
 }
 
 void DdsTransport::RemoveInstance(const std::string& id) {
   Drain();  // no queued state may re-register the instance after its dispose
+  registered_.erase(id);  // live ids only; a respawn registers again (the same entry, see .h)
   const auto info = KeyOnly<sleigh_InstanceInfo>(id);
   Check(dds_dispose(instances_, &info), "instance dispose");
   Check(dds_unregister_instance(instances_, &info), "instance unregister");
@@ -176,6 +186,7 @@ void DdsTransport::WithdrawInstance(const std::string& id) {
   // Unregister only: the catalogue writer does not autodispose (topics.h), so the instance stays
   // alive for readers through the other server's writer. State and controller status dispose as
   // they always do; the other server's next tick brings the state back.
+  Drain();  // no queued state may follow the unregister (it would bring the instance back)
   const auto info = KeyOnly<sleigh_InstanceInfo>(id);
   Check(dds_unregister_instance(instances_, &info), "instance unregister");
   const auto state = KeyOnly<sleigh_State>(id);

@@ -10,6 +10,19 @@
 // thread of the transport asserts the participant every wire::kCatalogueAssertPeriod, so the
 // entries stay alive while the process lives, however busy or idle its simulation thread is.
 //
+// Registered states: Cyclone keeps a key's instance (ddsi_tkmap) only while something holds a
+// reference to it, and a best-effort volatile writer holds none. So every state write created
+// the instance (two allocations), dropped it and queued its free on Cyclone's garbage-collector
+// thread (a third): 90 000 times a second at 1000 instances, piling up (1.8 MB at the peak,
+// heaptrack) whenever that thread was starved, each new peak raising the resident set for good.
+// PublishInstance therefore registers the id on the state writer once. Cyclone 0.10.2 never
+// releases that reference (dds_unregister_instance's dds_instance_remove takes a reference and
+// drops only its own), so an id's entry (about 150 bytes) stays until the process ends and is
+// reused if the id is spawned again; the catalogue writer's history already keeps every id's
+// entry that way (its transient-local index takes a reference it never drops), so registering
+// adds one such entry per distinct id, not a new kind of cost. Controller status ids share the
+// catalogue's entries (both appendable types serialize the id alike) and need no registration.
+//
 // Writer thread: the per-tick best-effort samples (states, controller status, clock) are copied
 // into a batch on the simulation thread and written by the transport's own thread, so that the
 // simulation thread steps the next tick while the last one's samples are serialized and sent
@@ -27,6 +40,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <unordered_set>
 #include <vector>
 
 #include "core/transport.h"
@@ -54,6 +68,8 @@ class DdsTransport final : public Transport {
   void Flush() override;
 
   uint64_t write_failures() const { return write_failures_; }
+  // The state writer, for tests that look its instances up.
+  dds_entity_t state_writer() const { return state_; }
 
  private:
   // One tick's best-effort samples; cleared without freeing, so a steady fleet allocates nothing.
@@ -72,6 +88,7 @@ class DdsTransport final : public Transport {
   };
 
   void Check(dds_return_t rc, const char* what);
+  void RegisterState(const std::string& id);  // once per id, see "Registered states"
   void AssertLiveliness(dds_entity_t participant);
   void Handover();  // simulation thread: gives the filled batch to the writer thread
   void Drain();     // simulation thread: Handover, then wait until it is written
@@ -86,6 +103,7 @@ class DdsTransport final : public Transport {
   ReplyBuffer reply_buffer_;
   std::atomic<uint64_t> write_failures_{0};
 
+  std::unordered_set<std::string> registered_;  // ids registered on state_; simulation thread only
   Batch filling_;   // simulation thread only
   Batch sending_;   // the writer thread's while busy_
   std::mutex mu_;
