@@ -19,12 +19,14 @@
 // world waiting for it) slots in as another Mode with its own Measure* function; the
 // command/answer matching by tau and the JSON layout stay the same.
 //
-//   sleigh-latency-bench --domain D [--sleighd PATH] [--commands 500] [--background 0] [--warmup 2] [--seed 1]
+//   sleigh-latency-bench --domain D [--sleighd PATH] [--commands 2000] [--background 0] [--warmup 2] [--seed 1]
 #include <sys/sysinfo.h>
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <map>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -49,7 +51,7 @@ enum class Mode { kRealtime };
 struct Options {
   int domain = 0;
   std::string sleighd = Bin("sleighd");  // --sleighd: another build, for before/after runs
-  int commands = 500;
+  int commands = 2000;  // the p99 is the 20th worst: fewer makes it one noisy sample
   int background = 0;    // viscous instances stepped beside the measured one (server load)
   double warmup = 2.0;   // [s]
   unsigned seed = 1;
@@ -60,13 +62,85 @@ constexpr double kRateHz = 100.0;
 constexpr double kTauBase = 0.25;   // [N m], far below the default torque limit (100 N m)
 constexpr double kTauStep = 1.0 / 1024.0;  // [N m], a power of two: every tau_k is exact
 const char* const kId = "lat";
+// [ms] allowance for the fastest way in and out when counting commands that missed a tick:
+// ddsperf's round trip here is 0.1-0.2 ms at the median, so 0.5 ms only counts real misses.
+constexpr double kInSlackMs = 0.5;
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+// Server ticks skipped before a tick, from the Clock topic (tick -> missed_ticks so far): the
+// grid index of a state is seq + missed(seq).
+using MissedByTick = std::map<uint64_t, uint64_t>;
+
+uint64_t MissedBefore(const MissedByTick& m, uint64_t seq) {
+  auto it = m.upper_bound(seq);
+  return it == m.begin() ? 0 : std::prev(it)->second;
+}
+
+struct Arrival {
+  uint64_t seq;
+  Clock::time_point at;
+};
+struct Answer {
+  Clock::time_point written;
+  uint64_t seq;  // of the answering state
+  Clock::time_point at;
+};
+
+// Splits the latency into the wait for a tick and the way out, without a clock in sleighd:
+// the server's ticks lie on a fixed grid (seq * period from its start), so arrival(seq) -
+// seq * period is the grid origin plus that state's way out (step, dds_write, one hop, this
+// process's wake-up). Its minimum over the run is the origin plus the fastest way out; the
+// excess over that minimum is each state's "out" delay. A command written at w is due at the
+// first grid tick after it; the wait from w to that tick's fastest arrival is at most a period
+// plus the fastest round trip (the answering tick is the next one that ran after the command
+// was in). A wait of more than a period plus kInSlackMs means the command missed a tick on its
+// way in (DDS receive in sleighd, the listener, the wake of the loop).
+json Decompose(const std::vector<Arrival>& arrivals, const std::vector<Answer>& answers, const MissedByTick& missed_by_tick) {
+  json d;
+  if (arrivals.empty() || answers.empty()) return d;
+  const double period_ms = 1e3 / kRateHz;
+  const Clock::time_point epoch = arrivals.front().at;
+  auto grid_index = [&](uint64_t seq) { return static_cast<double>(seq + MissedBefore(missed_by_tick, seq)); };
+  const double first = grid_index(arrivals.front().seq);
+  auto grid_ms = [&](uint64_t seq, Clock::time_point at) {
+    return Ms(at - epoch) - (grid_index(seq) - first) * period_ms;
+  };
+  double origin = grid_ms(arrivals.front().seq, arrivals.front().at);
+  for (const Arrival& a : arrivals) origin = std::min(origin, grid_ms(a.seq, a.at));
+  std::vector<double> out_ms;
+  for (const Arrival& a : arrivals) out_ms.push_back(grid_ms(a.seq, a.at) - origin);
+  int missed = 0;
+  std::vector<double> answered_out_ms, tick_wait_ms;
+  for (const Answer& a : answers) {
+    // Grid time of the answering tick's fastest arrival, and of the write, on the same axis.
+    const double tick_at = (grid_index(a.seq) - first) * period_ms + origin;
+    const double written = Ms(a.written - epoch);
+    tick_wait_ms.push_back(tick_at - written);
+    if (tick_at - written > period_ms + kInSlackMs) ++missed;
+    answered_out_ms.push_back(grid_ms(a.seq, a.at) - origin);
+  }
+  d["state_out_delay_p50_ms"] = sleigh::bench::Percentile(out_ms, 0.5);
+  d["state_out_delay_p99_ms"] = sleigh::bench::Percentile(out_ms, 0.99);
+  d["state_out_delay_max_ms"] = sleigh::bench::Percentile(out_ms, 1.0);
+  d["answer_out_delay_p99_ms"] = sleigh::bench::Percentile(answered_out_ms, 0.99);
+  d["answer_tick_wait_p99_ms"] = sleigh::bench::Percentile(tick_wait_ms, 0.99);
+  d["commands_that_missed_a_tick"] = missed;
+  d["states"] = arrivals.size();
+  d["server_missed_ticks_while_timing"] =
+      missed_by_tick.empty() ? 0 : missed_by_tick.rbegin()->second - missed_by_tick.begin()->second;
+  return d;
+}
 
 // Sends `o.commands` torques and times each one to the first state that carries it.
 json MeasureRealtime(sleigh::client::Client& client, const Options& o) {
   auto states = client.SubscribeState(kId, 8);
   auto torque = client.MakeTorqueWriter(kId, 1.0);
+  auto clock = client.SubscribeClock();
+  MissedByTick missed_by_tick;
+  auto read_clock = [&] {
+    while (auto c = clock->Next(0ms)) missed_by_tick[c->tick] = c->missed_ticks;
+  };
   // The stream must be live before the first timed command.
   const auto warm_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.warmup));
   int warm_states = 0;
@@ -82,10 +156,13 @@ json MeasureRealtime(sleigh::client::Client& client, const Options& o) {
   std::uniform_real_distribution<double> gap_ms(0.0, 2000.0 / kRateHz);
   std::vector<double> latency_ms;
   std::vector<double> ticks_waited;
+  std::vector<Arrival> arrivals;   // every state of the instance seen while timing
+  std::vector<Answer> answers;     // the write and the answering state of each command
   int lost = 0;
   for (int k = 1; k <= o.commands; ++k) {
     std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(gap_ms(rng)));
     while (states->Next(0ms)) {}  // states of the previous command, not timed
+    read_clock();
     const double tau = kTauBase + kTauStep * k;
     const auto t_write = Clock::now();
     torque->Send(tau);
@@ -94,9 +171,13 @@ json MeasureRealtime(sleigh::client::Client& client, const Options& o) {
     while (Clock::now() - t_write < 1s) {
       auto s = states->Next(20ms);
       if (!s) continue;
+      read_clock();
+      const auto t_arrival = Clock::now();
+      arrivals.push_back({s->seq, t_arrival});
       if (first_seq == 0) first_seq = s->seq;
       if (s->tau == tau) {  // exact: the server holds the commanded double unchanged
-        latency_ms.push_back(Ms(Clock::now() - t_write));
+        latency_ms.push_back(Ms(t_arrival - t_write));
+        answers.push_back({t_write, s->seq, t_arrival});
         ticks_waited.push_back(static_cast<double>(s->seq - first_seq));
         got = true;
         break;
@@ -119,6 +200,7 @@ json MeasureRealtime(sleigh::client::Client& client, const Options& o) {
   // Ticks between the first state seen after the write and the answering one: 0 or 1 when the
   // command applies at the next tick.
   r["ticks_waited_max"] = sleigh::bench::Percentile(ticks_waited, 1.0);
+  r["decomposition"] = Decompose(arrivals, answers, missed_by_tick);
   return r;
 }
 

@@ -18,6 +18,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -44,6 +47,53 @@ struct Options {
 };
 
 Clock::duration Seconds(double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); }
+
+// Resident kB of each mapping of a process, by "start-end name" (/proc/<pid>/smaps).
+using MappingRss = std::map<std::string, long>;
+
+MappingRss ReadMappings(pid_t pid) {
+  MappingRss m;
+  std::ifstream in("/proc/" + std::to_string(pid) + "/smaps");
+  std::string line, current;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string first;
+    words >> first;
+    if (first == "Rss:") {
+      long kb = 0;
+      words >> kb;
+      m[current] = kb;
+    } else if (first.find('-') != std::string::npos && first.back() != ':') {
+      std::string perms, offset, dev, inode, name;
+      words >> perms >> offset >> dev >> inode >> name;
+      current = first + " " + (name.empty() ? "[anon]" : name);
+    }
+  }
+  return m;
+}
+
+// Where the resident set went over the run: every mapping whose Rss changed, with its size, so
+// that a slope can be told apart into the allocator's arenas ([heap], the big [anon] ones) and
+// fixed-size buffers filling up (Cyclone's receive buffer is one [anon] mapping of
+// Internal/ReceiveBufferSize, 1 MiB by default). Mappings that moved (an arena grew past its end)
+// show as one gone (negative) and one new.
+json Growth(const MappingRss& before, const MappingRss& after) {
+  json g = json::array();
+  auto size_kb = [](const std::string& key) {
+    const size_t dash = key.find('-'), space = key.find(' ');
+    return static_cast<long>((std::stoull(key.substr(dash + 1, space - dash - 1), nullptr, 16) -
+                              std::stoull(key.substr(0, dash), nullptr, 16)) / 1024);
+  };
+  for (const auto& [key, kb] : after) {
+    const auto it = before.find(key);
+    const long was = it == before.end() ? 0 : it->second;
+    if (kb != was) g.push_back({{"mapping", key}, {"size_kb", size_kb(key)}, {"rss_kb", kb}, {"growth_kb", kb - was}});
+  }
+  for (const auto& [key, kb] : before)
+    if (!after.count(key) && kb != 0)
+      g.push_back({{"mapping", key}, {"size_kb", size_kb(key)}, {"rss_kb", 0}, {"growth_kb", -kb}});
+  return g;
+}
 
 }  // namespace
 
@@ -111,6 +161,7 @@ int main(int argc, char** argv) {
     std::vector<double> ts, kbs;
     const auto run_start = Clock::now();
     const uint64_t received0 = received;
+    const MappingRss mappings_at_start = ReadMappings(server.pid());
     for (int k = 0;; ++k) {
       const auto at = run_start + Seconds(k * o.sample);
       if (at > run_start + Seconds(o.duration)) break;
@@ -134,6 +185,7 @@ int main(int argc, char** argv) {
         60.0 * sleigh::bench::Slope(std::vector<double>(ts.begin() + half, ts.end()),
                                     std::vector<double>(kbs.begin() + half, kbs.end()));
     out["rss_hwm_kb"] = sleigh::bench::StatusKb(server.pid(), "VmHWM");
+    out["mappings_that_grew"] = Growth(mappings_at_start, ReadMappings(server.pid()));
     out["states_received_per_s"] = run_s > 0 ? static_cast<double>(received - received0) / run_s : 0.0;
     if (info) {
       out["server_ticks"] = info->ticks;

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs the command latency benchmark (torque write to the first state carrying it,
 # beside ddsperf ping) on the loopback-only DDS config; writes build/bench/latency.json.
-# Usage: tests/bench/run_latency.sh [--commands 500] [--background N]
-# About 20 s. Run it on a quiet machine; the JSON records the load average it saw.
+# Usage: tests/bench/run_latency.sh [--commands 2000] [--background N]
+# About a minute. Run it on a quiet machine; the JSON records the load average it saw.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 export CYCLONEDDS_URI="file://$root/server/config/cyclonedds-loopback.xml"
