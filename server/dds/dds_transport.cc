@@ -154,7 +154,9 @@ void DdsTransport::RegisterState(const std::string& id) {
   if (!registered_.insert(id).second) return;
   const auto key = KeyOnly<sleigh_State>(id);
   dds_instance_handle_t handle = DDS_HANDLE_NIL;
-  Check(dds_register_instance(state_, &handle, &key), "state register");
+  const dds_return_t rc = dds_register_instance(state_, &handle, &key);
+  if (rc != DDS_RETCODE_OK) registered_.erase(id);  // the next catalogue write tries again
+  Check(rc, "state register");
 }
 
 void DdsTransport::PublishInstance(const InstanceSnapshot& instance) {
@@ -187,6 +189,7 @@ void DdsTransport::WithdrawInstance(const std::string& id) {
   // alive for readers through the other server's writer. State and controller status dispose as
   // they always do; the other server's next tick brings the state back.
   Drain();  // no queued state may follow the unregister (it would bring the instance back)
+  registered_.erase(id);
   const auto info = KeyOnly<sleigh_InstanceInfo>(id);
   Check(dds_unregister_instance(instances_, &info), "instance unregister");
   const auto state = KeyOnly<sleigh_State>(id);

@@ -12,16 +12,17 @@
 //
 // Registered states: Cyclone keeps a key's instance (ddsi_tkmap) only while something holds a
 // reference to it, and a best-effort volatile writer holds none. So every state write created
-// the instance (two allocations), dropped it and queued its free on Cyclone's garbage-collector
-// thread (a third): 90 000 times a second at 1000 instances, piling up (1.8 MB at the peak,
+// the instance, dropped it and queued its free on Cyclone's garbage-collector thread (about two
+// allocations a write): 90 000 times a second at 1000 instances, piling up (1.8 MB at the peak,
 // heaptrack) whenever that thread was starved, each new peak raising the resident set for good.
-// PublishInstance therefore registers the id on the state writer once. Cyclone 0.10.2 never
-// releases that reference (dds_unregister_instance's dds_instance_remove takes a reference and
-// drops only its own), so an id's entry (about 150 bytes) stays until the process ends and is
-// reused if the id is spawned again; the catalogue writer's history already keeps every id's
-// entry that way (its transient-local index takes a reference it never drops), so registering
-// adds one such entry per distinct id, not a new kind of cost. Controller status ids share the
-// catalogue's entries (both appendable types serialize the id alike) and need no registration.
+// PublishInstance therefore registers the id on the state writer once (`registered_` holds the
+// live ids). Cyclone 0.10.2 never releases that reference (dds_unregister_instance's
+// dds_instance_remove takes a reference and drops only its own), so an id's entry (about 150
+// bytes) stays until the process ends and is reused if the id is spawned again; the catalogue
+// writer's history already keeps every id's entry that way (its transient-local index takes a
+// reference it never drops), so registering adds one such entry per distinct id, not a new kind
+// of cost. Controller status ids share the catalogue's entries (Cyclone matches entries by
+// serialized key, and the two appendable types serialize the id alike) and need no registration.
 //
 // Writer thread: the per-tick best-effort samples (states, controller status, clock) are copied
 // into a batch on the simulation thread and written by the transport's own thread, so that the

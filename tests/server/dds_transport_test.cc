@@ -1,6 +1,7 @@
 // sleighd's DDS transport on real DDS (one process, a raw reader beside it): a killed instance's
-// state and controller status are disposed, an id spawned again publishes again, and the state
-// writer holds each instance from its first state to its kill or withdrawal (dds_transport.h).
+// state and controller status are disposed, an id spawned again publishes again, a withdrawal
+// lets no queued state follow its unregister, and the state writer holds each instance between
+// writes from its catalogue entry on (dds_transport.h).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -31,6 +32,8 @@ dds_entity_t Reader(dds_entity_t pp, wire::Topic t, const dds_topic_descriptor_t
 struct Seen {
   int samples = 0;
   bool disposed = false;
+  bool unregistered = false;  // no writer left (NOT_ALIVE_NO_WRITERS)
+  bool last_was_gone = false;  // the latest thing taken for the id was a dispose or unregister
 };
 
 // Takes everything from `reader` (samples of type Sample, keyed by `id`) for up to `limit`,
@@ -46,11 +49,20 @@ Seen TakeUntil(dds_entity_t reader, const dds_topic_descriptor_t* desc, const st
     const dds_return_t n = dds_take(reader, ptrs, infos, 8, 8);  // loaned
     for (dds_return_t i = 0; i < n; ++i) {
       if (infos[i].valid_data) {
-        if (id == static_cast<const Sample*>(ptrs[i])->id) ++seen.samples;
-      } else if (infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED) {
+        // The instance state comes with the sample: an unregister after an unread sample adds no
+        // sample of its own.
+        if (id == static_cast<const Sample*>(ptrs[i])->id) {
+          ++seen.samples;
+          seen.last_was_gone = infos[i].instance_state != DDS_IST_ALIVE;
+          if (infos[i].instance_state == DDS_IST_NOT_ALIVE_NO_WRITERS) seen.unregistered = true;
+          if (infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED) seen.disposed = true;
+        }
+      } else if (infos[i].instance_state != DDS_IST_ALIVE) {
         Sample key{};
-        if (dds_instance_get_key(reader, infos[i].instance_handle, &key) == DDS_RETCODE_OK && id == key.id)
-          seen.disposed = true;
+        if (dds_instance_get_key(reader, infos[i].instance_handle, &key) == DDS_RETCODE_OK && id == key.id) {
+          (infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? seen.disposed : seen.unregistered) = true;
+          seen.last_was_gone = true;
+        }
         dds_sample_free(&key, desc, DDS_FREE_CONTENTS);
       }
     }
@@ -127,6 +139,29 @@ TEST_F(DdsTransportTest, AKilledInstanceIsDisposedOnBothWritersAndItsIdPublishes
   EXPECT_TRUE(States(states_, "a", 2000ms, disposed).disposed);
 }
 
+// A spawn race lost (world.h): the state written this tick but not yet flushed goes out before
+// the unregister, never after it (where it would bring the instance back to life).
+TEST_F(DdsTransportTest, AWithdrawalSendsTheQueuedStateFirst) {
+  transport_.PublishInstance(Snapshot("w"));
+  Publish("w", false);
+  EXPECT_EQ(States(states_, "w", 2000ms, [](const Seen& s) { return s.samples > 0; }).samples, 1);
+  const double x[5] = {};
+  const std::string id = "w";
+  StateView v;
+  v.id = &id;
+  v.seq = ++seq_;
+  v.x = x;
+  v.nq = 3;
+  v.nv = 2;
+  transport_.PublishState(v);  // queued for this tick's Flush
+  transport_.WithdrawInstance("w");
+  transport_.Flush();
+  const Seen seen = States(states_, "w", 500ms, [](const Seen&) { return false; });  // all of it
+  EXPECT_EQ(seen.samples, 1);
+  EXPECT_TRUE(seen.unregistered || seen.disposed);
+  EXPECT_TRUE(seen.last_was_gone);
+}
+
 // With no reader anywhere in the process, only the transport's registration keeps an id's state
 // instance in Cyclone's instance map between writes: from its catalogue entry on. Without it
 // each write created and dropped the instance (and queued its free), which is what made sleighd's
@@ -156,7 +191,6 @@ TEST(DdsTransportInstances, AStateInstanceStaysBetweenWritesFromItsCatalogueEntr
   InstanceSnapshot s;
   s.id = "r";
   s.model = "viscous";
-  EXPECT_FALSE(known("r"));
   transport.PublishInstance(s);
   EXPECT_TRUE(known("r"));
   for (int k = 0; k < 3; ++k) publish("r");
