@@ -736,9 +736,9 @@ std::unique_ptr<EventStream> Client::SubscribeEvents() {
   return std::make_unique<EventStream>(std::make_unique<DdsSource<Event, sleigh_Event>>(pp, r, convert));
 }
 
-std::unique_ptr<ClockStream> Client::SubscribeClock() {
+std::unique_ptr<ClockStream> Client::SubscribeClock(int depth) {
   const dds_entity_t pp = impl_->participant.handle();
-  const dds_entity_t r = MakeReader(pp, impl_->clock_topic, Topic::kClock);
+  const dds_entity_t r = MakeReader(pp, impl_->clock_topic, Topic::kClock, depth);
   auto convert = [](const sleigh_Clock& c, const dds_sample_info_t& info) -> std::optional<Clock> {
     if (!info.valid_data) return std::nullopt;
     return detail::FromWire(c);

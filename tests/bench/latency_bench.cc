@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -72,9 +73,16 @@ double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(
 // grid index of a state is seq + missed(seq).
 using MissedByTick = std::map<uint64_t, uint64_t>;
 
-uint64_t MissedBefore(const MissedByTick& m, uint64_t seq) {
-  auto it = m.upper_bound(seq);
-  return it == m.begin() ? 0 : std::prev(it)->second;
+// Missed ticks counted up to tick seq, when the Clock samples seen pin it down: seq's own, or
+// the last one before and the first one after agreeing. nullopt when a skip may lie between
+// them (the reader missed that tick's Clock); such a state is left out of the split.
+std::optional<uint64_t> MissedAt(const MissedByTick& m, uint64_t seq) {
+  const auto after = m.lower_bound(seq);
+  if (after != m.end() && after->first == seq) return after->second;
+  if (after == m.begin() || after == m.end()) return std::nullopt;
+  const auto before = std::prev(after);
+  if (before->second == after->second) return before->second;
+  return std::nullopt;
 }
 
 struct Arrival {
@@ -98,27 +106,34 @@ struct Answer {
 // way in (DDS receive in sleighd, the listener, the wake of the loop).
 json Decompose(const std::vector<Arrival>& arrivals, const std::vector<Answer>& answers, const MissedByTick& missed_by_tick) {
   json d;
-  if (arrivals.empty() || answers.empty()) return d;
   const double period_ms = 1e3 / kRateHz;
-  const Clock::time_point epoch = arrivals.front().at;
-  auto grid_index = [&](uint64_t seq) { return static_cast<double>(seq + MissedBefore(missed_by_tick, seq)); };
-  const double first = grid_index(arrivals.front().seq);
-  auto grid_ms = [&](uint64_t seq, Clock::time_point at) {
-    return Ms(at - epoch) - (grid_index(seq) - first) * period_ms;
-  };
-  double origin = grid_ms(arrivals.front().seq, arrivals.front().at);
-  for (const Arrival& a : arrivals) origin = std::min(origin, grid_ms(a.seq, a.at));
+  // Grid index of each state the split can place: seq + missed ticks up to it.
+  std::vector<std::pair<const Arrival*, double>> placed;
+  for (const Arrival& a : arrivals)
+    if (auto m = MissedAt(missed_by_tick, a.seq)) placed.emplace_back(&a, static_cast<double>(a.seq + *m));
+  if (placed.empty() || answers.empty()) return d;
+  const Clock::time_point epoch = placed.front().first->at;
+  const double first = placed.front().second;
+  auto grid_ms = [&](double index, Clock::time_point at) { return Ms(at - epoch) - (index - first) * period_ms; };
+  double origin = grid_ms(first, epoch);
+  for (const auto& [a, index] : placed) origin = std::min(origin, grid_ms(index, a->at));
   std::vector<double> out_ms;
-  for (const Arrival& a : arrivals) out_ms.push_back(grid_ms(a.seq, a.at) - origin);
-  int missed = 0;
+  for (const auto& [a, index] : placed) out_ms.push_back(grid_ms(index, a->at) - origin);
+  int missed = 0, unplaced = 0;
   std::vector<double> answered_out_ms, tick_wait_ms;
   for (const Answer& a : answers) {
-    // Grid time of the answering tick's fastest arrival, and of the write, on the same axis.
-    const double tick_at = (grid_index(a.seq) - first) * period_ms + origin;
+    const auto m = MissedAt(missed_by_tick, a.seq);
+    if (!m) {
+      ++unplaced;
+      continue;
+    }
+    const double index = static_cast<double>(a.seq + *m);
+    // The answering tick's fastest arrival and the write, on the same axis.
+    const double tick_at = (index - first) * period_ms + origin;
     const double written = Ms(a.written - epoch);
     tick_wait_ms.push_back(tick_at - written);
     if (tick_at - written > period_ms + kInSlackMs) ++missed;
-    answered_out_ms.push_back(grid_ms(a.seq, a.at) - origin);
+    answered_out_ms.push_back(grid_ms(index, a.at) - origin);
   }
   d["state_out_delay_p50_ms"] = sleigh::bench::Percentile(out_ms, 0.5);
   d["state_out_delay_p99_ms"] = sleigh::bench::Percentile(out_ms, 0.99);
@@ -127,6 +142,8 @@ json Decompose(const std::vector<Arrival>& arrivals, const std::vector<Answer>& 
   d["answer_tick_wait_p99_ms"] = sleigh::bench::Percentile(tick_wait_ms, 0.99);
   d["commands_that_missed_a_tick"] = missed;
   d["states"] = arrivals.size();
+  d["states_left_out"] = arrivals.size() - placed.size();  // their tick's missed count unknown
+  d["answers_left_out"] = unplaced;
   d["server_missed_ticks_while_timing"] =
       missed_by_tick.empty() ? 0 : missed_by_tick.rbegin()->second - missed_by_tick.begin()->second;
   return d;
@@ -136,7 +153,7 @@ json Decompose(const std::vector<Arrival>& arrivals, const std::vector<Answer>& 
 json MeasureRealtime(sleigh::client::Client& client, const Options& o) {
   auto states = client.SubscribeState(kId, 8);
   auto torque = client.MakeTorqueWriter(kId, 1.0);
-  auto clock = client.SubscribeClock();
+  auto clock = client.SubscribeClock(256);  // 2.56 s of ticks: none lost while this thread sleeps
   MissedByTick missed_by_tick;
   auto read_clock = [&] {
     while (auto c = clock->Next(0ms)) missed_by_tick[c->tick] = c->missed_ticks;

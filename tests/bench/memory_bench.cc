@@ -48,11 +48,16 @@ struct Options {
 
 Clock::duration Seconds(double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); }
 
-// Resident kB of each mapping of a process, by "start-end name" (/proc/<pid>/smaps).
-using MappingRss = std::map<std::string, long>;
+// Each mapping of a process by "start name" (an arena that grows keeps its start, its end moves):
+// its size and resident kB, from /proc/<pid>/smaps.
+struct Mapping {
+  long size_kb = 0;
+  long rss_kb = 0;
+};
+using Mappings = std::map<std::string, Mapping>;
 
-MappingRss ReadMappings(pid_t pid) {
-  MappingRss m;
+Mappings ReadMappings(pid_t pid) {
+  Mappings m;
   std::ifstream in("/proc/" + std::to_string(pid) + "/smaps");
   std::string line, current;
   while (std::getline(in, line)) {
@@ -60,38 +65,35 @@ MappingRss ReadMappings(pid_t pid) {
     std::string first;
     words >> first;
     if (first == "Rss:") {
-      long kb = 0;
-      words >> kb;
-      m[current] = kb;
+      words >> m[current].rss_kb;
     } else if (first.find('-') != std::string::npos && first.back() != ':') {
       std::string perms, offset, dev, inode, name;
       words >> perms >> offset >> dev >> inode >> name;
-      current = first + " " + (name.empty() ? "[anon]" : name);
+      const size_t dash = first.find('-');
+      const unsigned long long lo = std::stoull(first.substr(0, dash), nullptr, 16);
+      const unsigned long long hi = std::stoull(first.substr(dash + 1), nullptr, 16);
+      current = first.substr(0, dash) + " " + (name.empty() ? "[anon]" : name);
+      m[current].size_kb = static_cast<long>((hi - lo) / 1024);
     }
   }
   return m;
 }
 
 // Where the resident set went over the run: every mapping whose Rss changed, with its size, so
-// that a slope can be told apart into the allocator's arenas ([heap], the big [anon] ones) and
-// fixed-size buffers filling up (Cyclone's receive buffer is one [anon] mapping of
-// Internal/ReceiveBufferSize, 1 MiB by default). Mappings that moved (an arena grew past its end)
-// show as one gone (negative) and one new.
-json Growth(const MappingRss& before, const MappingRss& after) {
+// that a slope can be told apart into the allocator's arenas ([heap], the [anon] ones of a thread)
+// and buffers of fixed size filling up (Cyclone's receive buffer is one [anon] mapping of
+// Internal/ReceiveBufferSize, 1 MiB + 4 kB by default).
+json Growth(const Mappings& before, const Mappings& after) {
   json g = json::array();
-  auto size_kb = [](const std::string& key) {
-    const size_t dash = key.find('-'), space = key.find(' ');
-    return static_cast<long>((std::stoull(key.substr(dash + 1, space - dash - 1), nullptr, 16) -
-                              std::stoull(key.substr(0, dash), nullptr, 16)) / 1024);
-  };
-  for (const auto& [key, kb] : after) {
+  for (const auto& [key, now] : after) {
     const auto it = before.find(key);
-    const long was = it == before.end() ? 0 : it->second;
-    if (kb != was) g.push_back({{"mapping", key}, {"size_kb", size_kb(key)}, {"rss_kb", kb}, {"growth_kb", kb - was}});
+    const long was = it == before.end() ? 0 : it->second.rss_kb;
+    if (now.rss_kb != was)
+      g.push_back({{"mapping", key}, {"size_kb", now.size_kb}, {"rss_kb", now.rss_kb}, {"growth_kb", now.rss_kb - was}});
   }
-  for (const auto& [key, kb] : before)
-    if (!after.count(key) && kb != 0)
-      g.push_back({{"mapping", key}, {"size_kb", size_kb(key)}, {"rss_kb", 0}, {"growth_kb", -kb}});
+  for (const auto& [key, was] : before)
+    if (!after.count(key) && was.rss_kb != 0)
+      g.push_back({{"mapping", key}, {"size_kb", 0}, {"rss_kb", 0}, {"growth_kb", -was.rss_kb}});
   return g;
 }
 
@@ -161,7 +163,7 @@ int main(int argc, char** argv) {
     std::vector<double> ts, kbs;
     const auto run_start = Clock::now();
     const uint64_t received0 = received;
-    const MappingRss mappings_at_start = ReadMappings(server.pid());
+    const Mappings mappings_at_start = ReadMappings(server.pid());
     for (int k = 0;; ++k) {
       const auto at = run_start + Seconds(k * o.sample);
       if (at > run_start + Seconds(o.duration)) break;

@@ -189,7 +189,7 @@ class Client {
   // Streams: id empty = every instance.
   std::unique_ptr<StateStream> SubscribeState(const std::string& id = "", int depth = 1);
   std::unique_ptr<EventStream> SubscribeEvents();  // with the last 64 events as history
-  std::unique_ptr<ClockStream> SubscribeClock();
+  std::unique_ptr<ClockStream> SubscribeClock(int depth = 1);  // depth: ticks kept for a slow reader
   std::unique_ptr<ControllerStream> SubscribeControllerStatus(const std::string& id = "");
   // The newest ServerInfo of server() (the first alive server by name while server() is empty),
   // waiting up to `wait` for it.
