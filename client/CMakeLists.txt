@@ -1,15 +1,17 @@
-# Programs for people and the code they share.
+# Programs for people and the code they share. Each library exports only its own include/ folder,
+# so a wrong-way include (a library reaching into a program, the server into the client) fails
+# to compile.
 
-# Command-line helpers shared by sleigh-analyze and sleighctl (no DDS).
-add_library(sleigh_cli STATIC cli/args.cc cli/table_writer.cc cli/goal_grammar.cc)
+# Command-line helpers shared by the programs (no DDS): argument scanning, tables, the model
+# catalogue printer.
+add_library(sleigh_cli STATIC cli/args.cc cli/table_writer.cc cli/models_command.cc)
 add_library(sleigh::cli ALIAS sleigh_cli)
-target_include_directories(sleigh_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sleigh_cli PUBLIC sleigh::models PRIVATE sleigh::warnings)
+target_include_directories(sleigh_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)
+target_link_libraries(sleigh_cli PUBLIC sleigh::models PRIVATE nlohmann_json::nlohmann_json sleigh::warnings)
 
 # sleigh-analyze: offline analysis, no DDS.
 add_executable(sleigh-analyze
   analyze/main.cc
-  analyze/models_command.cc
   analyze/simulate_command.cc
   analyze/hb_command.cc
   analyze/track_command.cc
@@ -18,23 +20,21 @@ add_executable(sleigh-analyze
 target_link_libraries(sleigh-analyze PRIVATE sleigh::cli nlohmann_json::nlohmann_json sleigh::warnings)
 
 # libsleigh_client: the C++ API to sleighd (hides DDS and the generated types).
-add_library(sleigh_client STATIC lib/client.cc lib/convert.cc lib/placement.cc)
+add_library(sleigh_client STATIC lib/client.cc lib/placement.cc)
 add_library(sleigh::client ALIAS sleigh_client)
 target_include_directories(sleigh_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
 target_link_libraries(sleigh_client PUBLIC sleigh::models sleigh::protocol Threads::Threads
-                      PRIVATE sleigh::wire sleigh::idl sleigh::warnings)
+                      PRIVATE sleigh::wire sleigh::warnings)
 
-# sleighctl: command-line client of sleighd. `models` prints what sleigh-analyze models prints.
-# Its printers are a library of their own, for the tests.
+# sleighctl: command-line client of sleighd. Its printers are a library of their own, for the
+# tests.
 add_library(sleigh_ctl_output STATIC ctl/output.cc)
-target_include_directories(sleigh_ctl_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ctl)
+target_include_directories(sleigh_ctl_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ctl/include)
 target_link_libraries(sleigh_ctl_output PUBLIC sleigh::client PRIVATE nlohmann_json::nlohmann_json sleigh::warnings)
-add_executable(sleighctl ctl/main.cc ctl/fleet_commands.cc ctl/stream_commands.cc analyze/models_command.cc)
-target_include_directories(sleighctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_executable(sleighctl ctl/main.cc ctl/fleet_commands.cc ctl/stream_commands.cc)
 target_link_libraries(sleighctl PRIVATE sleigh_ctl_output sleigh::client sleigh::cli nlohmann_json::nlohmann_json
                       sleigh::warnings)
 
 # Examples: an external speed + heading controller in its own process.
 add_executable(sleigh-speed-controller examples/speed_heading_controller.cc)
-target_include_directories(sleigh-speed-controller PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sleigh-speed-controller PRIVATE sleigh::client sleigh::cli sleigh::warnings)

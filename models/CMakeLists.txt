@@ -22,6 +22,7 @@ add_library(sleigh_models
   src/well_switch.cc
   src/shooting.cc
   src/surrogate_fit.cc
+  src/goal_grammar.cc
 )
 add_library(sleigh::models ALIAS sleigh_models)
 target_include_directories(sleigh_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,7 +1,9 @@
-# sleighd.
+# sleighd. Each library exports only its own include/sleigh/server/ folder.
 #   sleigh::server_core  fleet, instances, scheduler, command handling (no DDS types; talks to
-#                        the world through server/core/transport.h)
-#   server/dds/          the DDS adapter: the only server files that include generated headers
+#                        the world through sleigh/server/transport.h)
+#   sleigh_server_dds    the DDS adapter (server/dds/): the only server code that includes
+#                        generated headers
+#   sleigh_server_json   the configuration file (server/json/): the only JSON of the server
 #   sleighd              main.cc wires config, core, adapter, signals and logging
 add_library(sleigh_server_core STATIC
   core/config.cc
@@ -14,21 +16,20 @@ add_library(sleigh_server_core STATIC
   core/server_loop.cc
 )
 add_library(sleigh::server_core ALIAS sleigh_server_core)
-target_include_directories(sleigh_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sleigh_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_link_libraries(sleigh_server_core PUBLIC sleigh::models sleigh::protocol Threads::Threads
                       PRIVATE sleigh::warnings)
 
-# The DDS adapter: translation IDL <-> core, the Transport on DDS, the input thread.
+# The DDS adapter: requests and commands into the core, the Transport on DDS, the input thread.
 add_library(sleigh_server_dds STATIC dds/translate.cc dds/dds_transport.cc dds/dds_inputs.cc)
-target_include_directories(sleigh_server_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sleigh_server_dds PUBLIC sleigh::server_core sleigh::wire sleigh::idl
+target_include_directories(sleigh_server_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds/include)
+target_link_libraries(sleigh_server_dds PUBLIC sleigh::server_core sleigh::wire
                       PRIVATE spdlog::spdlog sleigh::warnings)
-target_compile_definitions(sleigh_server_dds PRIVATE SLEIGH_VERSION="${PROJECT_VERSION}")
 
-# The JSON adapter (uses the goal grammar of sleighctl).
-add_library(sleigh_server_config STATIC config_json.cc)
-target_link_libraries(sleigh_server_config PUBLIC sleigh::server_core PRIVATE sleigh::cli
-                      nlohmann_json::nlohmann_json sleigh::warnings)
+# The JSON adapter of the configuration.
+add_library(sleigh_server_json STATIC json/config_json.cc)
+target_include_directories(sleigh_server_json PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/json/include)
+target_link_libraries(sleigh_server_json PUBLIC sleigh::server_core PRIVATE nlohmann_json::nlohmann_json sleigh::warnings)
 
 add_executable(sleighd main.cc)
-target_link_libraries(sleighd PRIVATE sleigh_server_dds sleigh_server_config spdlog::spdlog sleigh::warnings)
+target_link_libraries(sleighd PRIVATE sleigh_server_dds sleigh_server_json spdlog::spdlog sleigh::warnings)

@@ -17,10 +17,10 @@
 #include <string>
 #include <thread>
 
-#include "config_json.h"
-#include "core/server_loop.h"
-#include "dds/dds_inputs.h"
-#include "dds/dds_transport.h"
+#include "sleigh/server/config_json.h"
+#include "sleigh/server/server_loop.h"
+#include "sleigh/server/dds/dds_inputs.h"
+#include "sleigh/server/dds/dds_transport.h"
 #include "sleigh/wire/participant.h"
 
 namespace {
@@ -190,7 +190,7 @@ int Serve(int argc, char** argv) {
   try {
     wire::Participant participant(config.domain, config.dds_config);
     spdlog::info("DDS domain {} ({})", config.domain, participant.config());
-    server::dds::DdsTransport transport(participant.handle(), config.name);
+    server::dds::DdsTransport transport(participant.handle());
     server::ServerLoop loop(config, transport);
     try {
       loop.world().SpawnFleet(loop.Now());

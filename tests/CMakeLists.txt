@@ -69,13 +69,9 @@ sleigh_add_test(control_test
     control/surrogate_fit_test.cc
     control/shooting_test.cc
     control/well_switch_test.cc
+    control/goal_grammar_test.cc
   LIBS sleigh::models
   LABELS control)
-
-sleigh_add_test(cli_unit_test
-  SOURCES unit/goal_grammar_test.cc
-  LIBS sleigh::cli
-  LABELS unit)
 
 # The CLI as a user runs it (exit codes, one-line errors, nothing printed half).
 add_test(NAME cli.analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_test.sh
@@ -90,7 +86,7 @@ set_tests_properties(cli.sleighd PROPERTIES LABELS cli TIMEOUT 60)
 sleigh_add_test(server_core_test
   SOURCES server/world_test.cc server/world_servers_test.cc server/scheduler_test.cc server/server_loop_test.cc
           server/config_json_test.cc server/barrier_test.cc server/lockstep_test.cc
-  LIBS sleigh::server_core sleigh_server_config
+  LIBS sleigh::server_core sleigh_server_json
   LABELS server)
 target_include_directories(server_core_test PRIVATE server)
 

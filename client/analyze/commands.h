@@ -5,11 +5,10 @@
 
 #include <string>
 
-#include "../cli/args.h"
+#include "sleigh/cli/args.h"
 
 namespace sleigh::analyze {
 
-std::string ModelsCommand(cli::ArgScanner& args);
 std::string SimulateCommand(cli::ArgScanner& args);
 std::string HbCommand(cli::ArgScanner& args);
 std::string TrackCommand(cli::ArgScanner& args);

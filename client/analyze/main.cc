@@ -3,8 +3,10 @@
 #include <exception>
 #include <string>
 
-#include "../cli/args.h"
 #include "commands.h"
+#include "sleigh/cli/args.h"
+#include "sleigh/cli/models_command.h"
+#include "sleigh/control/goal_grammar.h"
 #include "sleigh/models/params.h"
 
 namespace {
@@ -55,7 +57,7 @@ int main(int argc, char** argv) {
   cli::ArgScanner args(argc, argv, 2);
   try {
     std::string out;
-    if (command == "models") out = analyze::ModelsCommand(args);
+    if (command == "models") out = cli::ModelsCommand(args);
     else if (command == "simulate") out = analyze::SimulateCommand(args);
     else if (command == "hb") out = analyze::HbCommand(args);
     else if (command == "track") out = analyze::TrackCommand(args);
@@ -64,6 +66,9 @@ int main(int argc, char** argv) {
     std::fwrite(out.data(), 1, out.size(), stdout);
     return 0;
   } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "sleigh-analyze: error: %s\n", e.what());
+    return 2;
+  } catch (const control::GoalSyntaxError& e) {  // a goal or torque that does not parse
     std::fprintf(stderr, "sleigh-analyze: error: %s\n", e.what());
     return 2;
   } catch (const models::ParameterError& e) {

@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "trajectory.h"
+#include "sleigh/control/goal_grammar.h"
 #include "sleigh/models/model.h"
 #include "sleigh/sim/integrator.h"
 
@@ -24,7 +25,7 @@ std::string SimulateCommand(cli::ArgScanner& args) {
     const std::string arg = args.Next();
     if (arg == "--param") cli::ParseAssignments("--param", args.Value(arg), &params);
     else if (arg == "--init") cli::ParseAssignments("--init", args.Value(arg), &init);
-    else if (arg == "--torque") { torque = cli::ParseTorque(args.Value(arg)); torque_given = true; }
+    else if (arg == "--torque") { torque = control::ParseTorque(args.Value(arg)); torque_given = true; }
     else if (arg == "--t-end") t_end = cli::ParseNumber(arg, args.Value(arg));
     else if (arg == "--dt") dt = cli::ParseNumber(arg, args.Value(arg));
     else if (arg == "--rtol") options.rtol = cli::ParseNumber(arg, args.Value(arg));

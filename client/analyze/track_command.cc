@@ -3,7 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "../cli/goal_grammar.h"
+#include "sleigh/control/goal_grammar.h"
 #include "commands.h"
 #include "sleigh/control/controller.h"
 #include "sleigh/sim/closed_loop.h"
@@ -38,7 +38,7 @@ std::string TrackCommand(cli::ArgScanner& args) {
   if (!(options.update_interval > 0.0 && options.update_interval <= dt))
     throw cli::UsageError("--update must be > 0 and <= --dt");
   if (t_end / dt > 5e6) throw cli::UsageError("--t-end / --dt gives more than 5e6 rows");
-  const control::Goal goal = cli::ParseGoal(goal_text);
+  const control::Goal goal = control::ParseGoal(goal_text);
   const auto model = models::MakeModel(id, params);
   const std::vector<double> x0 = models::InitialState(*model, init);
   const auto controller = control::MakeController(*model, goal, 0.0);

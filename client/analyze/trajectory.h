@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "../cli/table_writer.h"
+#include "sleigh/cli/table_writer.h"
 #include "sleigh/models/model.h"
 
 namespace sleigh::analyze {

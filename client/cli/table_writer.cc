@@ -1,4 +1,4 @@
-#include "table_writer.h"
+#include "sleigh/cli/table_writer.h"
 
 #include <cmath>
 #include <algorithm>

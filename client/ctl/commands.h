@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "cli/args.h"
+#include "sleigh/cli/args.h"
 #include "sleigh/client/client.h"
 
 namespace sleigh::ctl {

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "cli/goal_grammar.h"
+#include "sleigh/control/goal_grammar.h"
 #include "commands.h"
-#include "output.h"
+#include "sleigh/ctl/output.h"
 
 namespace sleigh::ctl {
 namespace {
@@ -45,7 +45,7 @@ void Spawn(Context& c, cli::ArgScanner& args) {
     else if (a == "--command-timeout") o.command_timeout = ParseAnyNumber(a, args.Value(a));
     else if (a == "--rtol") o.rtol = ParseAnyNumber(a, args.Value(a));
     else if (a == "--atol") o.atol = ParseAnyNumber(a, args.Value(a));
-    else if (a == "--goal") o.goal = cli::ParseGoal(args.Value(a));
+    else if (a == "--goal") o.goal = control::ParseGoal(args.Value(a));
     else throw cli::UsageError("spawn: unknown option '" + a + "'");
   }
   CheckArgs([&] { client::CheckSpawn(o); });
@@ -118,7 +118,7 @@ void Torque(Context& c, cli::ArgScanner& args) {
 
 void Goal(Context& c, cli::ArgScanner& args) {
   const std::string id = Required("goal", "an ID", args);
-  const control::Goal goal = cli::ParseGoal(Required("goal", "a goal (e.g. speed:v=0.3)", args));
+  const control::Goal goal = control::ParseGoal(Required("goal", "a goal (e.g. speed:v=0.3)", args));
   NoMoreArgs("goal", args);
   CheckArgs([&] {
     client::CheckId(id);

@@ -7,8 +7,9 @@
 #include <exception>
 #include <string>
 
-#include "../analyze/commands.h"
 #include "commands.h"
+#include "sleigh/cli/models_command.h"
+#include "sleigh/control/goal_grammar.h"
 #include "sleigh/models/params.h"
 
 namespace {
@@ -106,7 +107,7 @@ int main(int argc, char** argv) {
     sigaction(SIGTERM, &sa, nullptr);
 
     if (command == "models") {
-      const std::string out = analyze::ModelsCommand(args);
+      const std::string out = cli::ModelsCommand(args);
       std::fwrite(out.data(), 1, out.size(), stdout);
     } else if (command == "spawn") ctl::Spawn(context, args);
     else if (command == "kill") ctl::Kill(context, args);
@@ -127,6 +128,9 @@ int main(int argc, char** argv) {
     else throw cli::UsageError("unknown command '" + command + "' (try --help)");
     return 0;
   } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "sleighctl: error: %s\n", e.what());
+    return 2;
+  } catch (const control::GoalSyntaxError& e) {  // a goal or torque that does not parse
     std::fprintf(stderr, "sleighctl: error: %s\n", e.what());
     return 2;
   } catch (const models::ParameterError& e) {  // from the goal grammar's validation

@@ -1,4 +1,4 @@
-#include "output.h"
+#include "sleigh/ctl/output.h"
 
 #include <nlohmann/json.hpp>
 
@@ -25,6 +25,37 @@ ordered_json JsonNum(double v) { return std::isfinite(v) ? ordered_json(std::str
 // One line of JSON. Text from the wire (event texts, messages, names) may hold invalid UTF-8 (a
 // server of another version, a foreign writer): replaced by U+FFFD instead of throwing.
 std::string Dump(const ordered_json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
+// A field of a protocol type as JSON: numbers as JsonNum, codes by name, lists and name-value
+// lists as arrays and objects.
+ordered_json FieldJson(const std::string& v) { return v; }
+ordered_json FieldJson(bool v) { return v; }
+ordered_json FieldJson(double v) { return JsonNum(v); }
+ordered_json FieldJson(uint32_t v) { return v; }
+ordered_json FieldJson(uint64_t v) { return v; }
+template <class Code, class = decltype(protocol::ToString(Code{}))>
+ordered_json FieldJson(Code code) {
+  return protocol::ToString(code);
+}
+ordered_json FieldJson(const std::vector<std::string>& v) { return v; }
+ordered_json FieldJson(const models::ParamMap& values) {
+  ordered_json out = ordered_json::object();
+  for (const auto& [name, value] : values) out[name] = JsonNum(value);
+  return out;
+}
+ordered_json FieldJson(const std::vector<std::pair<std::string, double>>& values) {
+  ordered_json out = ordered_json::object();
+  for (const auto& [name, value] : values) out[name] = JsonNum(value);
+  return out;
+}
+
+// Every field of a protocol type (its VisitFields), in wire order.
+template <class T>
+ordered_json FieldsJson(const T& value) {
+  ordered_json j;
+  T::VisitFields(value, [&](const char* name, const auto& field) { j[name] = FieldJson(field); });
+  return j;
+}
 
 // Which state entries are periodic angles, from the model catalogue.
 std::vector<bool> Periodic(const client::InstanceInfo& info) {
@@ -85,22 +116,15 @@ std::string CommonCsvRow(const client::State& s, const std::string& server) {
   return row + "," + protocol::ToString(s.mode) + "," + protocol::ToString(s.status);
 }
 
+// The entry's fields, except that the state is listed by its names in State order ("state", in
+// place of shape_names and velocity_names) and status_reason appears only in FAULT.
 std::string InstanceJson(const client::InstanceInfo& i) {
-  ordered_json params = ordered_json::object();
-  for (const auto& [name, value] : i.params) params[name] = JsonNum(value);
   ordered_json j;
-  j["id"] = i.id;
-  j["model"] = i.model;
-  j["server"] = i.server;
-  j["mode"] = protocol::ToString(i.mode);
-  j["status"] = protocol::ToString(i.status);
-  if (!i.status_reason.empty()) j["status_reason"] = i.status_reason;
-  j["params"] = params;
-  j["state"] = i.StateNames();
-  j["actuated"] = i.actuated;
-  j["torque_limit"] = JsonNum(i.torque_limit);
-  j["command_timeout"] = JsonNum(i.command_timeout);
-  j["spawned_at"] = JsonNum(i.spawned_at);
+  client::InstanceInfo::VisitFields(i, [&](const std::string& name, const auto& field) {
+    if (name == "shape_names") j["state"] = i.StateNames();
+    else if (name == "velocity_names" || (name == "status_reason" && i.status_reason.empty())) return;
+    else j[name] = FieldJson(field);
+  });
   return Dump(j);
 }
 
@@ -120,65 +144,9 @@ std::string InstanceTable(const std::vector<client::InstanceInfo>& fleet) {
   return out;
 }
 
-std::string EventJson(const client::Event& e) {
-  ordered_json j;
-  j["server"] = e.server;
-  j["seq"] = e.seq;
-  j["sim_time"] = JsonNum(e.sim_time);
-  j["wall_time"] = JsonNum(e.wall_time);
-  j["severity"] = protocol::ToString(e.severity);
-  j["kind"] = protocol::ToString(e.kind);
-  j["code"] = protocol::ToString(e.code);
-  j["id"] = e.id;
-  j["text"] = e.text;
-  return Dump(j);
-}
-
-std::string ServerJson(const client::ServerInfo& s) {
-  ordered_json j;
-  j["name"] = s.name;
-  j["version"] = s.version;
-  j["instances"] = s.instances;
-  j["capacity"] = s.capacity;
-  j["rate_hz"] = JsonNum(s.rate_hz);
-  j["rtf"] = JsonNum(s.rtf);
-  j["paused"] = s.paused;
-  j["as_fast_as_possible"] = s.as_fast_as_possible;
-  j["ticks"] = s.ticks;
-  j["missed_ticks"] = s.missed_ticks;
-  j["lateness_p50"] = JsonNum(s.lateness_p50);
-  j["lateness_p99"] = JsonNum(s.lateness_p99);
-  j["load"] = JsonNum(s.load);
-  j["models"] = s.models;
-  j["time_mode"] = protocol::ToString(s.time_mode);
-  j["controllers"] = s.controllers;
-  return Dump(j);
-}
-
-std::string ControllerJson(const client::ControllerReport& r) {
-  const control::ControllerStatus& s = r.status;
-  ordered_json plan = ordered_json::object();
-  for (const auto& [name, value] : s.plan) plan[name] = JsonNum(value);
-  ordered_json j;
-  j["id"] = r.id;
-  j["t"] = JsonNum(r.t);
-  j["kind"] = s.kind;
-  j["method"] = s.method;
-  j["solved"] = s.solved;
-  j["converged"] = s.converged;
-  j["finished"] = s.finished;
-  j["message"] = s.message;
-  j["A"] = JsonNum(s.A);
-  j["Omega"] = JsonNum(s.Omega);
-  j["tau0"] = JsonNum(s.tau0);
-  j["measured_speed"] = JsonNum(s.measured_speed);
-  j["mean_heading"] = JsonNum(s.mean_heading);
-  j["speed_error"] = JsonNum(s.speed_error);
-  j["heading_error"] = JsonNum(s.heading_error);
-  j["cross_track"] = JsonNum(s.cross_track);
-  j["plan"] = plan;
-  return Dump(j);
-}
+std::string EventJson(const client::Event& e) { return Dump(FieldsJson(e)); }
+std::string ServerJson(const client::ServerInfo& s) { return Dump(FieldsJson(s)); }
+std::string ControllerJson(const client::ControllerReport& r) { return Dump(FieldsJson(r)); }
 
 std::string WatchHeader() {
   char line[256];

@@ -4,7 +4,7 @@
 #include <map>
 
 #include "commands.h"
-#include "output.h"
+#include "sleigh/ctl/output.h"
 
 namespace sleigh::ctl {
 namespace {

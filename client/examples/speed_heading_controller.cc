@@ -30,8 +30,8 @@
 #include <fstream>
 #include <string>
 
-#include "cli/args.h"
-#include "cli/goal_grammar.h"
+#include "sleigh/cli/args.h"
+#include "sleigh/control/goal_grammar.h"
 #include "sleigh/client/client.h"
 #include "sleigh/control/controller.h"
 #include "sleigh/models/model.h"
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   try {
-    const control::Goal goal = cli::ParseGoal(goal_text);
+    const control::Goal goal = control::ParseGoal(goal_text);
     client::Client c(options);
     c.List();  // a server answers
     const auto info = c.Info(id, options.timeout);
@@ -175,6 +175,9 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "sleigh-speed-controller: error: %s\n", e.what());
+    return 2;
+  } catch (const control::GoalSyntaxError& e) {  // a goal or torque that does not parse
     std::fprintf(stderr, "sleigh-speed-controller: error: %s\n", e.what());
     return 2;
   } catch (const models::ParameterError& e) {

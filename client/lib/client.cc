@@ -11,22 +11,13 @@
 #include <set>
 #include <stdexcept>
 
-#include "convert.h"
 #include "sleigh/client/placement.h"
-#include "sleigh/wire/goal_wire.h"
 #include "sleigh/wire/loan.h"
 #include "sleigh/wire/participant.h"
 #include "sleigh/wire/topics.h"
+#include "sleigh/wire/translate.h"
 
 namespace sleigh::client {
-
-std::vector<std::string> InstanceInfo::StateNames() const {
-  std::vector<std::string> names{"x", "y", "theta"};
-  names.insert(names.end(), shape_names.begin(), shape_names.end());
-  names.insert(names.end(), velocity_names.begin(), velocity_names.end());
-  return names;
-}
-
 namespace {
 
 using Clock_ = std::chrono::steady_clock;
@@ -75,10 +66,6 @@ uint32_t MatchedWriters(dds_entity_t reader) {
 void Fits(const std::string& field, const std::string& text, size_t bound) {
   if (text.size() > bound)
     throw RequestError(ErrorCode::kInvalidParameter, field + ": longer than " + std::to_string(bound) + " characters");
-}
-std::vector<sleigh_NamedValue> Values(const std::string& field, const models::ParamMap& values) {
-  CheckValues(field, values);
-  return wire::ToWire(values);
 }
 // The goal on the wire; throws RequestError(kInvalidGoal) for more waypoints than the bound.
 void GoalToWire(const control::Goal& goal, wire::WireGoal* out) {
@@ -143,16 +130,9 @@ template <class T, class Sample>
 typename DdsSource<T, Sample>::Convert DataOf(const std::string& id) {
   return [id](const Sample& s, const dds_sample_info_t& info) -> std::optional<T> {
     if (!info.valid_data || (!id.empty() && id != s.id)) return std::nullopt;
-    return detail::FromWire(s);
+    return wire::FromWire(s);
   };
 }
-
-struct ReplyResult {
-  std::string id;
-  std::vector<std::string> ids;
-  uint64_t tick = 0;
-  std::string server;
-};
 
 }  // namespace
 
@@ -188,11 +168,7 @@ TorqueWriter::TorqueWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) 
 TorqueWriter::~TorqueWriter() { dds_delete(impl_->writer); }
 
 void TorqueWriter::Send(double tau, uint64_t answers) {
-  sleigh_TorqueCommand c{};
-  wire::CopyBounded(c.id, impl_->id);
-  c.tau = tau;
-  c.seq = ++impl_->seq;
-  c.answers = answers;
+  const sleigh_TorqueCommand c = wire::ToWire(protocol::TorqueSample{impl_->id, tau, ++impl_->seq, answers});
   const dds_return_t rc = dds_write(impl_->writer, &c);
   if (rc != DDS_RETCODE_OK) throw std::runtime_error("torque write failed: " + wire::DdsError(rc));
   dds_write_flush(impl_->writer);  // in case the process turned write batching on
@@ -241,10 +217,16 @@ struct Client::Impl {
   Clock_::time_point Deadline() const { return Clock_::now() + options.timeout; }
 
   // Sends one request to the server `target` and waits for its reply. Throws RequestError.
-  ReplyResult Call(const sleigh_RequestBody& body, const std::string& target, Clock_::time_point deadline) {
+  protocol::Reply Call(const protocol::Request& request, const std::string& target, Clock_::time_point deadline) {
+    wire::RequestBuffer body;
+    try {
+      wire::ToWire(request, &body);
+    } catch (const std::invalid_argument& e) {  // the client checks bounds before; this is the last guard
+      throw RequestError(ErrorCode::kBadRequest, e.what());
+    }
     std::lock_guard<std::mutex> lock(mu);
     if (connected.count(target) == 0) Connect(target, deadline);
-    const uint64_t s = Send(body, target);
+    const uint64_t s = Send(body.body, target);
     {
       std::lock_guard<std::mutex> names(state_mu);
       last_server = target;
@@ -269,9 +251,9 @@ struct Client::Impl {
 
   // The reply of `target` to `want`, or nullopt at the deadline. Replies to other clients, of
   // other servers and stale ones are dropped. Throws RequestError for an error reply.
-  std::optional<ReplyResult> Await(uint64_t want, const std::string& target, Clock_::time_point deadline) {
+  std::optional<protocol::Reply> Await(uint64_t want, const std::string& target, Clock_::time_point deadline) {
     for (;;) {
-      std::optional<ReplyResult> result;
+      std::optional<protocol::Reply> result;
       std::optional<RequestError> error;
       void* buf[16] = {nullptr};
       dds_sample_info_t info[16];
@@ -283,16 +265,9 @@ struct Client::Impl {
           if (!info[i].valid_data || r.seq != want || !std::equal(guid.begin(), guid.end(), std::begin(r.client)))
             continue;
           if (target != r.server || result || error) continue;
-          if (r.code != sleigh_ERR_OK) {
-            error.emplace(static_cast<ErrorCode>(r.code), r.message);
-          } else {
-            ReplyResult out;
-            out.id = r.id;
-            for (uint32_t k = 0; k < r.ids._length; ++k) out.ids.emplace_back(r.ids._buffer[k]);
-            out.tick = r.tick;
-            out.server = r.server;
-            result = out;
-          }
+          protocol::Reply reply = wire::FromWire(r);
+          if (!reply.ok()) error.emplace(reply.code, reply.message);
+          else result = std::move(reply);
         }
       }
       if (error) throw *error;
@@ -314,10 +289,10 @@ struct Client::Impl {
                                                     " within " + Seconds(options.timeout));
       std::this_thread::sleep_for(milliseconds(5));
     }
-    sleigh_RequestBody ping{};
-    ping._d = sleigh_OP_LIST;
+    wire::RequestBuffer ping;
+    wire::ToWire(protocol::ListRequest{}, &ping);
     for (;;) {
-      const uint64_t s = Send(ping, target);
+      const uint64_t s = Send(ping.body, target);
       const auto retry = std::min(deadline, Clock_::now() + milliseconds(200));
       if (Await(s, target, retry)) break;
       if (Clock_::now() >= deadline)
@@ -341,7 +316,7 @@ struct Client::Impl {
     const Loan loan(servers_reader, buf, n);
     for (int i = 0; i < n; ++i)
       if (info[i].valid_data) {
-        ServerInfo s = detail::FromWire(*static_cast<const sleigh_ServerInfo*>(buf[i]));
+        ServerInfo s = wire::FromWire(*static_cast<const sleigh_ServerInfo*>(buf[i]));
         out[s.name] = std::move(s);
       }
     return out;
@@ -389,7 +364,7 @@ struct Client::Impl {
     const Loan loan(catalogue_reader, buf.data(), n);
     for (int i = 0; i < n; ++i)
       if (info[i].valid_data) {
-        InstanceInfo entry = detail::FromWire(*static_cast<const sleigh_InstanceInfo*>(buf[i]));
+        InstanceInfo entry = wire::FromWire(*static_cast<const sleigh_InstanceInfo*>(buf[i]));
         if (options.server.empty() || entry.server == options.server) out[entry.id] = std::move(entry);
       }
     return out;
@@ -409,12 +384,10 @@ struct Client::Impl {
   // Every server's LIST answer, servers by name. A server that dies while asked (it times out
   // and its lease lapsed meanwhile) is left out: its fleet left with it.
   std::vector<std::pair<std::string, std::vector<std::string>>> ListEach(Clock_::time_point deadline) {
-    sleigh_RequestBody b{};
-    b._d = sleigh_OP_LIST;
     std::vector<std::pair<std::string, std::vector<std::string>>> out;
     for (const auto& [name, info] : AwaitServers(deadline)) {
       try {
-        out.emplace_back(name, Call(b, name, Deadline()).ids);
+        out.emplace_back(name, Call(protocol::ListRequest{}, name, Deadline()).ids);
       } catch (const RequestError& e) {
         if (e.code() == ErrorCode::kTimeout && ServersNow().count(name) == 0) continue;
         throw;
@@ -441,6 +414,20 @@ struct Client::Impl {
       if (std::find(ids.begin(), ids.end(), id) != ids.end()) return name;
     throw RequestError(ErrorCode::kUnknownInstance, "id: no instance '" + id + "' on any of the " +
                                                         std::to_string(servers.size()) + " servers (" + Names(servers) + ")");
+  }
+
+  // A request about one instance (its id is the first member of every such request), to the
+  // server that holds it.
+  template <class R>
+  protocol::Reply CallInstance(const R& request) {
+    CheckId(request.id);
+    const auto deadline = Deadline();
+    return Call(request, InstanceTarget(request.id, deadline), deadline);
+  }
+  // World control, to one server.
+  protocol::Reply CallWorld(const protocol::Request& request, const std::string& server) {
+    const auto deadline = Deadline();
+    return Call(request, WorldTarget(server, deadline), deadline);
   }
 
   // A spawn goes to the named server, else options.server, else the least loaded one: the
@@ -509,173 +496,90 @@ std::string Client::server() const {
 
 std::string Client::Spawn(const SpawnOptions& o) {
   CheckSpawn(o);
-  auto params = Values("params", o.params);
-  auto init = Values("init", o.init);
-  wire::WireGoal goal;
-  GoalToWire(o.goal, &goal);
-  const double nan = std::numeric_limits<double>::quiet_NaN();  // NaN = the server's default
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_SPAWN;
-  auto& a = b._u.spawn;
-  wire::CopyBounded(a.id, o.id);
-  wire::CopyBounded(a.model, o.model);
-  a.params = wire::View(params);
-  a.init = wire::View(init);
-  a.torque_limit = o.torque_limit.value_or(nan);
-  a.command_timeout = o.command_timeout.value_or(nan);
-  a.rtol = o.rtol.value_or(nan);
-  a.atol = o.atol.value_or(nan);
-  a.goal = goal.spec;
   const auto deadline = impl_->Deadline();
   const std::string target = impl_->SpawnTarget(o.server, deadline);
-  const std::string id = impl_->Call(b, target, deadline).id;
+  const std::string id = impl_->Call(protocol::SpawnRequest{o}, target, deadline).id;
   std::lock_guard<std::mutex> lock(impl_->state_mu);
   impl_->spawned[id] = {target, Clock_::now()};
   return id;
 }
 
 void Client::Kill(const std::string& id) {
-  CheckId(id);
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_KILL;
-  wire::CopyBounded(b._u.kill, id);
-  const auto deadline = impl_->Deadline();
-  impl_->Call(b, impl_->InstanceTarget(id, deadline), deadline);
+  impl_->CallInstance(protocol::KillRequest{id});
   std::lock_guard<std::mutex> lock(impl_->state_mu);
   impl_->spawned.erase(id);
 }
 
 void Client::Reset(const std::string& id, const models::ParamMap& init) {
-  CheckId(id);
-  auto values = Values("init", init);
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_RESET;
-  wire::CopyBounded(b._u.reset.id, id);
-  b._u.reset.init = wire::View(values);
-  const auto deadline = impl_->Deadline();
-  impl_->Call(b, impl_->InstanceTarget(id, deadline), deadline);
+  CheckValues("init", init);
+  impl_->CallInstance(protocol::ResetRequest{id, init});
 }
 
 void Client::SetParams(const std::string& id, const models::ParamMap& params) {
-  CheckId(id);
-  auto values = Values("params", params);
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_SET_PARAMS;
-  wire::CopyBounded(b._u.set_params.id, id);
-  b._u.set_params.params = wire::View(values);
-  const auto deadline = impl_->Deadline();
-  impl_->Call(b, impl_->InstanceTarget(id, deadline), deadline);
+  CheckValues("params", params);
+  impl_->CallInstance(protocol::SetParamsRequest{id, params});
 }
 
 void Client::SetGoal(const std::string& id, const control::Goal& goal) {
-  CheckId(id);
-  wire::WireGoal w;
-  GoalToWire(goal, &w);
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_SET_GOAL;
-  wire::CopyBounded(b._u.goal.id, id);
-  b._u.goal.goal = w.spec;
-  const auto deadline = impl_->Deadline();
-  impl_->Call(b, impl_->InstanceTarget(id, deadline), deadline);
+  CheckGoal(goal);
+  impl_->CallInstance(protocol::GoalRequest{id, goal});
 }
 
 void Client::SendGoal(const std::string& id, const control::Goal& goal) {
   CheckId(id);
-  wire::WireGoal w;
-  GoalToWire(goal, &w);
+  wire::GoalBuffer w;
+  try {
+    wire::ToWire(protocol::GoalRequest{id, goal}, &w);
+  } catch (const std::invalid_argument& e) {
+    throw RequestError(ErrorCode::kInvalidGoal, e.what());
+  }
   std::lock_guard<std::mutex> lock(impl_->mu);
   if (impl_->goal_writer == 0) {
     auto qos = wire::MakeQos(Topic::kGoal, Endpoint::kWriter);
-    const dds_entity_t w = dds_create_writer(impl_->participant.handle(), impl_->goal_topic, qos.get(), nullptr);
-    if (w < 0) throw std::runtime_error("cannot create the goal writer: " + wire::DdsError(w));
-    impl_->goal_writer = w;
+    const dds_entity_t writer = dds_create_writer(impl_->participant.handle(), impl_->goal_topic, qos.get(), nullptr);
+    if (writer < 0) throw std::runtime_error("cannot create the goal writer: " + wire::DdsError(writer));
+    impl_->goal_writer = writer;
     // Volatile: wait (within the timeout) for the server's goal reader, or the first goal is lost.
     const auto deadline = Clock_::now() + impl_->options.timeout;
     for (;;) {
-      if (MatchedReaders(w) > 0) break;
+      if (MatchedReaders(writer) > 0) break;
       if (Clock_::now() >= deadline)
         throw RequestError(ErrorCode::kTimeout, "no sleighd goal reader matched within " + Impl::Seconds(impl_->options.timeout));
       std::this_thread::sleep_for(milliseconds(5));
     }
   }
-  sleigh_Goal g{};
-  wire::CopyBounded(g.id, id);
-  g.spec = w.spec;
-  const dds_return_t rc = dds_write(impl_->goal_writer, &g);
+  const dds_return_t rc = dds_write(impl_->goal_writer, &w.sample);
   if (rc != DDS_RETCODE_OK) throw std::runtime_error("goal write failed: " + wire::DdsError(rc));
   dds_write_flush(impl_->goal_writer);
 }
 
-
-void Client::Torque(const std::string& id, double tau) {
-  CheckId(id);
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_TORQUE;
-  wire::CopyBounded(b._u.torque.id, id);
-  b._u.torque.tau = tau;
-  const auto deadline = impl_->Deadline();
-  impl_->Call(b, impl_->InstanceTarget(id, deadline), deadline);
-}
+void Client::Torque(const std::string& id, double tau) { impl_->CallInstance(protocol::TorqueRequest{id, tau}); }
 
 void Client::RegisterController(const std::string& id) {
-  CheckId(id);
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_REGISTER_CONTROLLER;
-  wire::CopyBounded(b._u.register_controller, id);
-  const auto deadline = impl_->Deadline();
-  impl_->Call(b, impl_->InstanceTarget(id, deadline), deadline);
+  impl_->CallInstance(protocol::RegisterControllerRequest{id});
 }
 
 void Client::UnregisterController(const std::string& id) {
-  CheckId(id);
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_UNREGISTER_CONTROLLER;
-  wire::CopyBounded(b._u.unregister_controller, id);
-  const auto deadline = impl_->Deadline();
-  impl_->Call(b, impl_->InstanceTarget(id, deadline), deadline);
+  impl_->CallInstance(protocol::UnregisterControllerRequest{id});
 }
 
 std::vector<std::string> Client::List() {
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_LIST;
-  if (!impl_->options.server.empty()) return impl_->Call(b, impl_->options.server, impl_->Deadline()).ids;
+  if (!impl_->options.server.empty())
+    return impl_->Call(protocol::ListRequest{}, impl_->options.server, impl_->Deadline()).ids;
   std::vector<std::string> ids;
   for (const auto& [name, more] : impl_->ListEach(impl_->Deadline())) ids.insert(ids.end(), more.begin(), more.end());
   return ids;
 }
 
-void Client::Pause(const std::string& server) {
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_PAUSE;
-  const auto deadline = impl_->Deadline();
-  impl_->Call(b, impl_->WorldTarget(server, deadline), deadline);
-}
-
-void Client::Resume(const std::string& server) {
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_RESUME;
-  const auto deadline = impl_->Deadline();
-  impl_->Call(b, impl_->WorldTarget(server, deadline), deadline);
-}
+void Client::Pause(const std::string& server) { impl_->CallWorld(protocol::PauseRequest{}, server); }
+void Client::Resume(const std::string& server) { impl_->CallWorld(protocol::ResumeRequest{}, server); }
 
 uint64_t Client::Step(uint64_t ticks, const std::string& server) {
   if (ticks > 0xffffffffu) throw RequestError(ErrorCode::kBadRequest, "step: too many ticks");
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_STEP;
-  b._u.step = static_cast<uint32_t>(ticks);
-  const auto deadline = impl_->Deadline();
-  return impl_->Call(b, impl_->WorldTarget(server, deadline), deadline).tick;
+  return impl_->CallWorld(protocol::StepRequest{ticks}, server).tick;
 }
 
-void Client::SetRate(const RateOptions& rate, const std::string& server) {
-  sleigh_RequestBody b{};
-  b._d = sleigh_OP_SET_RATE;
-  b._u.rate.rate_hz = rate.rate_hz;
-  b._u.rate.rtf = rate.rtf;
-  b._u.rate.mode = static_cast<sleigh_TimeMode>(rate.mode);
-  const auto deadline = impl_->Deadline();
-  impl_->Call(b, impl_->WorldTarget(server, deadline), deadline);
-}
+void Client::SetRate(const RateOptions& rate, const std::string& server) { impl_->CallWorld(rate, server); }
 
 std::vector<InstanceInfo> Client::Catalogue() {
   const std::vector<std::string> ids = List();
@@ -731,7 +635,7 @@ std::unique_ptr<EventStream> Client::SubscribeEvents() {
   const dds_entity_t r = MakeReader(pp, impl_->events_topic, Topic::kEvents);
   auto convert = [](const sleigh_Event& e, const dds_sample_info_t& info) -> std::optional<Event> {
     if (!info.valid_data) return std::nullopt;
-    return detail::FromWire(e);
+    return wire::FromWire(e);
   };
   return std::make_unique<EventStream>(std::make_unique<DdsSource<Event, sleigh_Event>>(pp, r, convert));
 }
@@ -741,7 +645,7 @@ std::unique_ptr<ClockStream> Client::SubscribeClock(int depth) {
   const dds_entity_t r = MakeReader(pp, impl_->clock_topic, Topic::kClock, depth);
   auto convert = [](const sleigh_Clock& c, const dds_sample_info_t& info) -> std::optional<Clock> {
     if (!info.valid_data) return std::nullopt;
-    return detail::FromWire(c);
+    return wire::FromWire(c);
   };
   return std::make_unique<ClockStream>(std::make_unique<DdsSource<Clock, sleigh_Clock>>(pp, r, convert));
 }

@@ -16,14 +16,6 @@ using models::ParameterError;
 using models::RequireFinite;
 using models::RequirePositive;
 
-struct KindVisitor {
-  std::string operator()(const NoGoal&) const { return "none"; }
-  std::string operator()(const PeriodicGoal&) const { return "periodic"; }
-  std::string operator()(const SpeedHeadingGoal&) const { return "speed_heading"; }
-  std::string operator()(const PathGoal&) const { return "path"; }
-  std::string operator()(const WellGoal&) const { return "well"; }
-};
-
 void ValidatePath(const Path& path) {
   if (const auto* line = std::get_if<LinePath>(&path)) {
     RequireFinite("path.x0", line->x0);
@@ -71,8 +63,6 @@ class OpenLoopController final : public Controller {
 };
 
 }  // namespace
-
-std::string GoalKind(const Goal& goal) { return std::visit(KindVisitor{}, goal); }
 
 void Validate(const Goal& goal) {
   if (const auto* g = std::get_if<PeriodicGoal>(&goal)) {

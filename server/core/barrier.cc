@@ -1,4 +1,4 @@
-#include "barrier.h"
+#include "sleigh/server/barrier.h"
 
 namespace sleigh::server {
 

@@ -1,10 +1,10 @@
-#include "config.h"
+#include "sleigh/server/config.h"
 
 #include <cmath>
 
 #include "sleigh/control/controller.h"
 #include "sleigh/models/model.h"
-#include "types.h"
+#include "sleigh/server/types.h"
 
 namespace sleigh::server {
 

@@ -1,4 +1,4 @@
-#include "fleet.h"
+#include "sleigh/server/fleet.h"
 
 #include <algorithm>
 

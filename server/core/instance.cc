@@ -1,4 +1,4 @@
-#include "instance.h"
+#include "sleigh/server/instance.h"
 
 #include <cmath>
 #include <utility>
@@ -7,14 +7,6 @@ namespace sleigh::server {
 namespace {
 
 using models::ParameterError;
-
-struct ModeVisitor {
-  ControlMode operator()(const control::NoGoal&) const { return ControlMode::kNone; }
-  ControlMode operator()(const control::PeriodicGoal&) const { return ControlMode::kPeriodic; }
-  ControlMode operator()(const control::SpeedHeadingGoal&) const { return ControlMode::kSpeedHeading; }
-  ControlMode operator()(const control::PathGoal&) const { return ControlMode::kPath; }
-  ControlMode operator()(const control::WellGoal&) const { return ControlMode::kWell; }
-};
 
 void RequireKnownModel(const std::string& id) {
   std::string known;
@@ -47,8 +39,6 @@ void RequirePhysicalNames(const models::ModelInfo& info, const models::ParamMap&
 }
 
 }  // namespace
-
-ControlMode ModeOf(const control::Goal& goal) { return std::visit(ModeVisitor{}, goal); }
 
 Instance::Instance(std::string id, const InstanceSpec& spec, const InstanceDefaults& defaults,
                    double t0, double wall_now)
@@ -148,7 +138,7 @@ void Instance::ApplyGoal(const control::Goal& goal, Plan plan) {
   RequireNotFaulted();
   InstallController(std::move(plan));
   goal_ = goal;
-  mode_ = ModeOf(goal);
+  mode_ = protocol::ModeOf(goal);
   held_torque_ = 0.0;
   integrator_->MarkDiscontinuity();
 }
@@ -293,8 +283,8 @@ control::ControllerStatus Instance::ControllerStatus() const {
   return controller_ != nullptr ? controller_->Status() : control::ControllerStatus{};
 }
 
-InstanceSnapshot Instance::Snapshot() const {
-  InstanceSnapshot s;
+protocol::InstanceInfo Instance::Snapshot() const {
+  protocol::InstanceInfo s;
   s.id = id_;
   s.model = model_id_;
   s.mode = mode_;

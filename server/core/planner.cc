@@ -1,4 +1,4 @@
-#include "planner.h"
+#include "sleigh/server/planner.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "scheduler.h"
+#include "sleigh/server/scheduler.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,10 @@
-#include "server_loop.h"
+#include "sleigh/server/server_loop.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "sleigh/protocol/version.h"
 
 namespace sleigh::server {
 namespace {
@@ -116,7 +118,7 @@ void ServerLoop::Run() {
       // Step requests are answered when their last tick has run.
       auto done = [&](const auto& s) { return s.first <= world_.tick(); };
       for (const auto& s : step_replies_)
-        if (done(s)) world_.Reply(s.second, ReplyData{});
+        if (done(s)) world_.Reply(s.second, protocol::Reply{});
       step_replies_.erase(std::remove_if(step_replies_.begin(), step_replies_.end(), done), step_replies_.end());
       world_.transport().Flush();
     } else if (scheduler_.gated() && !world_.BarrierComplete() && now >= next_republish) {
@@ -198,11 +200,12 @@ void ServerLoop::WorldControl(const Envelope& envelope, double now) {
   world_.Emit(Severity::kInfo, EventKind::kWorldChanged, ErrorCode::kOk, "", what, now);
   PublishClock(now);
   PublishServerInfo(now);
-  if (envelope.origin) world_.Reply(*envelope.origin, ReplyData{});
+  if (envelope.origin) world_.Reply(*envelope.origin, protocol::Reply{});
 }
 
 void ServerLoop::PublishClock(double now) {
-  ClockSample c;
+  protocol::Clock c;
+  c.server = world_.config().name;
   c.tick = world_.tick();
   c.sim_time = world_.sim_time();
   c.wall_time = now;
@@ -216,10 +219,11 @@ void ServerLoop::PublishClock(double now) {
 }
 
 void ServerLoop::PublishServerInfo(double now) {
-  ServerSnapshot s;
+  protocol::ServerInfo s;
   s.name = world_.config().name;
-  s.instances = static_cast<int>(world_.fleet().size());
-  s.capacity = world_.config().capacity;
+  s.version = protocol::kVersion;
+  s.instances = static_cast<uint32_t>(world_.fleet().size());
+  s.capacity = static_cast<uint32_t>(world_.config().capacity);
   s.rate_hz = scheduler_.rate_hz();
   s.rtf = scheduler_.rtf();
   s.paused = scheduler_.paused();
@@ -231,7 +235,7 @@ void ServerLoop::PublishServerInfo(double now) {
   s.load = scheduler_.TakeLoad(now);
   for (const auto& info : models::Catalogue()) s.models.push_back(info.id);
   s.time_mode = scheduler_.mode();
-  s.controllers = static_cast<int>(world_.barrier().size());
+  s.controllers = static_cast<uint32_t>(world_.barrier().size());
   world_.transport().PublishServerInfo(s);
 }
 

@@ -1,4 +1,4 @@
-#include "world.h"
+#include "sleigh/server/world.h"
 
 #include <utility>
 
@@ -44,7 +44,8 @@ void World::SpawnFleet(double wall_now) {
 
 void World::Emit(Severity severity, EventKind kind, ErrorCode code, const std::string& id,
                  const std::string& text, double wall_now) {
-  EventRecord e;
+  protocol::Event e;
+  e.server = config_.name;
   e.seq = ++event_seq_;
   e.sim_time = sim_time_;
   e.wall_time = wall_now;
@@ -58,7 +59,9 @@ void World::Emit(Severity severity, EventKind kind, ErrorCode code, const std::s
   transport_.PublishEvent(e);
 }
 
-void World::Reply(const RequestOrigin& origin, ReplyData reply) {
+void World::Reply(const RequestOrigin& origin, protocol::Reply reply) {
+  reply.server = config_.name;
+  reply.op = origin.op;
   reply.tick = tick_;
   reply.sim_time = sim_time_;
   transport_.Reply(origin, reply);
@@ -69,8 +72,9 @@ void World::Reject(const std::optional<RequestOrigin>& origin, const std::string
   Emit(Severity::kWarning, EventKind::kCommandRejected, result.code, id,
        std::string(protocol::ToString(result.code)) + ": " + result.message, wall_now);
   if (origin) {
-    ReplyData reply;
-    reply.result = result;
+    protocol::Reply reply;
+    reply.code = result.code;
+    reply.message = result.message;
     Reply(*origin, std::move(reply));
   }
 }
@@ -121,12 +125,18 @@ bool World::ForeignTopicCommand(const Envelope& envelope) const {
   return fleet_.Find(id) == nullptr && foreign_.count(id) > 0;
 }
 
+void World::PublishEntry(const Instance& instance) {
+  protocol::InstanceInfo entry = instance.Snapshot();
+  entry.server = config_.name;
+  transport_.PublishInstance(entry);
+}
+
 void World::Publish(Instance& instance) {
-  transport_.PublishInstance(instance.Snapshot());
+  PublishEntry(instance);
   transport_.PublishState(instance.View(tick_));
 }
 
-std::optional<ReplyData> World::Spawn(const InstanceSpec& spec, const std::optional<RequestOrigin>& origin,
+std::optional<protocol::Reply> World::Spawn(const InstanceSpec& spec, const std::optional<RequestOrigin>& origin,
                                       double wall_now, bool in_place) {
   size_t spawning = 0;
   for (const auto& [ticket, p] : pending_) spawning += p.kind == Pending::Kind::kSpawn;
@@ -164,25 +174,25 @@ std::optional<ReplyData> World::Spawn(const InstanceSpec& spec, const std::optio
   return Added(std::move(instance), spec.params, wall_now);
 }
 
-ReplyData World::Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked, double wall_now) {
+protocol::Reply World::Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked, double wall_now) {
   Instance& added = fleet_.Add(std::move(instance));
   Publish(added);
   Emit(Severity::kInfo, EventKind::kSpawned, ErrorCode::kOk, added.id(),
        added.Snapshot().model + " (" + Describe(asked) + "), mode " + protocol::ToString(added.mode()), wall_now);
-  ReplyData reply;
+  protocol::Reply reply;
   reply.id = added.id();
   return reply;
 }
 
-std::optional<ReplyData> World::SetGoal(Instance& instance, const control::Goal& goal,
+std::optional<protocol::Reply> World::SetGoal(Instance& instance, const control::Goal& goal,
                                         const std::optional<RequestOrigin>& origin) {
   if (std::holds_alternative<control::NoGoal>(goal)) {
     instance.ApplyGoal(goal, Plan{});
-    return ReplyData{};
+    return protocol::Reply{};
   }
   if (planner_ == nullptr) {
     instance.SetGoal(goal, sim_time_);
-    return ReplyData{};
+    return protocol::Reply{};
   }
   Pending p;
   p.kind = Pending::Kind::kGoal;
@@ -193,7 +203,7 @@ std::optional<ReplyData> World::SetGoal(Instance& instance, const control::Goal&
   return std::nullopt;
 }
 
-std::optional<ReplyData> World::SetParams(Instance& instance, const models::ParamMap& params,
+std::optional<protocol::Reply> World::SetParams(Instance& instance, const models::ParamMap& params,
                                           const std::optional<RequestOrigin>& origin, double wall_now) {
   auto model = instance.PrepareParams(params);
   const control::Goal& goal = instance.goal();
@@ -202,7 +212,7 @@ std::optional<ReplyData> World::SetParams(Instance& instance, const models::Para
     instance.ApplyParams(std::move(model), std::move(plan), sim_time_);
     Publish(instance);
     Emit(Severity::kInfo, EventKind::kParamsChanged, ErrorCode::kOk, instance.id(), Describe(params), wall_now);
-    return ReplyData{};
+    return protocol::Reply{};
   }
   Pending p;
   p.kind = Pending::Kind::kParams;
@@ -217,7 +227,7 @@ std::optional<ReplyData> World::SetParams(Instance& instance, const models::Para
 }
 
 void World::GoalSet(Instance& instance, double wall_now) {
-  transport_.PublishInstance(instance.Snapshot());
+  PublishEntry(instance);
   if (instance.has_controller())
     transport_.PublishControllerStatus(instance.id(), sim_time_, instance.ControllerStatus());
   Emit(Severity::kInfo, EventKind::kGoalSet, ErrorCode::kOk, instance.id(), control::GoalKind(instance.goal()),
@@ -238,7 +248,7 @@ void World::Finish(PlanOutcome& outcome, double wall_now) {
   pending_.erase(it);
   try {
     if (!outcome.result.ok()) throw CommandError(outcome.result.code, outcome.result.message);
-    ReplyData reply;
+    protocol::Reply reply;
     switch (p.kind) {
       case Pending::Kind::kSpawn:
         // Another server may have taken the id while this one was planning.
@@ -310,7 +320,7 @@ void World::Handle(const Envelope& envelope, double wall_now) {
     }
     return;
   }
-  std::optional<ReplyData> reply;
+  std::optional<protocol::Reply> reply;
   try {
     reply = Apply(envelope, wall_now);
   } catch (const CommandError& e) {
@@ -323,8 +333,8 @@ void World::Handle(const Envelope& envelope, double wall_now) {
   if (reply && envelope.origin) Reply(*envelope.origin, std::move(*reply));
 }
 
-std::optional<ReplyData> World::Apply(const Envelope& envelope, double wall_now) {
-  ReplyData reply;
+std::optional<protocol::Reply> World::Apply(const Envelope& envelope, double wall_now) {
+  protocol::Reply reply;
   const Command& command = envelope.command;
   if (const auto* c = std::get_if<SpawnCommand>(&command)) {
     return Spawn(c->spec, envelope.origin, wall_now, /*in_place=*/false);
@@ -352,7 +362,7 @@ std::optional<ReplyData> World::Apply(const Envelope& envelope, double wall_now)
     if (instance.CommandTorque(c->tau, c->source, wall_now))
       Emit(Severity::kInfo, EventKind::kGoalCancelled, ErrorCode::kOk, c->id,
            std::string("torque command took over from the ") + protocol::ToString(before) + " controller", wall_now);
-    if (before != instance.mode()) transport_.PublishInstance(instance.Snapshot());
+    if (before != instance.mode()) PublishEntry(instance);
   } else if (const auto* c = std::get_if<GoalCommand>(&command)) {
     Instance& instance = Require(c->id);
     auto done = SetGoal(instance, c->goal, envelope.origin);
@@ -402,7 +412,7 @@ void World::Tick(double dt, double wall_now) {
            wall_now);
       // It is no longer stepped, so nothing it answers moves it: the fleet must not wait for it.
       LeaveBarrier(instance->id(), EventKind::kControllerDropped, "instance faulted", wall_now);
-      transport_.PublishInstance(instance->Snapshot());
+      PublishEntry(*instance);
       transport_.PublishState(instance->View(tick_ + 1));  // once, with status FAULT
     }
   }
@@ -444,7 +454,7 @@ void World::LockstepWait(double wall_now, double timeout) {
 }
 
 void World::RepublishCatalogue() {
-  for (const auto& instance : fleet_.instances()) transport_.PublishInstance(instance->Snapshot());
+  for (const auto& instance : fleet_.instances()) PublishEntry(*instance);
 }
 
 void World::RestartWatchdogs(double wall_now) {

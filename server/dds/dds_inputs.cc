@@ -1,4 +1,4 @@
-#include "dds_inputs.h"
+#include "sleigh/server/dds/dds_inputs.h"
 
 #include <spdlog/spdlog.h>
 
@@ -8,7 +8,7 @@
 #include "sleigh/wire/loan.h"
 #include "sleigh/wire/participant.h"
 #include "sleigh/wire/topics.h"
-#include "translate.h"
+#include "sleigh/server/dds/translate.h"
 
 namespace sleigh::server::dds {
 namespace {

@@ -1,4 +1,4 @@
-#include "dds_transport.h"
+#include "sleigh/server/dds/dds_transport.h"
 
 #include <spdlog/spdlog.h>
 
@@ -7,7 +7,6 @@
 #include <stdexcept>
 #include <unordered_set>
 
-#include "sleigh/wire/goal_wire.h"
 #include "sleigh/wire/participant.h"
 #include "sleigh/wire/topics.h"
 
@@ -41,7 +40,7 @@ Sample KeyOnly(const std::string& id) {
 
 }  // namespace
 
-DdsTransport::DdsTransport(dds_entity_t participant, std::string server_name) : server_(std::move(server_name)) {
+DdsTransport::DdsTransport(dds_entity_t participant) {
   dds_write_set_batch(true);
   publisher_ = dds_create_publisher(participant, nullptr, nullptr);
   if (publisher_ < 0) throw std::runtime_error("cannot create publisher: " + wire::DdsError(publisher_));
@@ -133,9 +132,9 @@ void DdsTransport::Write(Batch& batch) {
     Check(dds_write(state_, &b.state), "state");
   }
   for (size_t i = 0; i < batch.status_count; ++i) {
-    ControllerStatusBuffer& b = batch.statuses[i];
-    b.status.plan = wire::View(b.plan);  // the vector may have moved since ToWire
-    Check(dds_write(controller_, &b.status), "controller status");
+    wire::ControllerStatusBuffer& b = batch.statuses[i];
+    b.sample.plan = wire::View(b.plan);  // the vector may have moved since ToWire
+    Check(dds_write(controller_, &b.sample), "controller status");
   }
   for (const sleigh_Clock& c : batch.clocks) Check(dds_write(clock_, &c), "clock");
   for (dds_entity_t w : {state_, controller_, clock_}) dds_write_flush(w);
@@ -159,10 +158,10 @@ void DdsTransport::RegisterState(const std::string& id) {
   Check(rc, "state register");
 }
 
-void DdsTransport::PublishInstance(const InstanceSnapshot& instance) {
+void DdsTransport::PublishInstance(const protocol::InstanceInfo& instance) {
   Drain();
-  ToWire(instance, server_, &info_buffer_);
-  Check(dds_write(instances_, &info_buffer_.info), "instance");
+  wire::ToWire(instance, &info_buffer_);
+  Check(dds_write(instances_, &info_buffer_.sample), "instance");
   RegisterState(instance.id);
 }
 
@@ -201,14 +200,14 @@ void DdsTransport::WithdrawInstance(const std::string& id) {
 
 void DdsTransport::PublishControllerStatus(const std::string& id, double t, const control::ControllerStatus& status) {
   if (filling_.status_count == filling_.statuses.size()) filling_.statuses.emplace_back();
-  ToWire(id, t, status, &filling_.statuses[filling_.status_count++]);
+  wire::ToWire(id, t, status, &filling_.statuses[filling_.status_count++]);
 }
 
-void DdsTransport::PublishClock(const ClockSample& clock) { filling_.clocks.push_back(ToWire(clock, server_)); }
+void DdsTransport::PublishClock(const protocol::Clock& clock) { filling_.clocks.push_back(wire::ToWire(clock)); }
 
-void DdsTransport::PublishEvent(const EventRecord& event) {
+void DdsTransport::PublishEvent(const protocol::Event& event) {
   Drain();
-  const sleigh_Event e = ToWire(event, server_);
+  const sleigh_Event e = wire::ToWire(event);
   Check(dds_write(events_, &e), "event");
   const std::string who = event.id.empty() ? "" : "[" + event.id + "] ";
   const char* kind = protocol::ToString(event.kind);
@@ -219,18 +218,20 @@ void DdsTransport::PublishEvent(const EventRecord& event) {
   }
 }
 
-void DdsTransport::PublishServerInfo(const ServerSnapshot& info) {
+void DdsTransport::PublishServerInfo(const protocol::ServerInfo& info) {
   Drain();
-  ToWire(info, &server_buffer_);
-  Check(dds_write(servers_, &server_buffer_.info), "server info");
+  wire::ToWire(info, &server_buffer_);
+  Check(dds_write(servers_, &server_buffer_.sample), "server info");
 }
 
-void DdsTransport::Reply(const RequestOrigin& origin, const ReplyData& reply) {
+void DdsTransport::Reply(const RequestOrigin& origin, const protocol::Reply& reply) {
   Drain();
-  ToWire(origin, reply, server_, &reply_buffer_);
-  Check(dds_write(reply_, &reply_buffer_.reply), "reply");
-  spdlog::debug("reply seq {} op {}: {} {}", origin.seq, origin.op, protocol::ToString(reply.result.code),
-                reply.result.message);
+  wire::ToWire(reply, &reply_buffer_);
+  std::copy(origin.client.begin(), origin.client.end(), std::begin(reply_buffer_.sample.client));
+  reply_buffer_.sample.seq = origin.seq;
+  Check(dds_write(reply_, &reply_buffer_.sample), "reply");
+  spdlog::debug("reply seq {} op {}: {} {}", origin.seq, static_cast<int>(origin.op), protocol::ToString(reply.code),
+                reply.message);
 }
 
 void DdsTransport::Flush() {

@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "output.h"
+#include "sleigh/ctl/output.h"
 
 namespace sleigh::ctl {
 namespace {

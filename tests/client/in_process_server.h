@@ -5,9 +5,9 @@
 
 #include <thread>
 
-#include "core/server_loop.h"
-#include "dds/dds_inputs.h"
-#include "dds/dds_transport.h"
+#include "sleigh/server/server_loop.h"
+#include "sleigh/server/dds/dds_inputs.h"
+#include "sleigh/server/dds/dds_transport.h"
 #include "sleigh/wire/participant.h"
 
 namespace sleigh::testing {
@@ -18,7 +18,7 @@ class InProcessServer {
   InProcessServer(const server::ServerConfig& config, int domain)
       : config_(Named(config)),
         participant_(domain),
-        transport_(participant_.handle(), config_.name),
+        transport_(participant_.handle()),
         loop_(config_, transport_),
         inputs_(participant_.handle(), config_.name, [this](server::Envelope e) { loop_.Post(std::move(e)); }) {
     loop_.world().SpawnFleet(loop_.Now());

@@ -2,7 +2,7 @@
 // controller is dropped.
 #include <gtest/gtest.h>
 
-#include "core/barrier.h"
+#include "sleigh/server/barrier.h"
 
 namespace sleigh::server {
 namespace {

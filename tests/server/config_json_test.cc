@@ -2,7 +2,7 @@
 // the field's path.
 #include <gtest/gtest.h>
 
-#include "config_json.h"
+#include "sleigh/server/config_json.h"
 
 namespace sleigh::server {
 namespace {

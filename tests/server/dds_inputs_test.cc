@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "dds/dds_inputs.h"
+#include "sleigh/server/dds/dds_inputs.h"
 #include "dds_test_env.h"
 #include "sleigh.h"
 #include "sleigh/wire/participant.h"

@@ -9,7 +9,7 @@
 #include <string>
 #include <thread>
 
-#include "dds/dds_transport.h"
+#include "sleigh/server/dds/dds_transport.h"
 #include "dds_test_env.h"
 #include "sleigh.h"
 #include "sleigh/wire/goal_wire.h"
@@ -101,15 +101,15 @@ class DdsTransportTest : public ::testing::Test {
     }
     transport_.Flush();
   }
-  InstanceSnapshot Snapshot(const std::string& id) {
-    InstanceSnapshot s;
+  protocol::InstanceInfo Snapshot(const std::string& id) {
+    protocol::InstanceInfo s;
     s.id = id;
     s.model = "viscous";
     return s;
   }
 
   wire::Participant participant_{sleigh::testing::TestDomain()};
-  DdsTransport transport_{participant_.handle(), "sleighd"};
+  DdsTransport transport_{participant_.handle()};
   dds_entity_t states_ = Reader(participant_.handle(), wire::Topic::kState, &sleigh_State_desc);
   dds_entity_t statuses_ = Reader(participant_.handle(), wire::Topic::kController, &sleigh_ControllerStatus_desc);
   uint64_t seq_ = 0;
@@ -169,7 +169,7 @@ TEST_F(DdsTransportTest, AWithdrawalSendsTheQueuedStateFirst) {
 // control: it is gone again after its write.)
 TEST(DdsTransportInstances, AStateInstanceStaysBetweenWritesFromItsCatalogueEntryOn) {
   wire::Participant participant(sleigh::testing::TestDomain());
-  DdsTransport transport(participant.handle(), "sleighd");
+  DdsTransport transport(participant.handle());
   auto known = [&](const std::string& id) {
     sleigh_State k{};
     wire::CopyBounded(k.id, id);
@@ -184,11 +184,11 @@ TEST(DdsTransportInstances, AStateInstanceStaysBetweenWritesFromItsCatalogueEntr
     v.nv = 2;
     transport.PublishState(v);
     transport.Flush();
-    transport.PublishServerInfo(ServerSnapshot{});  // waits until the writer thread has written
+    transport.PublishServerInfo(protocol::ServerInfo{});  // waits until the writer thread has written
   };
   publish("loose");
   EXPECT_FALSE(known("loose"));
-  InstanceSnapshot s;
+  protocol::InstanceInfo s;
   s.id = "r";
   s.model = "viscous";
   transport.PublishInstance(s);

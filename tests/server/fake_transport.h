@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/transport.h"
+#include "sleigh/server/transport.h"
 
 namespace sleigh::server::testing {
 
@@ -22,7 +22,7 @@ struct StateCopy {
 
 struct ReplyCopy {
   RequestOrigin origin;
-  ReplyData data;
+  protocol::Reply data;
 };
 
 class FakeTransport : public Transport {
@@ -31,7 +31,7 @@ class FakeTransport : public Transport {
     states.push_back({*s.id, s.seq, s.t, std::vector<double>(s.x, s.x + s.nq + s.nv), s.tau, s.lambda,
                       s.energy, s.mode, s.status});
   }
-  void PublishInstance(const InstanceSnapshot& i) override {
+  void PublishInstance(const protocol::InstanceInfo& i) override {
     catalogue[i.id] = i;
     ++instance_publishes;
   }
@@ -46,10 +46,10 @@ class FakeTransport : public Transport {
   void PublishControllerStatus(const std::string& id, double, const control::ControllerStatus&) override {
     controller_status.push_back(id);
   }
-  void PublishClock(const ClockSample& c) override { clocks.push_back(c); }
-  void PublishEvent(const EventRecord& e) override { events.push_back(e); }
-  void PublishServerInfo(const ServerSnapshot& s) override { infos.push_back(s); }
-  void Reply(const RequestOrigin& o, const ReplyData& r) override { replies.push_back({o, r}); }
+  void PublishClock(const protocol::Clock& c) override { clocks.push_back(c); }
+  void PublishEvent(const protocol::Event& e) override { events.push_back(e); }
+  void PublishServerInfo(const protocol::ServerInfo& s) override { infos.push_back(s); }
+  void Reply(const RequestOrigin& o, const protocol::Reply& r) override { replies.push_back({o, r}); }
 
   // States of one instance, in publishing order.
   std::vector<StateCopy> StatesOf(const std::string& id) const {
@@ -59,22 +59,22 @@ class FakeTransport : public Transport {
     return out;
   }
   // Events of a kind.
-  std::vector<EventRecord> EventsOf(EventKind kind) const {
-    std::vector<EventRecord> out;
+  std::vector<protocol::Event> EventsOf(EventKind kind) const {
+    std::vector<protocol::Event> out;
     for (const auto& e : events)
       if (e.kind == kind) out.push_back(e);
     return out;
   }
 
   std::vector<StateCopy> states;
-  std::map<std::string, InstanceSnapshot> catalogue;  // the newest entry of each id
+  std::map<std::string, protocol::InstanceInfo> catalogue;  // the newest entry of each id
   size_t instance_publishes = 0;                       // PublishInstance calls (catalogue changes)
   std::vector<std::string> removed;                    // killed: disposed
   std::vector<std::string> withdrawn;                  // given up to another server: not disposed
   std::vector<std::string> controller_status;
-  std::vector<ClockSample> clocks;
-  std::vector<EventRecord> events;
-  std::vector<ServerSnapshot> infos;
+  std::vector<protocol::Clock> clocks;
+  std::vector<protocol::Event> events;
+  std::vector<protocol::ServerInfo> infos;
   std::vector<ReplyCopy> replies;
 };
 

@@ -10,8 +10,8 @@
 #include <tuple>
 #include <thread>
 
-#include "core/server_loop.h"
-#include "core/world.h"
+#include "sleigh/server/server_loop.h"
+#include "sleigh/server/world.h"
 #include "fake_transport.h"
 
 namespace sleigh::server {
@@ -34,7 +34,7 @@ class LockstepWorld : public ::testing::Test {
     s.model = model;
     return s;
   }
-  ReplyData Request(Command command) {
+  protocol::Reply Request(Command command) {
     RequestOrigin origin;
     origin.seq = ++seq_;
     world_.Handle({std::move(command), origin}, wall_);
@@ -54,16 +54,16 @@ class LockstepWorld : public ::testing::Test {
 };
 
 TEST_F(LockstepWorld, RegistrationIsTypedAndOncePerInstance) {
-  EXPECT_EQ(Request(RegisterControllerCommand{"nobody"}).result.code, ErrorCode::kUnknownInstance);
-  EXPECT_EQ(Request(RegisterControllerCommand{"free"}).result.code, ErrorCode::kNotActuated);
-  EXPECT_EQ(Request(UnregisterControllerCommand{"a"}).result.code, ErrorCode::kBadRequest);
+  EXPECT_EQ(Request(RegisterControllerCommand{"nobody"}).code, ErrorCode::kUnknownInstance);
+  EXPECT_EQ(Request(RegisterControllerCommand{"free"}).code, ErrorCode::kNotActuated);
+  EXPECT_EQ(Request(UnregisterControllerCommand{"a"}).code, ErrorCode::kBadRequest);
   EXPECT_TRUE(world_.barrier().empty());  // the rejections changed nothing
   EXPECT_TRUE(world_.BarrierComplete());
-  EXPECT_TRUE(Request(RegisterControllerCommand{"a"}).result.ok());
-  EXPECT_TRUE(Request(RegisterControllerCommand{"a"}).result.ok());  // again: kept, no second event
+  EXPECT_TRUE(Request(RegisterControllerCommand{"a"}).ok());
+  EXPECT_TRUE(Request(RegisterControllerCommand{"a"}).ok());  // again: kept, no second event
   EXPECT_EQ(Events(EventKind::kControllerRegistered), 1u);
   EXPECT_FALSE(world_.BarrierComplete());
-  EXPECT_TRUE(Request(UnregisterControllerCommand{"a"}).result.ok());
+  EXPECT_TRUE(Request(UnregisterControllerCommand{"a"}).ok());
   EXPECT_EQ(Events(EventKind::kControllerUnregistered), 1u);
   EXPECT_TRUE(world_.BarrierComplete());
 }
@@ -139,23 +139,23 @@ class CountingTransport : public FakeTransport {
     std::lock_guard<std::mutex> l(mu);
     FakeTransport::PublishState(s);
   }
-  void PublishEvent(const EventRecord& e) override {
+  void PublishEvent(const protocol::Event& e) override {
     std::lock_guard<std::mutex> l(mu);
     FakeTransport::PublishEvent(e);
   }
-  void Reply(const RequestOrigin& o, const ReplyData& r) override {
+  void Reply(const RequestOrigin& o, const protocol::Reply& r) override {
     std::lock_guard<std::mutex> l(mu);
     FakeTransport::Reply(o, r);
   }
-  void PublishClock(const ClockSample& c) override {
+  void PublishClock(const protocol::Clock& c) override {
     std::lock_guard<std::mutex> l(mu);
     tick = c.tick;
   }
-  void PublishServerInfo(const ServerSnapshot& i) override {
+  void PublishServerInfo(const protocol::ServerInfo& i) override {
     std::lock_guard<std::mutex> l(mu);
     FakeTransport::PublishServerInfo(i);
   }
-  std::optional<ServerSnapshot> FirstInfo() {
+  std::optional<protocol::ServerInfo> FirstInfo() {
     std::lock_guard<std::mutex> l(mu);
     if (infos.empty()) return std::nullopt;
     return infos.front();

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/scheduler.h"
+#include "sleigh/server/scheduler.h"
 
 namespace sleigh::server {
 namespace {

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <thread>
 
-#include "core/server_loop.h"
+#include "sleigh/server/server_loop.h"
 #include "fake_transport.h"
 
 namespace sleigh::server {
@@ -19,20 +19,20 @@ using namespace std::chrono_literals;
 // FakeTransport is touched by the loop thread; the test reads it under this lock.
 class LockedTransport : public testing::FakeTransport {
  public:
-  void PublishClock(const ClockSample& c) override {
+  void PublishClock(const protocol::Clock& c) override {
     std::lock_guard<std::mutex> l(mu);
     last_clock = c;
     ++clock_count;
   }
-  void Reply(const RequestOrigin& o, const ReplyData& r) override {
+  void Reply(const RequestOrigin& o, const protocol::Reply& r) override {
     std::lock_guard<std::mutex> l(mu);
     FakeTransport::Reply(o, r);
   }
-  void PublishEvent(const EventRecord& e) override {
+  void PublishEvent(const protocol::Event& e) override {
     std::lock_guard<std::mutex> l(mu);
     FakeTransport::PublishEvent(e);
   }
-  ClockSample Clock() {
+  protocol::Clock Clock() {
     std::lock_guard<std::mutex> l(mu);
     return last_clock;
   }
@@ -40,12 +40,12 @@ class LockedTransport : public testing::FakeTransport {
     std::lock_guard<std::mutex> l(mu);
     return replies.size();
   }
-  ReplyData LastReply() {
+  protocol::Reply LastReply() {
     std::lock_guard<std::mutex> l(mu);
     return replies.back().data;
   }
   std::mutex mu;
-  ClockSample last_clock;
+  protocol::Clock last_clock;
   int clock_count = 0;
 };
 
@@ -71,7 +71,7 @@ TEST(ServerLoop, PauseStepResumeAndStop) {
 
   // Real time at 100 Hz: ticks advance sim time by 10 ms each.
   ASSERT_TRUE(WaitFor([&] { return transport.Clock().tick >= 10; }));
-  ClockSample c = transport.Clock();
+  protocol::Clock c = transport.Clock();
   EXPECT_NEAR(c.sim_time, 0.01 * static_cast<double>(c.tick), 1e-9);
 
   loop.Post({PauseCommand{}, RequestOrigin{}});
@@ -85,7 +85,7 @@ TEST(ServerLoop, PauseStepResumeAndStop) {
   step_origin.seq = 7;
   loop.Post({StepCommand{5}, step_origin});
   ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 2; }));
-  EXPECT_TRUE(transport.LastReply().result.ok());
+  EXPECT_TRUE(transport.LastReply().ok());
   EXPECT_EQ(transport.LastReply().tick, paused_at + 5);
   std::this_thread::sleep_for(50ms);
   EXPECT_EQ(transport.Clock().tick, paused_at + 5);
@@ -93,7 +93,7 @@ TEST(ServerLoop, PauseStepResumeAndStop) {
   loop.Post({ResumeCommand{}, RequestOrigin{}});
   loop.Post({StepCommand{1}, RequestOrigin{}});  // running: rejected
   ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 4; }));
-  EXPECT_EQ(transport.LastReply().result.code, ErrorCode::kBadRequest);
+  EXPECT_EQ(transport.LastReply().code, ErrorCode::kBadRequest);
   ASSERT_TRUE(WaitFor([&] { return transport.Clock().tick >= paused_at + 10; }));
 
   loop.Post({SetRateCommand{0.0, 0.0, TimeMode::kAsFastAsPossible}, RequestOrigin{}});
@@ -105,7 +105,7 @@ TEST(ServerLoop, PauseStepResumeAndStop) {
 
   loop.Post({SetRateCommand{-1.0, 0.0, TimeMode::kKeep}, RequestOrigin{}});
   ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 6; }));
-  EXPECT_EQ(transport.LastReply().result.code, ErrorCode::kInvalidParameter);
+  EXPECT_EQ(transport.LastReply().code, ErrorCode::kInvalidParameter);
 
   const auto stop_asked = std::chrono::steady_clock::now();
   loop.Stop();
@@ -134,16 +134,16 @@ TEST(ServerLoop, PlanningDoesNotHoldUpTheFleet) {
   control::SpeedHeadingGoal speed;  // Shooting.SpeedGoalOnTheCompliantSleigh's goal
   speed.speed = 0.5;
   speed.Omega = 1.5;
-  const ClockSample before = transport.Clock();
+  const protocol::Clock before = transport.Clock();
   const auto posted = std::chrono::steady_clock::now();
   loop.Post({GoalCommand{"planned", speed}, RequestOrigin{}});
   ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 1; }, 10s));
   const double planning = std::chrono::duration<double>(std::chrono::steady_clock::now() - posted).count();
-  const ClockSample after = transport.Clock();
+  const protocol::Clock after = transport.Clock();
   loop.Stop();
   sim.join();
 
-  EXPECT_TRUE(transport.LastReply().result.ok()) << transport.LastReply().result.message;
+  EXPECT_TRUE(transport.LastReply().ok()) << transport.LastReply().message;
   // The test means something only if the plan took several ticks.
   ASSERT_GT(planning, 0.1);
   // Ticks went on at 100 Hz while it was planned: none missed (a loaded 2-core machine may miss

@@ -3,7 +3,7 @@
 
 #include <cstring>
 
-#include "dds/translate.h"
+#include "sleigh/server/dds/translate.h"
 
 namespace sleigh::server::dds {
 namespace {

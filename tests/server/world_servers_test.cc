@@ -3,7 +3,7 @@
 // alone, and another server's torque and goal samples are ignored without an event.
 #include <gtest/gtest.h>
 
-#include "core/world.h"
+#include "sleigh/server/world.h"
 #include "fake_transport.h"
 
 namespace sleigh::server {
@@ -26,7 +26,7 @@ class WorldServersTest : public ::testing::Test {
     c.name = name;
     return c;
   }
-  ReplyData Request(Command command) {
+  protocol::Reply Request(Command command) {
     RequestOrigin origin;
     origin.seq = ++seq_;
     world_.Handle({std::move(command), origin}, 0.0);
@@ -47,15 +47,15 @@ class WorldServersTest : public ::testing::Test {
 TEST_F(WorldServersTest, AnIdOnAnotherServerIsRefusedNamingThatServer) {
   Entry("v1", "a");
   const size_t events = transport_.events.size();
-  const ReplyData r = Request(SpawnCommand{Spec("v1")});
-  EXPECT_EQ(r.result.code, ErrorCode::kDuplicateId);
-  EXPECT_NE(r.result.message.find("server 'a'"), std::string::npos) << r.result.message;
+  const protocol::Reply r = Request(SpawnCommand{Spec("v1")});
+  EXPECT_EQ(r.code, ErrorCode::kDuplicateId);
+  EXPECT_NE(r.message.find("server 'a'"), std::string::npos) << r.message;
   EXPECT_EQ(world_.fleet().size(), 0u);
   EXPECT_TRUE(transport_.catalogue.empty());
   EXPECT_EQ(transport_.events.size(), events + 1);  // the rejection, nothing else
   // Once it left the other server (killed, or that server's lease lapsed) the id is free.
   Entry("v1", "");
-  EXPECT_TRUE(Request(SpawnCommand{Spec("v1")}).result.ok());
+  EXPECT_TRUE(Request(SpawnCommand{Spec("v1")}).ok());
 }
 
 TEST_F(WorldServersTest, GeneratedIdsSkipTheOtherServersIds) {
@@ -67,8 +67,8 @@ TEST_F(WorldServersTest, GeneratedIdsSkipTheOtherServersIds) {
 
 // A race: "b" and another server spawned the same id before either saw the other's entry.
 TEST_F(WorldServersTest, ARaceIsLostByTheNameThatSortsLater) {
-  ASSERT_TRUE(Request(SpawnCommand{Spec("x")}).result.ok());
-  ASSERT_TRUE(Request(SpawnCommand{Spec("y")}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("x")}).ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("y")}).ok());
   const size_t publishes = transport_.instance_publishes;
   Entry("x", "c");  // "b" < "c": b keeps x and restates its entry
   EXPECT_NE(world_.fleet().Find("x"), nullptr);
@@ -88,7 +88,7 @@ TEST_F(WorldServersTest, ARaceIsLostByTheNameThatSortsLater) {
 }
 
 TEST_F(WorldServersTest, TheOtherServersTorqueAndGoalSamplesAreIgnoredSilently) {
-  ASSERT_TRUE(Request(SpawnCommand{Spec("mine")}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("mine")}).ok());
   Entry("theirs", "a");
   const size_t events = transport_.events.size();
   world_.Handle({TorqueCommand{"theirs", 0.5, TorqueSource::kTopic}, std::nullopt}, 0.0);
@@ -98,7 +98,7 @@ TEST_F(WorldServersTest, TheOtherServersTorqueAndGoalSamplesAreIgnoredSilently) 
   // An id no server holds is still rejected with an event, and a request still gets its reply.
   world_.Handle({TorqueCommand{"nobody", 0.5, TorqueSource::kTopic}, std::nullopt}, 0.0);
   EXPECT_EQ(transport_.events.size(), events + 1);
-  EXPECT_EQ(Request(TorqueCommand{"theirs", 0.5, TorqueSource::kRequest}).result.code, ErrorCode::kUnknownInstance);
+  EXPECT_EQ(Request(TorqueCommand{"theirs", 0.5, TorqueSource::kRequest}).code, ErrorCode::kUnknownInstance);
 }
 
 }  // namespace

@@ -11,7 +11,7 @@
 #include <memory>
 #include <optional>
 
-#include "core/world.h"
+#include "sleigh/server/world.h"
 #include "fake_transport.h"
 #include "sleigh/models/model.h"
 #include "sleigh/sim/integrator.h"
@@ -57,14 +57,14 @@ class WorldTest : public ::testing::Test {
     return seq_;
   }
   // The reply to request `seq`, if there is one.
-  std::optional<ReplyData> ReplyTo(uint64_t seq) const {
+  std::optional<protocol::Reply> ReplyTo(uint64_t seq) const {
     for (const auto& r : transport_.replies)
       if (r.origin.seq == seq) return r.data;
     return std::nullopt;
   }
 
   // Handles a command as a request and returns the reply.
-  ReplyData Request(Command command) {
+  protocol::Reply Request(Command command) {
     RequestOrigin origin;
     origin.seq = ++seq_;
     world_.Handle({std::move(command), origin}, wall_);
@@ -96,11 +96,11 @@ class WorldTest : public ::testing::Test {
 };
 
 TEST_F(WorldTest, SpawnPublishesTheCatalogueEntryAndRepliesWithTheId) {
-  const ReplyData r = Request(SpawnCommand{Spec("", "viscous")});
-  ASSERT_TRUE(r.result.ok()) << r.result.message;
+  const protocol::Reply r = Request(SpawnCommand{Spec("", "viscous")});
+  ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.id, "viscous-1");
   ASSERT_EQ(transport_.catalogue.count("viscous-1"), 1u);
-  const InstanceSnapshot& s = transport_.catalogue["viscous-1"];
+  const protocol::InstanceInfo& s = transport_.catalogue["viscous-1"];
   EXPECT_EQ(s.model, "viscous");
   EXPECT_EQ(s.velocity_names, (std::vector<std::string>{"u", "omega"}));
   EXPECT_TRUE(s.shape_names.empty());
@@ -112,15 +112,15 @@ TEST_F(WorldTest, SpawnPublishesTheCatalogueEntryAndRepliesWithTheId) {
 
 // Every rejected spawn leaves the fleet, the catalogue and the other instances as they were.
 TEST_F(WorldTest, BadSpawnsGetTypedErrorsAndChangeNothing) {
-  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).ok());
   Ticks(3);
   const std::vector<double> before = StateOf("a");
   const size_t catalogue_changes = transport_.instance_publishes;
 
   auto expect = [&](InstanceSpec spec, ErrorCode code, const std::string& names) {
-    const ReplyData r = Request(SpawnCommand{std::move(spec)});
-    EXPECT_EQ(r.result.code, code) << r.result.message;
-    EXPECT_NE(r.result.message.find(names), std::string::npos) << r.result.message;
+    const protocol::Reply r = Request(SpawnCommand{std::move(spec)});
+    EXPECT_EQ(r.code, code) << r.message;
+    EXPECT_NE(r.message.find(names), std::string::npos) << r.message;
   };
   expect(Spec("a", "viscous"), ErrorCode::kDuplicateId, "'a'");
   expect(Spec("b", "hovercraft"), ErrorCode::kUnknownModel, "hovercraft");
@@ -165,7 +165,7 @@ TEST_F(WorldTest, CapacityIsEnforced) {
   World small(config_, transport_);
   small.Handle({SpawnCommand{Spec("a", "viscous")}, RequestOrigin{}}, 0.0);
   small.Handle({SpawnCommand{Spec("b", "viscous")}, RequestOrigin{}}, 0.0);
-  EXPECT_EQ(transport_.replies.back().data.result.code, ErrorCode::kCapacity);
+  EXPECT_EQ(transport_.replies.back().data.code, ErrorCode::kCapacity);
   EXPECT_EQ(small.fleet().size(), 1u);
 }
 
@@ -173,9 +173,9 @@ TEST_F(WorldTest, CapacityIsEnforced) {
 // with tau switched at that tick boundary gives (same integrator and the same stop times at
 // every tick, so equal to round-off).
 TEST_F(WorldTest, ExternalTorqueIsAZeroOrderHoldFromTheNextTick) {
-  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).ok());
   Ticks(2);
-  ASSERT_TRUE(Request(TorqueCommand{"a", 0.7, TorqueSource::kRequest}).result.ok());
+  ASSERT_TRUE(Request(TorqueCommand{"a", 0.7, TorqueSource::kRequest}).ok());
   EXPECT_EQ(Get("a").mode(), ControlMode::kExternal);
   EXPECT_EQ(transport_.catalogue["a"].mode, ControlMode::kExternal);
   Ticks(3);
@@ -196,12 +196,12 @@ TEST_F(WorldTest, ExternalTorqueIsAZeroOrderHoldFromTheNextTick) {
 TEST_F(WorldTest, BadTorqueCommandsAreRejectedAndChangeNothing) {
   InstanceSpec periodic = Spec("a", "viscous");
   periodic.goal = control::PeriodicGoal{{2.0, 1.0}};
-  ASSERT_TRUE(Request(SpawnCommand{periodic}).result.ok());
-  ASSERT_TRUE(Request(SpawnCommand{Spec("c", "chaplygin")}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{periodic}).ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("c", "chaplygin")}).ok());
   Ticks(2);
   const auto expect = [&](TorqueCommand cmd, ErrorCode code) {
-    const ReplyData r = Request(cmd);
-    EXPECT_EQ(r.result.code, code) << r.result.message;
+    const protocol::Reply r = Request(cmd);
+    EXPECT_EQ(r.code, code) << r.message;
   };
   expect({"a", kNaN, TorqueSource::kRequest}, ErrorCode::kInvalidTorque);
   expect({"a", std::numeric_limits<double>::infinity(), TorqueSource::kRequest}, ErrorCode::kInvalidTorque);
@@ -222,8 +222,8 @@ TEST_F(WorldTest, BadTorqueCommandsAreRejectedAndChangeNothing) {
 TEST_F(WorldTest, TorqueCommandCancelsTheGoalWithAnEvent) {
   InstanceSpec periodic = Spec("a", "viscous");
   periodic.goal = control::PeriodicGoal{{2.0, 1.0}};
-  ASSERT_TRUE(Request(SpawnCommand{periodic}).result.ok());
-  ASSERT_TRUE(Request(TorqueCommand{"a", 0.1, TorqueSource::kTopic}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{periodic}).ok());
+  ASSERT_TRUE(Request(TorqueCommand{"a", 0.1, TorqueSource::kTopic}).ok());
   EXPECT_EQ(Get("a").mode(), ControlMode::kExternal);
   EXPECT_FALSE(Get("a").has_controller());
   const auto cancelled = transport_.EventsOf(EventKind::kGoalCancelled);
@@ -236,7 +236,7 @@ TEST_F(WorldTest, TorqueCommandCancelsTheGoalWithAnEvent) {
 TEST_F(WorldTest, ServerSideControllerRunsInsideTheRightHandSide) {
   InstanceSpec periodic = Spec("a", "viscous");
   periodic.goal = control::PeriodicGoal{{2.0, 1.0}};
-  ASSERT_TRUE(Request(SpawnCommand{periodic}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{periodic}).ok());
   Ticks(100);
   const auto model = models::MakeModel("viscous");
   sim::Integrator offline(*model);
@@ -264,7 +264,7 @@ TEST_F(WorldTest, ClosedLoopTorqueIsSaturatedAtTheLimit) {
     InstanceSpec spec = Spec(id, "kresling");
     spec.goal = well;
     spec.torque_limit = limit;
-    EXPECT_TRUE(Request(SpawnCommand{spec}).result.ok());
+    EXPECT_TRUE(Request(SpawnCommand{spec}).ok());
     double peak = 0.0;
     size_t at_limit = 0;
     for (int k = 0; k < 1000 && !Get(id).ControllerStatus().converged; ++k) {  // 10 s
@@ -288,7 +288,7 @@ TEST_F(WorldTest, ClosedLoopTorqueIsSaturatedAtTheLimit) {
   EXPECT_EQ(saturated[1].id, "strong");
   // A new goal re-arms the report: back to well 1 saturates again.
   well.well = 1;
-  ASSERT_TRUE(Request(GoalCommand{"strong", well}).result.ok());
+  ASSERT_TRUE(Request(GoalCommand{"strong", well}).ok());
   Ticks(100);
   EXPECT_EQ(transport_.EventsOf(EventKind::kTorqueSaturated).size(), 3u);
 }
@@ -301,8 +301,8 @@ TEST_F(WorldTest, AFaultStopsOnlyThatInstance) {
   InstanceSpec bad = good;
   bad.id = "bad";
   bad.max_steps = 1;  // CVODE needs more than one internal step per 10 ms tick: CV_TOO_MUCH_WORK
-  ASSERT_TRUE(Request(SpawnCommand{bad}).result.ok());
-  ASSERT_TRUE(Request(SpawnCommand{good}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{bad}).ok());
+  ASSERT_TRUE(Request(SpawnCommand{good}).ok());
   Ticks(50);
 
   EXPECT_EQ(Get("bad").status(), InstanceStatus::kFault);
@@ -324,9 +324,9 @@ TEST_F(WorldTest, AFaultStopsOnlyThatInstance) {
   const Instance* ref = alone.fleet().Find("good");
   for (int i = 0; i < ref->model().nx(); ++i) EXPECT_EQ(StateOf("good")[i], ref->state()[i]) << i;
 
-  EXPECT_EQ(Request(TorqueCommand{"bad", 0.1, TorqueSource::kRequest}).result.code, ErrorCode::kFaulted);
-  EXPECT_EQ(Request(GoalCommand{"bad", control::NoGoal{}}).result.code, ErrorCode::kFaulted);
-  ASSERT_TRUE(Request(ResetCommand{"bad", {}}).result.ok());
+  EXPECT_EQ(Request(TorqueCommand{"bad", 0.1, TorqueSource::kRequest}).code, ErrorCode::kFaulted);
+  EXPECT_EQ(Request(GoalCommand{"bad", control::NoGoal{}}).code, ErrorCode::kFaulted);
+  ASSERT_TRUE(Request(ResetCommand{"bad", {}}).ok());
   EXPECT_EQ(Get("bad").status(), InstanceStatus::kRunning);
   EXPECT_EQ(transport_.catalogue["bad"].status, InstanceStatus::kRunning);
 }
@@ -334,8 +334,8 @@ TEST_F(WorldTest, AFaultStopsOnlyThatInstance) {
 TEST_F(WorldTest, CommandTimeoutZeroesTheTorqueOnceWithAnEvent) {
   InstanceSpec spec = Spec("a", "viscous");
   spec.command_timeout = 0.5;
-  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
-  ASSERT_TRUE(Request(TorqueCommand{"a", 1.0, TorqueSource::kRequest}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{spec}).ok());
+  ASSERT_TRUE(Request(TorqueCommand{"a", 1.0, TorqueSource::kRequest}).ok());
   Ticks(45);  // wall 0.45 s after the command
   EXPECT_EQ(Get("a").held_torque(), 1.0);
   EXPECT_TRUE(transport_.EventsOf(EventKind::kCommandTimeout).empty());
@@ -345,13 +345,13 @@ TEST_F(WorldTest, CommandTimeoutZeroesTheTorqueOnceWithAnEvent) {
   Ticks(10);
   EXPECT_EQ(transport_.EventsOf(EventKind::kCommandTimeout).size(), 1u);
   // A new command re-arms it.
-  ASSERT_TRUE(Request(TorqueCommand{"a", 0.5, TorqueSource::kRequest}).result.ok());
+  ASSERT_TRUE(Request(TorqueCommand{"a", 0.5, TorqueSource::kRequest}).ok());
   EXPECT_EQ(Get("a").held_torque(), 0.5);
 }
 
 TEST_F(WorldTest, LosingTheTorqueWriterZeroesTopicTorqueOnly) {
-  ASSERT_TRUE(Request(SpawnCommand{Spec("topic", "viscous")}).result.ok());
-  ASSERT_TRUE(Request(SpawnCommand{Spec("request", "viscous")}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("topic", "viscous")}).ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("request", "viscous")}).ok());
   world_.Handle({TorqueCommand{"topic", 1.0, TorqueSource::kTopic}, std::nullopt}, wall_);
   world_.Handle({TorqueCommand{"request", 1.0, TorqueSource::kRequest}, std::nullopt}, wall_);
   world_.Handle({TorqueWriterLost{"topic"}, std::nullopt}, wall_);
@@ -365,26 +365,26 @@ TEST_F(WorldTest, LosingTheTorqueWriterZeroesTopicTorqueOnly) {
 }
 
 TEST_F(WorldTest, KillRemovesFromTheCatalogue) {
-  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());
-  ASSERT_TRUE(Request(SpawnCommand{Spec("b", "chaplygin")}).result.ok());
-  ASSERT_TRUE(Request(KillCommand{"a"}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("b", "chaplygin")}).ok());
+  ASSERT_TRUE(Request(KillCommand{"a"}).ok());
   EXPECT_EQ(transport_.removed, std::vector<std::string>{"a"});
   EXPECT_EQ(transport_.catalogue.count("a"), 0u);
   EXPECT_EQ(Request(ListCommand{}).ids, std::vector<std::string>{"b"});
-  EXPECT_EQ(Request(KillCommand{"a"}).result.code, ErrorCode::kUnknownInstance);
+  EXPECT_EQ(Request(KillCommand{"a"}).code, ErrorCode::kUnknownInstance);
   Ticks(1);
   EXPECT_EQ(transport_.states.back().id, "b");
 }
 
 TEST_F(WorldTest, SetParamsValidatesAndKeepsTheState) {
-  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());
-  ASSERT_TRUE(Request(TorqueCommand{"a", 1.0, TorqueSource::kRequest}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).ok());
+  ASSERT_TRUE(Request(TorqueCommand{"a", 1.0, TorqueSource::kRequest}).ok());
   Ticks(10);
   const std::vector<double> before = StateOf("a");
-  EXPECT_EQ(Request(SetParamsCommand{"a", {{"c", -1.0}}}).result.code, ErrorCode::kInvalidParameter);
-  EXPECT_EQ(Request(SetParamsCommand{"a", {{"mass", 1.0}}}).result.code, ErrorCode::kInvalidParameter);
+  EXPECT_EQ(Request(SetParamsCommand{"a", {{"c", -1.0}}}).code, ErrorCode::kInvalidParameter);
+  EXPECT_EQ(Request(SetParamsCommand{"a", {{"mass", 1.0}}}).code, ErrorCode::kInvalidParameter);
   EXPECT_EQ(transport_.catalogue["a"].params.at("c"), 0.5);
-  ASSERT_TRUE(Request(SetParamsCommand{"a", {{"c", 2.0}}}).result.ok());
+  ASSERT_TRUE(Request(SetParamsCommand{"a", {{"c", 2.0}}}).ok());
   EXPECT_EQ(transport_.catalogue["a"].params.at("c"), 2.0);
   EXPECT_EQ(transport_.catalogue["a"].params.at("m"), 1.0);
   EXPECT_EQ(StateOf("a"), before);
@@ -399,38 +399,38 @@ TEST_F(WorldTest, SetParamsValidatesAndKeepsTheState) {
 TEST_F(WorldTest, SetParamsRefusesScaledNamesAndSaysWhy) {
   InstanceSpec scaled = Spec("r", "passive_rotor");
   scaled.params = {{"eps", 0.2}, {"K", 1.1}};
-  ASSERT_TRUE(Request(SpawnCommand{scaled}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{scaled}).ok());
   const models::ParamMap spawned = transport_.catalogue["r"].params;
   EXPECT_NEAR(spawned.at("m_r"), 0.2, 1e-12);  // eps m, m = 1
   for (const models::ParamMap& p : {models::ParamMap{{"eps", 0.3}}, models::ParamMap{{"K", 1.2}, {"b", 1.0}}}) {
-    const ReplyData r = Request(SetParamsCommand{"r", p});
-    EXPECT_EQ(r.result.code, ErrorCode::kInvalidParameter);
-    EXPECT_NE(r.result.message.find("scaled parameters (eps, K, m) are accepted at spawn only; set takes the "
+    const protocol::Reply r = Request(SetParamsCommand{"r", p});
+    EXPECT_EQ(r.code, ErrorCode::kInvalidParameter);
+    EXPECT_NE(r.message.find("scaled parameters (eps, K, m) are accepted at spawn only; set takes the "
                                     "physical names m_c, I_c, m_r, I_r, a, b"),
               std::string::npos)
-        << r.result.message;
+        << r.message;
   }
   EXPECT_EQ(transport_.catalogue["r"].params, spawned);
   // The physical names work, b (in both sets) too.
-  ASSERT_TRUE(Request(SetParamsCommand{"r", {{"m_r", 0.3}, {"b", 1.5}}}).result.ok());
+  ASSERT_TRUE(Request(SetParamsCommand{"r", {{"m_r", 0.3}, {"b", 1.5}}}).ok());
   EXPECT_EQ(transport_.catalogue["r"].params.at("m_r"), 0.3);
   EXPECT_EQ(transport_.catalogue["r"].params.at("b"), 1.5);
   // elastic_rotor's scaled set has a name of its own (l).
-  ASSERT_TRUE(Request(SpawnCommand{Spec("e", "elastic_rotor")}).result.ok());
-  const ReplyData l = Request(SetParamsCommand{"e", {{"l", 0.5}}});
-  EXPECT_EQ(l.result.code, ErrorCode::kInvalidParameter);
-  EXPECT_EQ(l.result.message.rfind("params.l: scaled parameters (eps, K, m, l)", 0), 0u) << l.result.message;
+  ASSERT_TRUE(Request(SpawnCommand{Spec("e", "elastic_rotor")}).ok());
+  const protocol::Reply l = Request(SetParamsCommand{"e", {{"l", 0.5}}});
+  EXPECT_EQ(l.code, ErrorCode::kInvalidParameter);
+  EXPECT_EQ(l.message.rfind("params.l: scaled parameters (eps, K, m, l)", 0), 0u) << l.message;
 }
 
 TEST_F(WorldTest, ResetReturnsToTheInitialState) {
   InstanceSpec spec = Spec("a", "chaplygin");
-  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{spec}).ok());
   Ticks(20);
-  ASSERT_TRUE(Request(ResetCommand{"a", {{"u", 0.3}}}).result.ok());
+  ASSERT_TRUE(Request(ResetCommand{"a", {{"u", 0.3}}}).ok());
   const auto& model = Get("a").model();
   std::vector<double> expected = models::InitialState(model, {{"u", 0.3}});
   EXPECT_EQ(StateOf("a"), expected);
-  EXPECT_EQ(Request(ResetCommand{"a", {{"zeta", 1.0}}}).result.code, ErrorCode::kInvalidState);
+  EXPECT_EQ(Request(ResetCommand{"a", {{"zeta", 1.0}}}).code, ErrorCode::kInvalidState);
   EXPECT_NEAR(Get("a").time(), 20 * kDt, 1e-12);
 }
 
@@ -450,12 +450,12 @@ TEST_F(WorldTest, StatesArePublishedEveryDecimationTicks) {
 TEST_F(WorldTest, GoalNoneStopsTheController) {
   InstanceSpec periodic = Spec("a", "viscous");
   periodic.goal = control::PeriodicGoal{{2.0, 1.0}};
-  ASSERT_TRUE(Request(SpawnCommand{periodic}).result.ok());
-  ASSERT_TRUE(Request(GoalCommand{"a", control::NoGoal{}}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{periodic}).ok());
+  ASSERT_TRUE(Request(GoalCommand{"a", control::NoGoal{}}).ok());
   EXPECT_EQ(Get("a").mode(), ControlMode::kNone);
   Ticks(1);
   EXPECT_EQ(transport_.StatesOf("a").back().tau, 0.0);
-  EXPECT_EQ(Request(GoalCommand{"nobody", control::NoGoal{}}).result.code, ErrorCode::kUnknownInstance);
+  EXPECT_EQ(Request(GoalCommand{"nobody", control::NoGoal{}}).code, ErrorCode::kUnknownInstance);
 }
 
 // With a planner, a goal is applied when its plan is back. Meanwhile the instance keeps stepping
@@ -464,8 +464,8 @@ TEST_F(WorldTest, GoalNoneStopsTheController) {
 TEST_F(WorldTest, APlannedGoalAppliesWhenItsPlanIsBackAndLaterCommandsWait) {
   ManualPlanner planner;
   world_.SetPlanner(&planner);
-  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).result.ok());  // no goal: at once
-  ASSERT_TRUE(Request(SpawnCommand{Spec("b", "viscous")}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).ok());  // no goal: at once
+  ASSERT_TRUE(Request(SpawnCommand{Spec("b", "viscous")}).ok());
   EXPECT_TRUE(planner.jobs.empty());
 
   const uint64_t goal = Send(GoalCommand{"a", control::PeriodicGoal{{2.0, 1.0}}});
@@ -473,7 +473,7 @@ TEST_F(WorldTest, APlannedGoalAppliesWhenItsPlanIsBackAndLaterCommandsWait) {
   EXPECT_FALSE(ReplyTo(goal));
   EXPECT_FALSE(ReplyTo(torque_a));  // waits behind the plan
   ASSERT_EQ(planner.jobs.size(), 1u);
-  EXPECT_TRUE(Request(TorqueCommand{"b", 0.2, TorqueSource::kRequest}).result.ok());  // b is not held up
+  EXPECT_TRUE(Request(TorqueCommand{"b", 0.2, TorqueSource::kRequest}).ok());  // b is not held up
   Ticks(5);
   EXPECT_EQ(Get("a").mode(), ControlMode::kNone);  // the previous mode until the plan is back
   EXPECT_NEAR(Get("a").time(), 5 * kDt, 1e-12);     // and it steps on
@@ -481,10 +481,10 @@ TEST_F(WorldTest, APlannedGoalAppliesWhenItsPlanIsBackAndLaterCommandsWait) {
 
   planner.FinishOne(world_, wall_);
   ASSERT_TRUE(ReplyTo(goal));
-  EXPECT_TRUE(ReplyTo(goal)->result.ok());
+  EXPECT_TRUE(ReplyTo(goal)->ok());
   EXPECT_EQ(ReplyTo(goal)->tick, 5u);  // replied when applied
   ASSERT_TRUE(ReplyTo(torque_a));       // then the torque that waited
-  EXPECT_TRUE(ReplyTo(torque_a)->result.ok());
+  EXPECT_TRUE(ReplyTo(torque_a)->ok());
   EXPECT_EQ(Get("a").mode(), ControlMode::kExternal);
   ASSERT_EQ(transport_.EventsOf(EventKind::kGoalSet).size(), 1u);
   ASSERT_EQ(transport_.EventsOf(EventKind::kGoalCancelled).size(), 1u);
@@ -515,7 +515,7 @@ TEST_F(WorldTest, APlannedSpawnReservesItsId) {
   EXPECT_EQ(transport_.catalogue["s"].spawned_at, 3 * kDt);
   EXPECT_EQ(Get("s").mode(), ControlMode::kPeriodic);
   ASSERT_TRUE(ReplyTo(again));
-  EXPECT_EQ(ReplyTo(again)->result.code, ErrorCode::kDuplicateId);
+  EXPECT_EQ(ReplyTo(again)->code, ErrorCode::kDuplicateId);
   planner.FinishOne(world_, wall_);
   EXPECT_EQ(ReplyTo(second)->id, "viscous-1");
   EXPECT_EQ(Request(ListCommand{}).ids, (std::vector<std::string>{"viscous-2", "s", "viscous-1"}));
@@ -525,7 +525,7 @@ TEST_F(WorldTest, APlannedSpawnReservesItsId) {
 TEST_F(WorldTest, AFailedPlanChangesNothing) {
   InstanceSpec spec = Spec("a", "one_link");
   spec.goal = control::PeriodicGoal{{0.5, 1.0}};
-  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{spec}).ok());
   ManualPlanner planner;
   world_.SetPlanner(&planner);
   control::PathGoal path;
@@ -533,8 +533,8 @@ TEST_F(WorldTest, AFailedPlanChangesNothing) {
   const uint64_t goal = Send(GoalCommand{"a", path});  // path goals: viscous only
   planner.FinishOne(world_, wall_);
   ASSERT_TRUE(ReplyTo(goal));
-  EXPECT_EQ(ReplyTo(goal)->result.code, ErrorCode::kInvalidGoal);
-  EXPECT_NE(ReplyTo(goal)->result.message.find("viscous"), std::string::npos) << ReplyTo(goal)->result.message;
+  EXPECT_EQ(ReplyTo(goal)->code, ErrorCode::kInvalidGoal);
+  EXPECT_NE(ReplyTo(goal)->message.find("viscous"), std::string::npos) << ReplyTo(goal)->message;
   EXPECT_EQ(Get("a").mode(), ControlMode::kPeriodic);
   EXPECT_TRUE(Get("a").has_controller());
   EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 1u);
@@ -546,7 +546,7 @@ TEST_F(WorldTest, APlannedParameterChangeAppliesWithItsPlan) {
   control::SpeedHeadingGoal speed;
   speed.speed = 0.2;
   spec.goal = speed;
-  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{spec}).ok());
   ManualPlanner planner;
   world_.SetPlanner(&planner);
   const uint64_t set = Send(SetParamsCommand{"a", {{"c", 1.0}}});
@@ -557,7 +557,7 @@ TEST_F(WorldTest, APlannedParameterChangeAppliesWithItsPlan) {
   Ticks(2);
   planner.FinishOne(world_, wall_);
   ASSERT_TRUE(ReplyTo(set));
-  EXPECT_TRUE(ReplyTo(set)->result.ok());
+  EXPECT_TRUE(ReplyTo(set)->ok());
   EXPECT_EQ(transport_.catalogue["a"].params.at("c"), 1.0);
   EXPECT_EQ(Get("a").mode(), ControlMode::kSpeedHeading);
   EXPECT_TRUE(Get("a").has_controller());
@@ -573,14 +573,14 @@ TEST_F(WorldTest, ResetReusesAShootingPlan) {
   spec.goal = speed;
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  ASSERT_TRUE(Request(SpawnCommand{spec}).result.ok());
+  ASSERT_TRUE(Request(SpawnCommand{spec}).ok());
   const double plan_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   ASSERT_EQ(Get("k").ControllerStatus().method, "shooting");
   const double planned_A = Get("k").ControllerStatus().A;
   Ticks(2000);  // 20 s
   EXPECT_NE(Get("k").ControllerStatus().A, planned_A);  // the outer loop has adjusted it
   const auto t1 = Clock::now();
-  ASSERT_TRUE(Request(ResetCommand{"k", {}}).result.ok());
+  ASSERT_TRUE(Request(ResetCommand{"k", {}}).ok());
   const double reset_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
   // Re-planning would take as long as planning did; a copy takes a small part of it, whatever
   // the load of the machine.

@@ -37,6 +37,27 @@ struct ControllerStatus {
   double speed_error = kUnset;     // e_v = (v_bar - v_d) / v_d
   double heading_error = kUnset;   // [rad] mean heading minus reference, wrapped
   double cross_track = kUnset;     // [m] signed distance of the period-mean position to the path
+
+  // Calls f(name, member) for every field above, in order: printers, translators' tests and
+  // any other code that needs the field list use this instead of spelling it out again.
+  template <class Self, class F>
+  static void VisitFields(Self& s, F&& f) {
+    f("kind", s.kind);
+    f("method", s.method);
+    f("solved", s.solved);
+    f("converged", s.converged);
+    f("finished", s.finished);
+    f("message", s.message);
+    f("A", s.A);
+    f("Omega", s.Omega);
+    f("tau0", s.tau0);
+    f("plan", s.plan);
+    f("measured_speed", s.measured_speed);
+    f("mean_heading", s.mean_heading);
+    f("speed_error", s.speed_error);
+    f("heading_error", s.heading_error);
+    f("cross_track", s.cross_track);
+  }
 };
 
 class Controller {

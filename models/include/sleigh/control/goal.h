@@ -5,7 +5,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <cstddef>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -86,7 +88,27 @@ struct NoGoal {};
 
 using Goal = std::variant<NoGoal, PeriodicGoal, SpeedHeadingGoal, PathGoal, WellGoal>;
 
+// The goal kinds in the order of the Goal variant: the one table that the kind names, the control
+// modes of the wire (sleigh/protocol/codes.h: none, external, then these) and the goal grammar's
+// keywords (goal_grammar.h) derive from. A new kind is a new alternative of Goal and a row here.
+struct GoalKindInfo {
+  const char* name;     // GoalKind(), the control mode's name, ControllerStatus.kind
+  const char* keyword;  // the goal grammar's prefix, "speed:v=0.2"
+};
+inline constexpr GoalKindInfo kGoalKinds[] = {
+    {"none", "none"}, {"periodic", "periodic"}, {"speed_heading", "speed"}, {"path", "path"}, {"well", "well"}};
+static_assert(sizeof(kGoalKinds) / sizeof(kGoalKinds[0]) == std::variant_size_v<Goal>,
+              "one row of kGoalKinds per alternative of Goal");
+
+// The index of alternative T in Goal (a compile error for a type that is not one).
+template <class T, size_t I = 0>
+constexpr size_t GoalIndex() {
+  static_assert(I < std::variant_size_v<Goal>, "not a goal type");
+  if constexpr (std::is_same_v<std::variant_alternative_t<I, Goal>, T>) return I;
+  else return GoalIndex<T, I + 1>();
+}
+
 // "none", "periodic", "speed_heading", "path", "well".
-std::string GoalKind(const Goal& goal);
+inline std::string GoalKind(const Goal& goal) { return kGoalKinds[goal.index()].name; }
 
 }  // namespace sleigh::control

@@ -1,0 +1,65 @@
+// The simulation thread of sleighd: owns the World and the Scheduler, and is the only thread
+// that touches them. Other threads (DDS readers, the signal thread) only Post commands or Stop;
+// both wake the loop at once. Commands that arrive before a tick starts apply to that tick's
+// interval (so an external torque takes effect from the tick after its arrival). Controllers
+// are planned on the loop's planner thread (planner.h): a goal that takes a second to plan
+// does not hold up the fleet's ticks; its command is applied when the plan is back.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <utility>
+#include <vector>
+
+#include "sleigh/server/commands.h"
+#include "sleigh/server/config.h"
+#include "sleigh/server/planner.h"
+#include "sleigh/server/scheduler.h"
+#include "sleigh/server/transport.h"
+#include "sleigh/server/world.h"
+
+namespace sleigh::server {
+
+class ServerLoop {
+ public:
+  ServerLoop(const ServerConfig& config, Transport& transport);
+
+  // Before Run only (the thread that will call Run).
+  World& world() { return world_; }
+
+  void Post(Envelope envelope);  // any thread
+  void Stop();                   // any thread; Run returns after the current tick
+  // Runs until Stop. Publishes a ServerInfo every second and the Clock every tick.
+  void Run();
+
+  // Seconds on the loop's steady clock (0 at construction).
+  double Now() const;
+
+ private:
+  void Dispatch(const Envelope& envelope, double now);
+  void WorldControl(const Envelope& envelope, double now);
+  // When the next tick may start: the scheduler's time, except that a gated (lockstep) tick also
+  // needs its barrier complete and no plan in flight; +inf until then.
+  double TickDueAt() const;
+  bool GatedTickReady() const;
+  void PublishClock(double now);
+  void PublishServerInfo(double now);
+
+  const std::chrono::steady_clock::time_point start_;
+  World world_;
+  Scheduler scheduler_;
+  std::vector<std::pair<uint64_t, RequestOrigin>> step_replies_;  // (target tick, who asked)
+
+  std::mutex mu_;
+  std::condition_variable wake_;
+  std::deque<Envelope> queue_;
+  bool stop_ = false;
+  // Controllers are built here, off this thread; finished plans come back through Post.
+  // Declared last: destroyed (joined) first, while the queue it posts to still exists.
+  ThreadPlanner planner_;
+};
+
+}  // namespace sleigh::server

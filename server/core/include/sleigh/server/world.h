@@ -1,0 +1,155 @@
+// The fleet and simulated time, driven by the simulation thread: applies fleet commands with
+// typed results, advances every instance one tick, and publishes through the Transport.
+// No clocks and no threads here: the caller passes dt and the wall time (ServerLoop in sleighd,
+// the test directly), so the core is deterministic under test.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "sleigh/server/barrier.h"
+#include "sleigh/server/commands.h"
+#include "sleigh/server/config.h"
+#include "sleigh/server/fleet.h"
+#include "sleigh/server/planner.h"
+#include "sleigh/server/transport.h"
+
+namespace sleigh::server {
+
+// Planning. A spawn with a goal, a goal and a parameter change of an instance with a goal need a
+// controller built by MakePlan. Without a Planner (the default: tests, config checks) the world
+// plans in place. With one (sleighd: a thread), it submits the PlanRequest and goes on: the
+// instance keeps stepping in its previous mode (a spawn is not in the fleet yet, its id is
+// reserved), and the command is applied and replied to when its PlanDone comes back, at the
+// simulated time of that moment (the goal's forcing phase counts from the request). Later
+// commands for that instance (or id) wait behind the plan and are applied after it, in their
+// order; other instances and world control are not held up.
+//
+// Several servers, one fleet. Ids are unique across the servers of a domain: the transport posts
+// what the catalogue shows of the other servers (CatalogueEntry), and a spawn of an id that lives
+// on another server is refused (DUPLICATE_ID, naming that server); generated ids skip those ids
+// too. Two spawns of one id on two servers before either saw the other's entry (a race) are
+// settled when the entries cross: the server whose name sorts first keeps the id and restates
+// its entry, the other kills its copy (EV_KILLED, code DUPLICATE_ID) without disposing the
+// entry. Torque and goal samples for another server's instance are that server's business and
+// are ignored here without an event.
+class World {
+ public:
+  World(const ServerConfig& config, Transport& transport);
+
+  // Plans go to `planner` from now on (nullptr: planned in place). Not owned.
+  void SetPlanner(Planner* planner) { planner_ = planner; }
+
+  // Spawns config.fleet in order, planning in place (before the loop runs). Throws CommandError
+  // "fleet[i].<field>: ..." on the first entry that cannot be spawned (nothing of it is left in
+  // the fleet).
+  void SpawnFleet(double wall_now);
+
+  // Fleet commands: spawn, kill, reset, set params, list, torque, goal, torque writer lost,
+  // invalid, and finished plans. A rejected command changes nothing, gets an EV_COMMAND_REJECTED
+  // event and, for a request, a reply with the error code. World control (pause, resume, step,
+  // rate) is the loop's; handed here it is rejected as BAD_REQUEST.
+  void Handle(const Envelope& envelope, double wall_now);
+
+  // Plans submitted and not back yet.
+  size_t plans_pending() const { return pending_.size(); }
+
+  // One tick: the command watchdogs, then every running instance advances from sim_time() to
+  // sim_time() + dt [s] (in fleet order; a fault stops only that instance), then states,
+  // controller status and catalogue changes are published.
+  void Tick(double dt, double wall_now);
+
+  // Events and replies stamped with the current tick and times.
+  void Emit(Severity severity, EventKind kind, ErrorCode code, const std::string& id,
+            const std::string& text, double wall_now);
+  // Stamped with the tick, the simulated time, this server and the request's op.
+  void Reply(const RequestOrigin& origin, protocol::Reply reply);
+  // An error for `origin` (if any) and an EV_COMMAND_REJECTED event.
+  void Reject(const std::optional<RequestOrigin>& origin, const std::string& id, const Result& result,
+              double wall_now);
+
+  // Writes every instance's catalogue entry again, unchanged (ServerLoop: a periodic refresh).
+  void RepublishCatalogue();
+
+  // When the world moves again after a pause (resume, or a step): watchdogs count from now.
+  void RestartWatchdogs(double wall_now);
+
+  // Lockstep. Every registered controller has answered the states of the current tick.
+  bool BarrierComplete() const { return barrier_.Complete(tick_); }
+  const Barrier& barrier() const { return barrier_; }
+  // While a gated tick waits for its controllers: re-publishes the state of every instance whose
+  // controller has not answered (a best-effort sample can be lost; controllers answer a repeated
+  // state again, harmlessly), and drops the controllers silent for more than `timeout` [s] wall
+  // (0 = never) with EV_CONTROLLER_DROPPED and zero torque.
+  void LockstepWait(double wall_now, double timeout);
+
+  uint64_t tick() const { return tick_; }
+  double sim_time() const { return sim_time_; }
+  const Fleet& fleet() const { return fleet_; }
+  // Instances of the other servers, by id: the server that holds each.
+  const std::map<std::string, std::string>& foreign() const { return foreign_; }
+  const ServerConfig& config() const { return config_; }
+  Transport& transport() { return transport_; }
+
+  // Commands that may wait behind one instance's plan, at most (a flood is refused).
+  static constexpr size_t kMaxWaiting = 1024;
+
+ private:
+  // A command waiting for its plan.
+  struct Pending {
+    enum class Kind { kSpawn, kGoal, kParams } kind = Kind::kGoal;
+    std::string id;
+    std::optional<RequestOrigin> origin;
+    control::Goal goal;                      // spawn, goal: what was planned
+    std::unique_ptr<Instance> staged;        // spawn: validated, not in the fleet yet
+    std::unique_ptr<models::Model> model;    // params: the model of the new parameters
+    models::ParamMap asked;                  // spawn, params: as given (for the event)
+  };
+
+  // nullopt: the reply comes when the plan is done.
+  std::optional<protocol::Reply> Apply(const Envelope& envelope, double wall_now);
+  std::optional<protocol::Reply> Spawn(const InstanceSpec& spec, const std::optional<RequestOrigin>& origin,
+                                 double wall_now, bool in_place);
+  std::optional<protocol::Reply> SetGoal(Instance& instance, const control::Goal& goal,
+                                   const std::optional<RequestOrigin>& origin);
+  std::optional<protocol::Reply> SetParams(Instance& instance, const models::ParamMap& params,
+                                     const std::optional<RequestOrigin>& origin, double wall_now);
+  // Hands `request` to the planner; `pending` is completed when it returns.
+  void Submit(PlanRequest request, Pending pending);
+  void Finish(PlanOutcome& outcome, double wall_now);
+  // The commands that waited behind the plan of `id`, in order.
+  void Release(const std::string& id, double wall_now);
+
+  protocol::Reply Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked, double wall_now);
+  void GoalSet(Instance& instance, double wall_now);
+  Instance& Require(const std::string& id);
+  // Throws DUPLICATE_ID when another server holds `id`.
+  void RequireNotForeign(const std::string& id) const;
+  // A catalogue entry of another server; settles a spawn race (see the class comment).
+  void Foreign(const CatalogueEntry& entry, double wall_now);
+  // A torque or goal sample (no reply expected) for an instance another server holds.
+  bool ForeignTopicCommand(const Envelope& envelope) const;
+  void Publish(Instance& instance);  // catalogue entry + current state
+  void PublishEntry(const Instance& instance);  // catalogue entry, with this server's name
+  // Takes `id` out of the barrier (if registered) with an event of `kind` saying `why`.
+  void LeaveBarrier(const std::string& id, EventKind kind, const std::string& why, double wall_now);
+
+  ServerConfig config_;
+  Transport& transport_;
+  Planner* planner_ = nullptr;
+  Fleet fleet_;
+  Barrier barrier_;  // lockstep controllers, by instance
+  uint64_t tick_ = 0;
+  double sim_time_ = 0.0;  // [s]
+  uint64_t event_seq_ = 0;
+  uint64_t next_ticket_ = 0;
+  std::map<uint64_t, Pending> pending_;                   // by ticket
+  std::map<std::string, std::deque<Envelope>> waiting_;  // by id: commands behind its plan
+  std::map<std::string, std::string> foreign_;           // id -> the other server holding it
+};
+
+}  // namespace sleigh::server
