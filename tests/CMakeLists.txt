@@ -102,7 +102,7 @@ sleigh_add_test(translate_test
   LABELS unit)
 
 sleigh_add_test(goal_wire_test
-  SOURCES wire/goal_wire_test.cc
+  SOURCES wire/goal_wire_test.cc wire/translate_test.cc
   LIBS sleigh::wire
   LABELS unit)
 

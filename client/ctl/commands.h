@@ -41,6 +41,9 @@ void Echo(Context& c, cli::ArgScanner& args);
 void Events(Context& c, cli::ArgScanner& args);
 void Controller(Context& c, cli::ArgScanner& args);
 void Watch(Context& c, cli::ArgScanner& args);
+// Any topic of the protocol's stream types by name, every field as JSON lines.
+void Topic(Context& c, cli::ArgScanner& args);
+std::string TopicNames();  // "state, instances, events, clock, controller, servers"
 
 // A number that may be NaN or infinite (the server decides what it accepts).
 double ParseAnyNumber(const std::string& what, const std::string& text);

@@ -47,6 +47,9 @@ commands:
   watch [--period S] [--count N] [--duration S]
                                  a live table of every instance, every S seconds (default 1)
   server                         every server's ServerInfo, one JSON line each
+  topic NAME [--count N] [--duration S]
+                                 any published topic, every field as JSON lines (NAME: state,
+                                 instances, events, clock, controller, servers)
 
 Names of parameters and states are those of 'sleighctl models'. Without --count/--duration,
 echo and events run until interrupted. echo waits through a pause or a fault (no states then);
@@ -125,6 +128,7 @@ int main(int argc, char** argv) {
     else if (command == "events") ctl::Events(context, args);
     else if (command == "controller") ctl::Controller(context, args);
     else if (command == "watch") ctl::Watch(context, args);
+    else if (command == "topic") ctl::Topic(context, args);
     else throw cli::UsageError("unknown command '" + command + "' (try --help)");
     return 0;
   } catch (const cli::UsageError& e) {

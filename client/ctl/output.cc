@@ -38,6 +38,11 @@ ordered_json FieldJson(Code code) {
   return protocol::ToString(code);
 }
 ordered_json FieldJson(const std::vector<std::string>& v) { return v; }
+ordered_json FieldJson(const std::vector<double>& v) {
+  ordered_json out = ordered_json::array();
+  for (double x : v) out.push_back(JsonNum(x));
+  return out;
+}
 ordered_json FieldJson(const models::ParamMap& values) {
   ordered_json out = ordered_json::object();
   for (const auto& [name, value] : values) out[name] = JsonNum(value);
@@ -143,6 +148,17 @@ std::string InstanceTable(const std::vector<client::InstanceInfo>& fleet) {
   }
   return out;
 }
+
+template <class T>
+std::string TopicJson(const T& sample) {
+  return Dump(FieldsJson(sample));
+}
+// TopicJson<T> for every stream type (protocol::Streams), emitted here (see Client::Subscribe).
+template <class... T>
+constexpr auto TopicJsonEach(std::tuple<T...>*) {
+  return std::make_tuple(&TopicJson<T>...);
+}
+extern const auto kTopicJsonEach = TopicJsonEach(static_cast<protocol::Streams*>(nullptr));
 
 std::string EventJson(const client::Event& e) { return Dump(FieldsJson(e)); }
 std::string ServerJson(const client::ServerInfo& s) { return Dump(FieldsJson(s)); }

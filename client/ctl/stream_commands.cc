@@ -31,6 +31,29 @@ void PrintLine(const std::string& line) {
   std::fflush(stdout);
 }
 
+// Prints print(sample) for every sample of `stream` until the limits or an interrupt.
+template <class T, class Print>
+void PrintStream(Context& c, client::Stream<T>& stream, const StreamLimits& limits, Print print) {
+  const auto start = Clock::now();
+  long printed = 0;
+  while (!*c.interrupted && (limits.count < 0 || printed < limits.count)) {
+    if (limits.duration >= 0.0 && Clock::now() - start >= std::chrono::duration<double>(limits.duration)) break;
+    if (auto v = stream.Next(milliseconds(100))) {
+      PrintLine(print(*v));
+      ++printed;
+    }
+  }
+}
+
+StreamLimits Limits(const char* command, cli::ArgScanner& args) {
+  StreamLimits limits;
+  while (!args.done()) {
+    const std::string a = args.Next();
+    if (!LimitOption(a, args, &limits)) throw cli::UsageError(std::string(command) + ": unknown option '" + a + "'");
+  }
+  return limits;
+}
+
 }  // namespace
 
 void Echo(Context& c, cli::ArgScanner& args) {
@@ -99,43 +122,49 @@ void Echo(Context& c, cli::ArgScanner& args) {
 }
 
 void Events(Context& c, cli::ArgScanner& args) {
-  StreamLimits limits;
-  while (!args.done()) {
-    const std::string a = args.Next();
-    if (!LimitOption(a, args, &limits)) throw cli::UsageError("events: unknown option '" + a + "'");
-  }
-  auto events = c.Client().SubscribeEvents();
-  const auto start = Clock::now();
-  long printed = 0;
-  while (!*c.interrupted && (limits.count < 0 || printed < limits.count)) {
-    if (limits.duration >= 0.0 && Clock::now() - start >= std::chrono::duration<double>(limits.duration)) break;
-    if (auto e = events->Next(milliseconds(100))) {
-      PrintLine(EventJson(*e));
-      ++printed;
-    }
-  }
+  const StreamLimits limits = Limits("events", args);
+  PrintStream(c, *c.Client().SubscribeEvents(), limits, EventJson);
 }
 
 void Controller(Context& c, cli::ArgScanner& args) {
   if (args.done()) throw cli::UsageError("controller needs an ID or --all");
   std::string id = args.Next();
   if (id == "--all") id.clear();
-  StreamLimits limits;
-  while (!args.done()) {
-    const std::string a = args.Next();
-    if (!LimitOption(a, args, &limits)) throw cli::UsageError("controller: unknown option '" + a + "'");
-  }
+  const StreamLimits limits = Limits("controller", args);
   CheckArgs([&] { client::CheckId(id); });
-  auto reports = c.Client().SubscribeControllerStatus(id);
-  const auto start = Clock::now();
-  long printed = 0;
-  while (!*c.interrupted && (limits.count < 0 || printed < limits.count)) {
-    if (limits.duration >= 0.0 && Clock::now() - start >= std::chrono::duration<double>(limits.duration)) break;
-    if (auto r = reports->Next(milliseconds(100))) {
-      PrintLine(ControllerJson(*r));
-      ++printed;
-    }
-  }
+  PrintStream(c, *c.Client().SubscribeControllerStatus(id), limits, ControllerJson);
+}
+
+void Topic(Context& c, cli::ArgScanner& args) {
+  if (args.done()) throw cli::UsageError("topic needs a NAME (" + TopicNames() + ")");
+  const std::string name = args.Next();
+  const StreamLimits limits = Limits("topic", args);
+  bool known = false;
+  // Every stream type of the protocol, found by its topic's name.
+  std::apply(
+      [&](const auto&... tag) {
+        auto one = [&](const auto& t) {
+          using T = std::decay_t<decltype(t)>;
+          if (known || name != std::string(T::kTopic).substr(std::string("sleigh/").size())) return;
+          known = true;
+          PrintStream(c, *c.Client().Subscribe<T>(), limits, [](const T& v) { return TopicJson(v); });
+        };
+        (one(tag), ...);
+      },
+      protocol::Streams{});
+  if (!known) throw cli::UsageError("topic: unknown topic '" + name + "' (" + TopicNames() + ")");
+}
+
+std::string TopicNames() {
+  std::string names;
+  std::apply(
+      [&](const auto&... tag) {
+        ((names += (names.empty() ? "" : ", ") +
+                   std::string(std::decay_t<decltype(tag)>::kTopic).substr(std::string("sleigh/").size())),
+         ...);
+      },
+      protocol::Streams{});
+  return names;
 }
 
 // A table of the newest state of every instance, printed every --period seconds.

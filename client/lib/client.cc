@@ -10,6 +10,8 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <tuple>
+#include <type_traits>
 
 #include "sleigh/client/placement.h"
 #include "sleigh/wire/loan.h"
@@ -29,13 +31,7 @@ dds_duration_t Nanos(Clock_::duration d) {
   return std::max<dds_duration_t>(0, std::chrono::duration_cast<std::chrono::nanoseconds>(d).count());
 }
 
-dds_entity_t MakeTopic(dds_entity_t pp, Topic t, const dds_topic_descriptor_t* desc) {
-  auto qos = wire::MakeQos(t, Endpoint::kTopic);
-  const dds_entity_t topic = dds_create_topic(pp, desc, wire::TopicName(t), qos.get(), nullptr);
-  if (topic < 0)
-    throw std::runtime_error(std::string("cannot create topic ") + wire::TopicName(t) + ": " + wire::DdsError(topic));
-  return topic;
-}
+using wire::MakeTopic;
 
 dds_entity_t MakeReader(dds_entity_t pp, dds_entity_t topic, Topic t, int depth = 0) {
   auto qos = wire::MakeQos(t, Endpoint::kReader);
@@ -125,11 +121,17 @@ class DdsSource final : public Stream<T>::Source {
   std::deque<T> queue_;
 };
 
-// Data samples only, optionally of one instance.
-template <class T, class Sample>
-typename DdsSource<T, Sample>::Convert DataOf(const std::string& id) {
-  return [id](const Sample& s, const dds_sample_info_t& info) -> std::optional<T> {
-    if (!info.valid_data || (!id.empty() && id != s.id)) return std::nullopt;
+// The IDL type of a protocol type's topic.
+template <class T>
+using SampleOf = decltype(wire::WireBuffer<T>::sample);
+
+// Data samples only; with `id` (types keyed by instance id), of that instance only.
+template <class T>
+typename DdsSource<T, SampleOf<T>>::Convert DataOf(const std::string& id) {
+  return [id](const SampleOf<T>& s, const dds_sample_info_t& info) -> std::optional<T> {
+    if (!info.valid_data) return std::nullopt;
+    if constexpr (std::is_same_v<T, State> || std::is_same_v<T, ControllerReport>)
+      if (!id.empty() && id != s.id) return std::nullopt;
     return wire::FromWire(s);
   };
 }
@@ -189,13 +191,7 @@ struct Client::Impl {
     const dds_entity_t pp = participant.handle();
     request_topic = MakeTopic(pp, Topic::kRequest, &sleigh_Request_desc);
     reply_topic = MakeTopic(pp, Topic::kReply, &sleigh_Reply_desc);
-    state_topic = MakeTopic(pp, Topic::kState, &sleigh_State_desc);
-    instances_topic = MakeTopic(pp, Topic::kInstances, &sleigh_InstanceInfo_desc);
     torque_topic = MakeTopic(pp, Topic::kTorque, &sleigh_TorqueCommand_desc);
-    events_topic = MakeTopic(pp, Topic::kEvents, &sleigh_Event_desc);
-    clock_topic = MakeTopic(pp, Topic::kClock, &sleigh_Clock_desc);
-    controller_topic = MakeTopic(pp, Topic::kController, &sleigh_ControllerStatus_desc);
-    servers_topic = MakeTopic(pp, Topic::kServers, &sleigh_ServerInfo_desc);
     goal_topic = MakeTopic(pp, Topic::kGoal, &sleigh_Goal_desc);
 
     auto wqos = wire::MakeQos(Topic::kRequest, Endpoint::kWriter);
@@ -210,11 +206,28 @@ struct Client::Impl {
     if (reply_waitset < 0 || cond < 0 || dds_waitset_attach(reply_waitset, cond, 0) < 0)
       throw std::runtime_error("cannot create the reply waitset");
     // Transient-local readers made now, so the fleet and the servers are known by first use.
-    catalogue_reader = MakeReader(pp, instances_topic, Topic::kInstances);
-    servers_reader = MakeReader(pp, servers_topic, Topic::kServers);
+    catalogue_reader = MakeReader(pp, TopicHandle<InstanceInfo>(), Topic::kInstances);
+    servers_reader = MakeReader(pp, TopicHandle<ServerInfo>(), Topic::kServers);
   }
 
   Clock_::time_point Deadline() const { return Clock_::now() + options.timeout; }
+
+  // The topic entity of a published type, made on first use.
+  template <class T>
+  dds_entity_t TopicHandle() {
+    constexpr int i = static_cast<int>(wire::TopicOf<T>::kTopic);
+    std::lock_guard<std::mutex> lock(topics_mu);
+    if (topics[i] == 0) topics[i] = MakeTopic(participant.handle(), wire::TopicOf<T>::kTopic, wire::TopicOf<T>::Descriptor());
+    return topics[i];
+  }
+
+  // A stream of T's topic, keeping `depth` samples per instance (<= 1: the topic's own history).
+  template <class T>
+  std::unique_ptr<Stream<T>> Subscribe(int depth, typename DdsSource<T, SampleOf<T>>::Convert convert) {
+    const dds_entity_t pp = participant.handle();
+    const dds_entity_t r = MakeReader(pp, TopicHandle<T>(), wire::TopicOf<T>::kTopic, depth);
+    return std::make_unique<Stream<T>>(std::make_unique<DdsSource<T, SampleOf<T>>>(pp, r, std::move(convert)));
+  }
 
   // Sends one request to the server `target` and waits for its reply. Throws RequestError.
   protocol::Reply Call(const protocol::Request& request, const std::string& target, Clock_::time_point deadline) {
@@ -472,8 +485,9 @@ struct Client::Impl {
   ClientOptions options;
   wire::Participant participant;
   const Clock_::time_point born;  // when this client joined the domain
-  dds_entity_t request_topic = 0, reply_topic = 0, state_topic = 0, instances_topic = 0, torque_topic = 0,
-               events_topic = 0, clock_topic = 0, controller_topic = 0, servers_topic = 0, goal_topic = 0;
+  dds_entity_t request_topic = 0, reply_topic = 0, torque_topic = 0, goal_topic = 0;
+  std::mutex topics_mu;
+  dds_entity_t topics[wire::kTopicCount] = {};  // of the published types, by Topic (topics_mu)
   dds_entity_t goal_writer = 0;  // made on first SendGoal
   dds_entity_t request_writer = 0, reply_reader = 0, reply_waitset = 0, catalogue_reader = 0, servers_reader = 0;
   std::array<uint8_t, 16> guid{};
@@ -624,37 +638,26 @@ std::vector<InstanceInfo> Client::CatalogueNow() {
   return out;
 }
 
+template <class T>
+std::unique_ptr<Stream<T>> Client::Subscribe(int depth) {
+  return impl_->Subscribe<T>(depth, DataOf<T>(""));
+}
+// Subscribe<T> for every type of protocol::Streams, instantiated and emitted here where it is
+// defined (an object with external linkage holds their addresses): a new stream type needs
+// nothing in this file.
+template <class... T>
+constexpr auto SubscribeEach(std::tuple<T...>*) {
+  return std::make_tuple(&Client::Subscribe<T>...);
+}
+extern const auto kSubscribeEach = SubscribeEach(static_cast<protocol::Streams*>(nullptr));
+
 std::unique_ptr<StateStream> Client::SubscribeState(const std::string& id, int depth) {
-  const dds_entity_t pp = impl_->participant.handle();
-  const dds_entity_t r = MakeReader(pp, impl_->state_topic, Topic::kState, depth);
-  return std::make_unique<StateStream>(std::make_unique<DdsSource<State, sleigh_State>>(pp, r, DataOf<State, sleigh_State>(id)));
+  return impl_->Subscribe<State>(depth, DataOf<State>(id));
 }
-
-std::unique_ptr<EventStream> Client::SubscribeEvents() {
-  const dds_entity_t pp = impl_->participant.handle();
-  const dds_entity_t r = MakeReader(pp, impl_->events_topic, Topic::kEvents);
-  auto convert = [](const sleigh_Event& e, const dds_sample_info_t& info) -> std::optional<Event> {
-    if (!info.valid_data) return std::nullopt;
-    return wire::FromWire(e);
-  };
-  return std::make_unique<EventStream>(std::make_unique<DdsSource<Event, sleigh_Event>>(pp, r, convert));
-}
-
-std::unique_ptr<ClockStream> Client::SubscribeClock(int depth) {
-  const dds_entity_t pp = impl_->participant.handle();
-  const dds_entity_t r = MakeReader(pp, impl_->clock_topic, Topic::kClock, depth);
-  auto convert = [](const sleigh_Clock& c, const dds_sample_info_t& info) -> std::optional<Clock> {
-    if (!info.valid_data) return std::nullopt;
-    return wire::FromWire(c);
-  };
-  return std::make_unique<ClockStream>(std::make_unique<DdsSource<Clock, sleigh_Clock>>(pp, r, convert));
-}
-
+std::unique_ptr<EventStream> Client::SubscribeEvents() { return Subscribe<Event>(); }
+std::unique_ptr<ClockStream> Client::SubscribeClock(int depth) { return Subscribe<Clock>(depth); }
 std::unique_ptr<ControllerStream> Client::SubscribeControllerStatus(const std::string& id) {
-  const dds_entity_t pp = impl_->participant.handle();
-  const dds_entity_t r = MakeReader(pp, impl_->controller_topic, Topic::kController);
-  return std::make_unique<ControllerStream>(std::make_unique<DdsSource<ControllerReport, sleigh_ControllerStatus>>(
-      pp, r, DataOf<ControllerReport, sleigh_ControllerStatus>(id)));
+  return impl_->Subscribe<ControllerReport>(1, DataOf<ControllerReport>(id));
 }
 
 std::optional<ServerInfo> Client::Server(milliseconds wait) {

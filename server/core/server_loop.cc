@@ -236,7 +236,7 @@ void ServerLoop::PublishServerInfo(double now) {
   for (const auto& info : models::Catalogue()) s.models.push_back(info.id);
   s.time_mode = scheduler_.mode();
   s.controllers = static_cast<uint32_t>(world_.barrier().size());
-  world_.transport().PublishServerInfo(s);
+  world_.transport().Publish(s);
 }
 
 }  // namespace sleigh::server

@@ -20,10 +20,7 @@ constexpr int kBatch = 64;  // samples taken per call
 
 dds_entity_t MakeReader(dds_entity_t participant, dds_entity_t subscriber, Topic t,
                         const dds_topic_descriptor_t* desc) {
-  auto topic_qos = wire::MakeQos(t, Endpoint::kTopic);
-  const dds_entity_t topic = dds_create_topic(participant, desc, wire::TopicName(t), topic_qos.get(), nullptr);
-  if (topic < 0)
-    throw std::runtime_error(std::string("cannot create topic ") + wire::TopicName(t) + ": " + wire::DdsError(topic));
+  const dds_entity_t topic = wire::MakeTopic(participant, t, desc);
   auto qos = wire::MakeQos(t, Endpoint::kReader);
   const dds_entity_t reader = dds_create_reader(subscriber, topic, qos.get(), nullptr);
   if (reader < 0)

@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <tuple>
+#include <variant>
 #include <algorithm>
 #include <stdexcept>
 #include <unordered_set>
@@ -18,10 +20,7 @@ using wire::Topic;
 
 dds_entity_t MakeWriter(dds_entity_t participant, dds_entity_t publisher, Topic t,
                         const dds_topic_descriptor_t* desc) {
-  auto topic_qos = wire::MakeQos(t, Endpoint::kTopic);
-  const dds_entity_t topic = dds_create_topic(participant, desc, wire::TopicName(t), topic_qos.get(), nullptr);
-  if (topic < 0)
-    throw std::runtime_error(std::string("cannot create topic ") + wire::TopicName(t) + ": " + wire::DdsError(topic));
+  const dds_entity_t topic = wire::MakeTopic(participant, t, desc);
   auto qos = wire::MakeQos(t, Endpoint::kWriter);
   const dds_entity_t writer = dds_create_writer(publisher, topic, qos.get(), nullptr);
   if (writer < 0)
@@ -29,6 +28,15 @@ dds_entity_t MakeWriter(dds_entity_t participant, dds_entity_t publisher, Topic 
                              wire::DdsError(writer));
   return writer;
 }
+
+// The alternatives of protocol::Record as a tuple of default values (their types are what counts).
+template <class V>
+struct TupleOf;
+template <class... T>
+struct TupleOf<std::variant<T...>> {
+  using type = std::tuple<T...>;
+};
+using RecordTypes = TupleOf<protocol::Record>::type;
 
 // A key-only sample of a topic keyed by instance id.
 template <class Sample>
@@ -49,7 +57,15 @@ DdsTransport::DdsTransport(dds_entity_t participant) {
   controller_ = MakeWriter(participant, publisher_, Topic::kController, &sleigh_ControllerStatus_desc);
   clock_ = MakeWriter(participant, publisher_, Topic::kClock, &sleigh_Clock_desc);
   events_ = MakeWriter(participant, publisher_, Topic::kEvents, &sleigh_Event_desc);
-  servers_ = MakeWriter(participant, publisher_, Topic::kServers, &sleigh_ServerInfo_desc);
+  // One writer per Record type, made from the type's topic.
+  std::apply(
+      [&](auto... tag) {
+        ((records_[static_cast<int>(wire::TopicOf<decltype(tag)>::kTopic)] =
+              MakeWriter(participant, publisher_, wire::TopicOf<decltype(tag)>::kTopic,
+                         wire::TopicOf<decltype(tag)>::Descriptor())),
+         ...);
+      },
+      RecordTypes{});
   reply_ = MakeWriter(participant, publisher_, Topic::kReply, &sleigh_Reply_desc);
   live_ = std::thread([this, participant] { AssertLiveliness(participant); });
   writer_ = std::thread([this] { WriterLoop(); });
@@ -132,7 +148,7 @@ void DdsTransport::Write(Batch& batch) {
     Check(dds_write(state_, &b.state), "state");
   }
   for (size_t i = 0; i < batch.status_count; ++i) {
-    wire::ControllerStatusBuffer& b = batch.statuses[i];
+    wire::WireBuffer<protocol::ControllerReport>& b = batch.statuses[i];
     b.sample.plan = wire::View(b.plan);  // the vector may have moved since ToWire
     Check(dds_write(controller_, &b.sample), "controller status");
   }
@@ -203,12 +219,17 @@ void DdsTransport::PublishControllerStatus(const std::string& id, double t, cons
   wire::ToWire(id, t, status, &filling_.statuses[filling_.status_count++]);
 }
 
-void DdsTransport::PublishClock(const protocol::Clock& clock) { filling_.clocks.push_back(wire::ToWire(clock)); }
+void DdsTransport::PublishClock(const protocol::Clock& clock) {
+  wire::WireBuffer<protocol::Clock> b;
+  wire::ToWire(clock, &b);
+  filling_.clocks.push_back(b.sample);
+}
 
 void DdsTransport::PublishEvent(const protocol::Event& event) {
   Drain();
-  const sleigh_Event e = wire::ToWire(event);
-  Check(dds_write(events_, &e), "event");
+  wire::WireBuffer<protocol::Event> e;
+  wire::ToWire(event, &e);
+  Check(dds_write(events_, &e.sample), "event");
   const std::string who = event.id.empty() ? "" : "[" + event.id + "] ";
   const char* kind = protocol::ToString(event.kind);
   switch (event.severity) {
@@ -218,10 +239,16 @@ void DdsTransport::PublishEvent(const protocol::Event& event) {
   }
 }
 
-void DdsTransport::PublishServerInfo(const protocol::ServerInfo& info) {
+template <class T>
+void DdsTransport::Write(const T& record) {
+  wire::WireBuffer<T> b;
+  wire::ToWire(record, &b);
+  Check(dds_write(records_[static_cast<int>(wire::TopicOf<T>::kTopic)], &b.sample), T::kTopic);
+}
+
+void DdsTransport::Publish(const protocol::Record& record) {
   Drain();
-  wire::ToWire(info, &server_buffer_);
-  Check(dds_write(servers_, &server_buffer_.sample), "server info");
+  std::visit([this](const auto& r) { Write(r); }, record);
 }
 
 void DdsTransport::Reply(const RequestOrigin& origin, const protocol::Reply& reply) {
@@ -236,7 +263,9 @@ void DdsTransport::Reply(const RequestOrigin& origin, const protocol::Reply& rep
 
 void DdsTransport::Flush() {
   Handover();  // the writer thread flushes the state, controller and clock writers
-  for (dds_entity_t w : {instances_, events_, servers_, reply_}) dds_write_flush(w);
+  for (dds_entity_t w : {instances_, events_, reply_}) dds_write_flush(w);
+  for (dds_entity_t w : records_)
+    if (w != 0) dds_write_flush(w);
 }
 
 }  // namespace sleigh::server::dds

@@ -28,6 +28,9 @@ expect_usage echo-format echo v1 --format xml
 expect_usage rate-nothing rate
 expect_usage bad-domain --domain 999 list
 expect_usage kill-extra kill a b
+expect_usage topic-no-name topic
+expect_usage topic-unknown topic frobs
+expect_usage topic-bad-option topic clock --every 2
 # The client library's bounds are checked on the arguments too, before DDS starts (they used to
 # exit 14 INVALID_PARAMETER after the client had joined the domain).
 long_id=$(printf 'x%.0s' $(seq 64))

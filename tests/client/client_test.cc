@@ -156,6 +156,22 @@ TEST_F(ClientTest, GoalsOnTheTopic) {
   EXPECT_EQ(client_.Info("v", 1000ms)->mode, ControlMode::kPeriodic);
 }
 
+// The generic subscription reaches every stream type of the protocol, each with its topic's data.
+TEST_F(ClientTest, SubscribeReachesEveryStreamType) {
+  auto servers = client_.Subscribe<ServerInfo>();
+  const auto info = NextWhere<ServerInfo>(*servers, [](const ServerInfo& s) { return s.name == "sleighd"; });
+  ASSERT_TRUE(info);
+  EXPECT_EQ(info->instances, 2u);
+  auto clocks = client_.Subscribe<Clock>();
+  EXPECT_TRUE(NextWhere<Clock>(*clocks, [](const Clock& c) { return c.server == "sleighd" && c.tick > 0; }));
+  auto entries = client_.Subscribe<InstanceInfo>();  // transient-local: the fleet as a late joiner sees it
+  EXPECT_TRUE(NextWhere<InstanceInfo>(*entries, [](const InstanceInfo& i) { return i.id == "c" && i.model == "chaplygin"; }));
+  auto states = client_.Subscribe<State>();
+  EXPECT_TRUE(NextWhere<State>(*states, [](const State& s) { return s.id == "v" && s.x.size() == 5; }));
+  auto events = client_.Subscribe<Event>();
+  EXPECT_TRUE(NextWhere<Event>(*events, [](const Event& e) { return e.kind == EventKind::kSpawned && e.id == "v"; }));
+}
+
 TEST_F(ClientTest, PauseStepResume) {
   client_.Pause();
   const uint64_t at = client_.Step(5);

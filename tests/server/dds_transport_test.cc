@@ -184,7 +184,7 @@ TEST(DdsTransportInstances, AStateInstanceStaysBetweenWritesFromItsCatalogueEntr
     v.nv = 2;
     transport.PublishState(v);
     transport.Flush();
-    transport.PublishServerInfo(protocol::ServerInfo{});  // waits until the writer thread has written
+    transport.Publish(protocol::ServerInfo{});  // waits until the writer thread has written
   };
   publish("loose");
   EXPECT_FALSE(known("loose"));

@@ -48,7 +48,10 @@ class FakeTransport : public Transport {
   }
   void PublishClock(const protocol::Clock& c) override { clocks.push_back(c); }
   void PublishEvent(const protocol::Event& e) override { events.push_back(e); }
-  void PublishServerInfo(const protocol::ServerInfo& s) override { infos.push_back(s); }
+  void Publish(const protocol::Record& r) override {
+    records.push_back(r);
+    if (const auto* s = std::get_if<protocol::ServerInfo>(&r)) infos.push_back(*s);
+  }
   void Reply(const RequestOrigin& o, const protocol::Reply& r) override { replies.push_back({o, r}); }
 
   // States of one instance, in publishing order.
@@ -74,7 +77,8 @@ class FakeTransport : public Transport {
   std::vector<std::string> controller_status;
   std::vector<protocol::Clock> clocks;
   std::vector<protocol::Event> events;
-  std::vector<protocol::ServerInfo> infos;
+  std::vector<protocol::Record> records;  // everything Publish got, in order
+  std::vector<protocol::ServerInfo> infos;  // the ServerInfo records among them
   std::vector<ReplyCopy> replies;
 };
 

@@ -151,9 +151,9 @@ class CountingTransport : public FakeTransport {
     std::lock_guard<std::mutex> l(mu);
     tick = c.tick;
   }
-  void PublishServerInfo(const protocol::ServerInfo& i) override {
+  void Publish(const protocol::Record& r) override {
     std::lock_guard<std::mutex> l(mu);
-    FakeTransport::PublishServerInfo(i);
+    FakeTransport::Publish(r);
   }
   std::optional<protocol::ServerInfo> FirstInfo() {
     std::lock_guard<std::mutex> l(mu);

@@ -8,7 +8,7 @@ using detail::NamesView;
 
 constexpr size_t kMaxCoordinates = 16;  // sequence<double, 16>, sequence<BoundedName, 16>
 
-void ToWire(const protocol::State& in, StateBuffer* out) {
+void ToWire(const protocol::State& in, WireBuffer<protocol::State>* out) {
   sleigh_State& s = out->sample;
   s = sleigh_State{};
   CopyBounded(s.id, in.id);
@@ -51,7 +51,7 @@ protocol::State FromWire(const sleigh_State& s) {
   return out;
 }
 
-void ToWire(const protocol::InstanceInfo& in, InstanceInfoBuffer* out) {
+void ToWire(const protocol::InstanceInfo& in, WireBuffer<protocol::InstanceInfo>* out) {
   sleigh_InstanceInfo& i = out->sample;
   i = sleigh_InstanceInfo{};
   CopyBounded(i.id, in.id);

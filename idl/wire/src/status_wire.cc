@@ -6,8 +6,9 @@ namespace sleigh::wire {
 constexpr size_t kMaxModels = 64;      // ServerInfo.models: sequence<BoundedName, 64>
 constexpr size_t kMaxPlanValues = 32;  // NamedValues
 
-sleigh_Event ToWire(const protocol::Event& in) {
-  sleigh_Event e{};
+void ToWire(const protocol::Event& in, WireBuffer<protocol::Event>* out) {
+  sleigh_Event& e = out->sample;
+  e = sleigh_Event{};
   CopyBounded(e.server, in.server);
   e.seq = in.seq;
   e.sim_time = in.sim_time;
@@ -17,7 +18,6 @@ sleigh_Event ToWire(const protocol::Event& in) {
   e.code = static_cast<sleigh_ErrorCode>(in.code);
   CopyBounded(e.id, in.id);
   CopyBounded(e.text, in.text);
-  return e;
 }
 
 protocol::Event FromWire(const sleigh_Event& e) {
@@ -34,8 +34,9 @@ protocol::Event FromWire(const sleigh_Event& e) {
   return out;
 }
 
-sleigh_Clock ToWire(const protocol::Clock& in) {
-  sleigh_Clock c{};
+void ToWire(const protocol::Clock& in, WireBuffer<protocol::Clock>* out) {
+  sleigh_Clock& c = out->sample;
+  c = sleigh_Clock{};
   CopyBounded(c.server, in.server);
   c.tick = in.tick;
   c.sim_time = in.sim_time;
@@ -46,7 +47,6 @@ sleigh_Clock ToWire(const protocol::Clock& in) {
   c.as_fast_as_possible = in.as_fast_as_possible;
   c.missed_ticks = in.missed_ticks;
   c.lateness = in.lateness;
-  return c;
 }
 
 protocol::Clock FromWire(const sleigh_Clock& c) {
@@ -64,7 +64,7 @@ protocol::Clock FromWire(const sleigh_Clock& c) {
   return out;
 }
 
-void ToWire(const std::string& id, double t, const control::ControllerStatus& in, ControllerStatusBuffer* out) {
+void ToWire(const std::string& id, double t, const control::ControllerStatus& in, WireBuffer<protocol::ControllerReport>* out) {
   sleigh_ControllerStatus& s = out->sample;
   s = sleigh_ControllerStatus{};
   CopyBounded(s.id, id);
@@ -117,7 +117,7 @@ protocol::ControllerReport FromWire(const sleigh_ControllerStatus& c) {
   return out;
 }
 
-void ToWire(const protocol::ServerInfo& in, ServerInfoBuffer* out) {
+void ToWire(const protocol::ServerInfo& in, WireBuffer<protocol::ServerInfo>* out) {
   sleigh_ServerInfo& s = out->sample;
   s = sleigh_ServerInfo{};
   CopyBounded(s.name, in.name);

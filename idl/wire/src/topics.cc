@@ -1,21 +1,27 @@
 #include "sleigh/wire/topics.h"
 
+#include <stdexcept>
+#include <string>
+
 namespace sleigh::wire {
 
-const char* TopicName(Topic topic) {
-  switch (topic) {
-    case Topic::kState: return "sleigh/state";
-    case Topic::kInstances: return "sleigh/instances";
-    case Topic::kTorque: return "sleigh/torque";
-    case Topic::kGoal: return "sleigh/goal";
-    case Topic::kRequest: return "sleigh/request";
-    case Topic::kReply: return "sleigh/reply";
-    case Topic::kClock: return "sleigh/clock";
-    case Topic::kController: return "sleigh/controller";
-    case Topic::kEvents: return "sleigh/events";
-    case Topic::kServers: return "sleigh/servers";
-  }
-  return "sleigh/unknown";
+namespace {
+
+constexpr bool InTopicOrder() {
+  for (int i = 0; i < kTopicCount; ++i)
+    if (static_cast<int>(kTopics[i].topic) != i) return false;
+  return true;
+}
+static_assert(InTopicOrder(), "kTopics lists the topics in the order of Topic");
+
+}  // namespace
+
+dds_entity_t MakeTopic(dds_entity_t participant, Topic t, const dds_topic_descriptor_t* descriptor) {
+  auto qos = MakeQos(t, Endpoint::kTopic);
+  const dds_entity_t topic = dds_create_topic(participant, descriptor, TopicName(t), qos.get(), nullptr);
+  if (topic < 0)
+    throw std::runtime_error(std::string("cannot create topic ") + TopicName(t) + ": " + dds_strretcode(topic));
+  return topic;
 }
 
 QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease) {
@@ -39,16 +45,14 @@ QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease) {
   auto catalogue_lease = [&] {
     dds_qset_liveliness(q, DDS_LIVELINESS_MANUAL_BY_PARTICIPANT, static_cast<dds_duration_t>(kCatalogueLease * 1e9));
   };
-  switch (topic) {
+  switch (kTopics[static_cast<int>(topic)].profile) {
     // Written by the simulation thread every tick (or every status_decimation ticks) for every
     // instance: best-effort, so that no reader (stopped, slow, far) can make a write block.
-    case Topic::kState:
-    case Topic::kClock:
-    case Topic::kController:
+    case Profile::kStream:
       best_effort();
       keep_last(1);
       break;
-    case Topic::kInstances:
+    case Profile::kCatalogue:
       reliable();
       keep_last(1);
       transient_local(1);
@@ -61,7 +65,18 @@ QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease) {
         catalogue_lease();
       }
       break;
-    case Topic::kTorque:
+    case Profile::kAnnouncement:
+      reliable();
+      keep_last(1);
+      transient_local(1);
+      if (writer) catalogue_lease();
+      break;
+    case Profile::kLog:
+      reliable();
+      keep_last(kEventHistory);
+      transient_local(kEventHistory);
+      break;
+    case Profile::kTorque:
       reliable();
       keep_last(1);
       if (writer) {
@@ -73,25 +88,13 @@ QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease) {
         dds_qset_writer_data_lifecycle(q, false);
       }
       break;
-    case Topic::kGoal:
+    case Profile::kCommand:
       reliable();
       keep_last(1);
       break;
-    case Topic::kRequest:
-    case Topic::kReply:
+    case Profile::kRequest:
       reliable();
       dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-      break;
-    case Topic::kEvents:
-      reliable();
-      keep_last(kEventHistory);
-      transient_local(kEventHistory);
-      break;
-    case Topic::kServers:
-      reliable();
-      keep_last(1);
-      transient_local(1);
-      if (writer) catalogue_lease();
       break;
   }
   return qos;

@@ -23,6 +23,9 @@ std::string CommonCsvRow(const client::State& s, const std::string& server);
 
 std::string InstanceJson(const client::InstanceInfo& i);
 std::string InstanceTable(const std::vector<client::InstanceInfo>& fleet);
+// Any stream type (protocol::Streams) with every field, as `sleighctl topic` prints it.
+template <class T>
+std::string TopicJson(const T& sample);
 std::string EventJson(const client::Event& e);
 std::string ServerJson(const client::ServerInfo& s);
 std::string ControllerJson(const client::ControllerReport& r);

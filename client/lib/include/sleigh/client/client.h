@@ -186,6 +186,12 @@ class Client {
   // a killed instance is gone from it as soon as its dispose arrives.
   std::vector<InstanceInfo> CatalogueNow();
 
+  // Every sample of T's topic, for any type of protocol::Streams (State, InstanceInfo, Event,
+  // Clock, ControllerReport, ServerInfo); `depth` samples kept per instance for a slow reader
+  // (<= 1: the topic's own history, 64 for events).
+  template <class T>
+  std::unique_ptr<Stream<T>> Subscribe(int depth = 1);
+
   // Streams: id empty = every instance.
   std::unique_ptr<StateStream> SubscribeState(const std::string& id = "", int depth = 1);
   std::unique_ptr<EventStream> SubscribeEvents();  // with the last 64 events as history

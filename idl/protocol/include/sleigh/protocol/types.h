@@ -4,13 +4,17 @@
 // pair per type), the client library hands them to its users (sleigh::client re-exports them).
 // Plain data: no DDS here. Field meanings and units are those of idl/sleigh.idl.
 //
-// Each struct lists its fields once more in VisitFields (name, member), in wire order, so that
-// generic code (JSON and CSV printers, tests) iterates them instead of spelling them out again.
-// Requests and replies: requests.h.
+// Each struct names its topic (kTopic) and lists its fields once more in VisitFields (name,
+// member), in wire order, so that generic code (JSON and CSV printers, tests) iterates them
+// instead of spelling them out again. `Streams` lists every type a client can subscribe to;
+// `Record` the low-rate ones the server core publishes through one generic transport call. The
+// recipe for a new topic: idl/README.md. Requests and replies: requests.h.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <tuple>
+#include <variant>
 #include <vector>
 
 #include "sleigh/control/controller.h"
@@ -22,6 +26,7 @@ namespace sleigh::protocol {
 // One instance's state after a server tick (sleigh/state). The server publishes it from a
 // zero-copy view of the integrator's state (server core's StateView); this is the owned form.
 struct State {
+  static constexpr const char* kTopic = "sleigh/state";
   std::string id;
   uint64_t seq = 0;          // server tick
   double t = 0.0;            // [s] simulated
@@ -32,10 +37,25 @@ struct State {
   double energy = 0.0;       // [J] kinetic + potential
   ControlMode mode = ControlMode::kNone;
   InstanceStatus status = InstanceStatus::kRunning;
+
+  template <class Self, class F>
+  static void VisitFields(Self& s, F&& f) {
+    f("id", s.id);
+    f("seq", s.seq);
+    f("t", s.t);
+    f("x", s.x);
+    f("nq", s.nq);
+    f("tau", s.tau);
+    f("lambda", s.lambda);
+    f("energy", s.energy);
+    f("mode", s.mode);
+    f("status", s.status);
+  }
 };
 
 // One entry of the fleet catalogue (sleigh/instances).
 struct InstanceInfo {
+  static constexpr const char* kTopic = "sleigh/instances";
   std::string id;
   std::string model;
   std::string server;  // the server that holds the instance
@@ -79,6 +99,7 @@ struct InstanceInfo {
 
 // An error or a notable change (sleigh/events).
 struct Event {
+  static constexpr const char* kTopic = "sleigh/events";
   std::string server;
   uint64_t seq = 0;        // per server, from 1
   double sim_time = 0.0;   // [s]
@@ -105,6 +126,7 @@ struct Event {
 
 // Simulated time of one server, every tick (sleigh/clock).
 struct Clock {
+  static constexpr const char* kTopic = "sleigh/clock";
   std::string server;
   uint64_t tick = 0;           // ticks executed since start
   double sim_time = 0.0;       // [s]
@@ -133,6 +155,7 @@ struct Clock {
 
 // What a server-side controller computed, for one instance (sleigh/controller).
 struct ControllerReport {
+  static constexpr const char* kTopic = "sleigh/controller";
   std::string id;
   double t = 0.0;  // [s]
   control::ControllerStatus status;
@@ -147,6 +170,7 @@ struct ControllerReport {
 
 // Who serves and how loaded (sleigh/servers), about once a second per server.
 struct ServerInfo {
+  static constexpr const char* kTopic = "sleigh/servers";
   std::string name;
   std::string version;
   uint32_t instances = 0;
@@ -184,5 +208,13 @@ struct ServerInfo {
     f("controllers", s.controllers);
   }
 };
+
+// Every type a client can subscribe to (sleigh::client::Client::Subscribe<T>, `sleighctl topic`).
+using Streams = std::tuple<State, InstanceInfo, Event, Clock, ControllerReport, ServerInfo>;
+
+// What the server core publishes through Transport::Publish: the low-rate types that are written
+// as they come, in order, with no semantics of their own in the transport (the catalogue, events,
+// the clock and states have calls of their own: registration, logging, the writer thread).
+using Record = std::variant<ServerInfo>;
 
 }  // namespace sleigh::protocol

@@ -1,18 +1,20 @@
-// Topic names and the one function that defines every topic's QoS, shared by sleighd and the
-// client library so both sides always agree. Cyclone DDS C API only; no generated types here.
+// The topics: names, the IDL type each carries, and the one function that defines every topic's
+// QoS, shared by sleighd and the client library so both sides always agree. A topic has a row
+// in kTopics (name, QoS profile) and, when it carries a published protocol type, a TopicOf<T>
+// specialization; a new topic reuses the profile of a topic like it (recipe: idl/README.md).
 //
-//  topic              reliability  durability       history        notes
-//  sleigh/state       best-effort  volatile         keep-last 1    the sim thread never blocks on a reader
-//  sleigh/instances   reliable     transient-local  keep-last 1    kill = dispose; durability service depth 1;
-//                                                                  writers: MANUAL_BY_PARTICIPANT lease kCatalogueLease, autodispose off
-//  sleigh/torque      reliable     volatile         keep-last 1    writers: MANUAL_BY_TOPIC lease, autodispose off
-//  sleigh/goal        reliable     volatile         keep-last 1
-//  sleigh/request     reliable     volatile         keep-all       keyed by client GUID (guide §5)
-//  sleigh/reply       reliable     volatile         keep-all
-//  sleigh/clock       best-effort  volatile         keep-last 1
-//  sleigh/controller  best-effort  volatile         keep-last 1    like state: the sim thread never blocks
-//  sleigh/events      reliable     transient-local  keep-last 64   durability service depth 64 (guide §3.1)
-//  sleigh/servers     reliable     transient-local  keep-last 1    writers: MANUAL_BY_PARTICIPANT lease kCatalogueLease
+//  topic              profile       reliability  durability       history       notes
+//  sleigh/state       kStream       best-effort  volatile         keep-last 1   the sim thread never blocks on a reader
+//  sleigh/controller  kStream       best-effort  volatile         keep-last 1   like state
+//  sleigh/clock       kStream       best-effort  volatile         keep-last 1
+//  sleigh/instances   kCatalogue    reliable     transient-local  keep-last 1   kill = dispose; durability service depth 1;
+//                                                                               writers: MANUAL_BY_PARTICIPANT lease kCatalogueLease, autodispose off
+//  sleigh/servers     kAnnouncement reliable     transient-local  keep-last 1   writers: MANUAL_BY_PARTICIPANT lease kCatalogueLease
+//  sleigh/events      kLog          reliable     transient-local  keep-last 64  durability service depth 64 (guide §3.1)
+//  sleigh/torque      kTorque       reliable     volatile         keep-last 1   writers: MANUAL_BY_TOPIC lease, autodispose off
+//  sleigh/goal        kCommand      reliable     volatile         keep-last 1
+//  sleigh/request     kRequest      reliable     volatile         keep-all      keyed by client GUID (guide §5)
+//  sleigh/reply       kRequest      reliable     volatile         keep-all
 //
 // No DEADLINE QoS anywhere: Cyclone 0.10.2 loses track of a writer once a reader deadline is
 // missed (guide §3.4); the server tracks "last command" itself (command timeout).
@@ -22,13 +24,73 @@
 
 #include <memory>
 
+#include "sleigh.h"
+#include "sleigh/protocol/types.h"
+
 namespace sleigh::wire {
 
 enum class Topic { kState, kInstances, kTorque, kGoal, kRequest, kReply, kClock, kController, kEvents, kServers };
 enum class Endpoint { kTopic, kReader, kWriter };
 
+// The QoS shapes of the table above.
+enum class Profile { kStream, kCatalogue, kAnnouncement, kLog, kTorque, kCommand, kRequest };
+
+struct TopicSpec {
+  Topic topic;
+  const char* name;
+  Profile profile;
+};
+// In the order of Topic.
+inline constexpr TopicSpec kTopics[] = {
+    {Topic::kState, protocol::State::kTopic, Profile::kStream},
+    {Topic::kInstances, protocol::InstanceInfo::kTopic, Profile::kCatalogue},
+    {Topic::kTorque, "sleigh/torque", Profile::kTorque},
+    {Topic::kGoal, "sleigh/goal", Profile::kCommand},
+    {Topic::kRequest, "sleigh/request", Profile::kRequest},
+    {Topic::kReply, "sleigh/reply", Profile::kRequest},
+    {Topic::kClock, protocol::Clock::kTopic, Profile::kStream},
+    {Topic::kController, protocol::ControllerReport::kTopic, Profile::kStream},
+    {Topic::kEvents, protocol::Event::kTopic, Profile::kLog},
+    {Topic::kServers, protocol::ServerInfo::kTopic, Profile::kAnnouncement},
+};
+inline constexpr int kTopicCount = sizeof(kTopics) / sizeof(kTopics[0]);
+
 // "sleigh/state", ...
-const char* TopicName(Topic topic);
+inline const char* TopicName(Topic topic) { return kTopics[static_cast<int>(topic)].name; }
+
+// The topic of a published protocol type and its IDL type.
+template <class T>
+struct TopicOf;
+template <>
+struct TopicOf<protocol::State> {
+  static constexpr Topic kTopic = Topic::kState;
+  static const dds_topic_descriptor_t* Descriptor() { return &sleigh_State_desc; }
+};
+template <>
+struct TopicOf<protocol::InstanceInfo> {
+  static constexpr Topic kTopic = Topic::kInstances;
+  static const dds_topic_descriptor_t* Descriptor() { return &sleigh_InstanceInfo_desc; }
+};
+template <>
+struct TopicOf<protocol::Event> {
+  static constexpr Topic kTopic = Topic::kEvents;
+  static const dds_topic_descriptor_t* Descriptor() { return &sleigh_Event_desc; }
+};
+template <>
+struct TopicOf<protocol::Clock> {
+  static constexpr Topic kTopic = Topic::kClock;
+  static const dds_topic_descriptor_t* Descriptor() { return &sleigh_Clock_desc; }
+};
+template <>
+struct TopicOf<protocol::ControllerReport> {
+  static constexpr Topic kTopic = Topic::kController;
+  static const dds_topic_descriptor_t* Descriptor() { return &sleigh_ControllerStatus_desc; }
+};
+template <>
+struct TopicOf<protocol::ServerInfo> {
+  static constexpr Topic kTopic = Topic::kServers;
+  static const dds_topic_descriptor_t* Descriptor() { return &sleigh_ServerInfo_desc; }
+};
 
 // Depth of the events history kept for late joiners.
 inline constexpr int kEventHistory = 64;
@@ -54,5 +116,9 @@ using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 // The QoS of `topic` for a topic, reader or writer entity. Torque writers get liveliness
 // MANUAL_BY_TOPIC with `torque_lease` seconds (ignored for every other endpoint).
 QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease = kDefaultTorqueLease);
+
+// The topic entity of `topic` on `participant`, with its QoS; throws std::runtime_error naming the
+// topic when DDS refuses.
+dds_entity_t MakeTopic(dds_entity_t participant, Topic topic, const dds_topic_descriptor_t* descriptor);
 
 }  // namespace sleigh::wire

@@ -24,7 +24,9 @@ class Transport {
                                        const control::ControllerStatus& status) = 0;
   virtual void PublishClock(const protocol::Clock& clock) = 0;
   virtual void PublishEvent(const protocol::Event& event) = 0;
-  virtual void PublishServerInfo(const protocol::ServerInfo& info) = 0;
+  // Every other published type (protocol::Record: ServerInfo, and a new low-rate topic needs no
+  // new call here), written reliably in the order of the calls.
+  virtual void Publish(const protocol::Record& record) = 0;
   virtual void Reply(const RequestOrigin& origin, const protocol::Reply& reply) = 0;
   // Everything published since the last call must go out now (the loop calls this after each
   // batch of commands and after each tick; a transport may hold samples until then).

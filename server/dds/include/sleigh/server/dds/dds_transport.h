@@ -46,6 +46,7 @@
 
 #include "sleigh/server/transport.h"
 #include "sleigh/server/dds/translate.h"
+#include "sleigh/wire/topics.h"
 #include "sleigh/wire/translate.h"
 
 namespace sleigh::server::dds {
@@ -65,7 +66,7 @@ class DdsTransport final : public Transport {
   void PublishControllerStatus(const std::string& id, double t, const control::ControllerStatus& status) override;
   void PublishClock(const protocol::Clock& clock) override;
   void PublishEvent(const protocol::Event& event) override;
-  void PublishServerInfo(const protocol::ServerInfo& info) override;
+  void Publish(const protocol::Record& record) override;
   void Reply(const RequestOrigin& origin, const protocol::Reply& reply) override;
   void Flush() override;
 
@@ -82,7 +83,7 @@ class DdsTransport final : public Transport {
     };
     std::vector<StateSample> states;
     size_t state_count = 0;
-    std::vector<wire::ControllerStatusBuffer> statuses;
+    std::vector<wire::WireBuffer<protocol::ControllerReport>> statuses;
     size_t status_count = 0;
     std::vector<sleigh_Clock> clocks;
     bool empty() const { return state_count == 0 && status_count == 0 && clocks.empty(); }
@@ -98,10 +99,14 @@ class DdsTransport final : public Transport {
   void Write(Batch& batch);
 
   dds_entity_t publisher_ = 0;
-  dds_entity_t state_ = 0, instances_ = 0, controller_ = 0, clock_ = 0, events_ = 0, servers_ = 0, reply_ = 0;
-  wire::InstanceInfoBuffer info_buffer_;
-  wire::ServerInfoBuffer server_buffer_;
+  dds_entity_t state_ = 0, instances_ = 0, controller_ = 0, clock_ = 0, events_ = 0, reply_ = 0;
+  // Writes a record on its topic's writer (records_[TopicOf<T>::kTopic]).
+  template <class T>
+  void Write(const T& record);
+
+  wire::WireBuffer<protocol::InstanceInfo> info_buffer_;
   wire::ReplyBuffer reply_buffer_;
+  dds_entity_t records_[wire::kTopicCount] = {};  // writers of the protocol::Record types, by topic
   std::atomic<uint64_t> write_failures_{0};
 
   std::unordered_set<std::string> registered_;  // ids registered on state_; simulation thread only
