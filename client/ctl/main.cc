@@ -7,8 +7,9 @@
 #include <exception>
 #include <string>
 
-#include "../analyze/commands.h"
 #include "commands.h"
+#include "sleigh/cli/models_command.h"
+#include "sleigh/control/goal_grammar.h"
 #include "sleigh/models/params.h"
 
 namespace {
@@ -46,6 +47,9 @@ commands:
   watch [--period S] [--count N] [--duration S]
                                  a live table of every instance, every S seconds (default 1)
   server                         every server's ServerInfo, one JSON line each
+  topic NAME [--count N] [--duration S]
+                                 any published topic, every field as JSON lines (NAME: state,
+                                 instances, events, clock, controller, servers)
 
 Names of parameters and states are those of 'sleighctl models'. Without --count/--duration,
 echo and events run until interrupted. echo waits through a pause or a fault (no states then);
@@ -106,7 +110,7 @@ int main(int argc, char** argv) {
     sigaction(SIGTERM, &sa, nullptr);
 
     if (command == "models") {
-      const std::string out = analyze::ModelsCommand(args);
+      const std::string out = cli::ModelsCommand(args);
       std::fwrite(out.data(), 1, out.size(), stdout);
     } else if (command == "spawn") ctl::Spawn(context, args);
     else if (command == "kill") ctl::Kill(context, args);
@@ -124,9 +128,13 @@ int main(int argc, char** argv) {
     else if (command == "events") ctl::Events(context, args);
     else if (command == "controller") ctl::Controller(context, args);
     else if (command == "watch") ctl::Watch(context, args);
+    else if (command == "topic") ctl::Topic(context, args);
     else throw cli::UsageError("unknown command '" + command + "' (try --help)");
     return 0;
   } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "sleighctl: error: %s\n", e.what());
+    return 2;
+  } catch (const control::GoalSyntaxError& e) {  // a goal or torque that does not parse
     std::fprintf(stderr, "sleighctl: error: %s\n", e.what());
     return 2;
   } catch (const models::ParameterError& e) {  // from the goal grammar's validation

@@ -1,13 +1,14 @@
-#include "dds_transport.h"
+#include "sleigh/server/dds/dds_transport.h"
 
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <tuple>
+#include <variant>
 #include <algorithm>
 #include <stdexcept>
 #include <unordered_set>
 
-#include "sleigh/wire/goal_wire.h"
 #include "sleigh/wire/participant.h"
 #include "sleigh/wire/topics.h"
 
@@ -19,10 +20,7 @@ using wire::Topic;
 
 dds_entity_t MakeWriter(dds_entity_t participant, dds_entity_t publisher, Topic t,
                         const dds_topic_descriptor_t* desc) {
-  auto topic_qos = wire::MakeQos(t, Endpoint::kTopic);
-  const dds_entity_t topic = dds_create_topic(participant, desc, wire::TopicName(t), topic_qos.get(), nullptr);
-  if (topic < 0)
-    throw std::runtime_error(std::string("cannot create topic ") + wire::TopicName(t) + ": " + wire::DdsError(topic));
+  const dds_entity_t topic = wire::MakeTopic(participant, t, desc);
   auto qos = wire::MakeQos(t, Endpoint::kWriter);
   const dds_entity_t writer = dds_create_writer(publisher, topic, qos.get(), nullptr);
   if (writer < 0)
@@ -30,6 +28,15 @@ dds_entity_t MakeWriter(dds_entity_t participant, dds_entity_t publisher, Topic 
                              wire::DdsError(writer));
   return writer;
 }
+
+// The alternatives of protocol::Record as a tuple of default values (their types are what counts).
+template <class V>
+struct TupleOf;
+template <class... T>
+struct TupleOf<std::variant<T...>> {
+  using type = std::tuple<T...>;
+};
+using RecordTypes = TupleOf<protocol::Record>::type;
 
 // A key-only sample of a topic keyed by instance id.
 template <class Sample>
@@ -41,7 +48,7 @@ Sample KeyOnly(const std::string& id) {
 
 }  // namespace
 
-DdsTransport::DdsTransport(dds_entity_t participant, std::string server_name) : server_(std::move(server_name)) {
+DdsTransport::DdsTransport(dds_entity_t participant) {
   dds_write_set_batch(true);
   publisher_ = dds_create_publisher(participant, nullptr, nullptr);
   if (publisher_ < 0) throw std::runtime_error("cannot create publisher: " + wire::DdsError(publisher_));
@@ -50,7 +57,15 @@ DdsTransport::DdsTransport(dds_entity_t participant, std::string server_name) : 
   controller_ = MakeWriter(participant, publisher_, Topic::kController, &sleigh_ControllerStatus_desc);
   clock_ = MakeWriter(participant, publisher_, Topic::kClock, &sleigh_Clock_desc);
   events_ = MakeWriter(participant, publisher_, Topic::kEvents, &sleigh_Event_desc);
-  servers_ = MakeWriter(participant, publisher_, Topic::kServers, &sleigh_ServerInfo_desc);
+  // One writer per Record type, made from the type's topic.
+  std::apply(
+      [&](auto... tag) {
+        ((records_[static_cast<int>(wire::TopicOf<decltype(tag)>::kTopic)] =
+              MakeWriter(participant, publisher_, wire::TopicOf<decltype(tag)>::kTopic,
+                         wire::TopicOf<decltype(tag)>::Descriptor())),
+         ...);
+      },
+      RecordTypes{});
   reply_ = MakeWriter(participant, publisher_, Topic::kReply, &sleigh_Reply_desc);
   live_ = std::thread([this, participant] { AssertLiveliness(participant); });
   writer_ = std::thread([this] { WriterLoop(); });
@@ -133,9 +148,9 @@ void DdsTransport::Write(Batch& batch) {
     Check(dds_write(state_, &b.state), "state");
   }
   for (size_t i = 0; i < batch.status_count; ++i) {
-    ControllerStatusBuffer& b = batch.statuses[i];
-    b.status.plan = wire::View(b.plan);  // the vector may have moved since ToWire
-    Check(dds_write(controller_, &b.status), "controller status");
+    wire::WireBuffer<protocol::ControllerReport>& b = batch.statuses[i];
+    b.sample.plan = wire::View(b.plan);  // the vector may have moved since ToWire
+    Check(dds_write(controller_, &b.sample), "controller status");
   }
   for (const sleigh_Clock& c : batch.clocks) Check(dds_write(clock_, &c), "clock");
   for (dds_entity_t w : {state_, controller_, clock_}) dds_write_flush(w);
@@ -159,10 +174,10 @@ void DdsTransport::RegisterState(const std::string& id) {
   Check(rc, "state register");
 }
 
-void DdsTransport::PublishInstance(const InstanceSnapshot& instance) {
+void DdsTransport::PublishInstance(const protocol::InstanceInfo& instance) {
   Drain();
-  ToWire(instance, server_, &info_buffer_);
-  Check(dds_write(instances_, &info_buffer_.info), "instance");
+  wire::ToWire(instance, &info_buffer_);
+  Check(dds_write(instances_, &info_buffer_.sample), "instance");
   RegisterState(instance.id);
 }
 
@@ -201,15 +216,20 @@ void DdsTransport::WithdrawInstance(const std::string& id) {
 
 void DdsTransport::PublishControllerStatus(const std::string& id, double t, const control::ControllerStatus& status) {
   if (filling_.status_count == filling_.statuses.size()) filling_.statuses.emplace_back();
-  ToWire(id, t, status, &filling_.statuses[filling_.status_count++]);
+  wire::ToWire(id, t, status, &filling_.statuses[filling_.status_count++]);
 }
 
-void DdsTransport::PublishClock(const ClockSample& clock) { filling_.clocks.push_back(ToWire(clock, server_)); }
+void DdsTransport::PublishClock(const protocol::Clock& clock) {
+  wire::WireBuffer<protocol::Clock> b;
+  wire::ToWire(clock, &b);
+  filling_.clocks.push_back(b.sample);
+}
 
-void DdsTransport::PublishEvent(const EventRecord& event) {
+void DdsTransport::PublishEvent(const protocol::Event& event) {
   Drain();
-  const sleigh_Event e = ToWire(event, server_);
-  Check(dds_write(events_, &e), "event");
+  wire::WireBuffer<protocol::Event> e;
+  wire::ToWire(event, &e);
+  Check(dds_write(events_, &e.sample), "event");
   const std::string who = event.id.empty() ? "" : "[" + event.id + "] ";
   const char* kind = protocol::ToString(event.kind);
   switch (event.severity) {
@@ -219,23 +239,33 @@ void DdsTransport::PublishEvent(const EventRecord& event) {
   }
 }
 
-void DdsTransport::PublishServerInfo(const ServerSnapshot& info) {
-  Drain();
-  ToWire(info, &server_buffer_);
-  Check(dds_write(servers_, &server_buffer_.info), "server info");
+template <class T>
+void DdsTransport::Write(const T& record) {
+  wire::WireBuffer<T> b;
+  wire::ToWire(record, &b);
+  Check(dds_write(records_[static_cast<int>(wire::TopicOf<T>::kTopic)], &b.sample), T::kTopic);
 }
 
-void DdsTransport::Reply(const RequestOrigin& origin, const ReplyData& reply) {
+void DdsTransport::Publish(const protocol::Record& record) {
   Drain();
-  ToWire(origin, reply, server_, &reply_buffer_);
-  Check(dds_write(reply_, &reply_buffer_.reply), "reply");
-  spdlog::debug("reply seq {} op {}: {} {}", origin.seq, origin.op, protocol::ToString(reply.result.code),
-                reply.result.message);
+  std::visit([this](const auto& r) { Write(r); }, record);
+}
+
+void DdsTransport::Reply(const RequestOrigin& origin, const protocol::Reply& reply) {
+  Drain();
+  wire::ToWire(reply, &reply_buffer_);
+  std::copy(origin.client.begin(), origin.client.end(), std::begin(reply_buffer_.sample.client));
+  reply_buffer_.sample.seq = origin.seq;
+  Check(dds_write(reply_, &reply_buffer_.sample), "reply");
+  spdlog::debug("reply seq {} op {}: {} {}", origin.seq, static_cast<int>(origin.op), protocol::ToString(reply.code),
+                reply.message);
 }
 
 void DdsTransport::Flush() {
   Handover();  // the writer thread flushes the state, controller and clock writers
-  for (dds_entity_t w : {instances_, events_, servers_, reply_}) dds_write_flush(w);
+  for (dds_entity_t w : {instances_, events_, reply_}) dds_write_flush(w);
+  for (dds_entity_t w : records_)
+    if (w != 0) dds_write_flush(w);
 }
 
 }  // namespace sleigh::server::dds
