@@ -12,6 +12,7 @@ add_library(sleigh_server_core STATIC
   core/fleet.cc
   core/world.cc
   core/barrier.cc
+  core/foreign_ids.cc
   core/scheduler.cc
   core/server_loop.cc
 )

@@ -30,7 +30,8 @@ struct TargetOf {
 
 }  // namespace
 
-World::World(const ServerConfig& config, Transport& transport) : config_(config), transport_(transport) {}
+World::World(const ServerConfig& config, Transport& transport)
+    : config_(config), transport_(transport), foreign_(config.name) {}
 
 void World::SpawnFleet(double wall_now) {
   for (size_t i = 0; i < config_.fleet.size(); ++i) {
@@ -85,34 +86,26 @@ Instance& World::Require(const std::string& id) {
   return *instance;
 }
 
-void World::RequireNotForeign(const std::string& id) const {
-  const auto it = foreign_.find(id);
-  if (it != foreign_.end())
-    throw CommandError(ErrorCode::kDuplicateId, "id: '" + id + "' is already in the fleet, on server '" + it->second + "'");
-}
-
 void World::Foreign(const CatalogueEntry& entry, double wall_now) {
-  if (entry.server.empty()) {
-    foreign_.erase(entry.id);
-    return;
-  }
-  if (entry.server == config_.name) return;  // our own entry (the transport filters these already)
-  foreign_[entry.id] = entry.server;
+  if (!foreign_.Learn(entry)) return;
   Instance* mine = fleet_.Find(entry.id);
   if (mine == nullptr) return;
-  // A race: both servers spawned the id before either saw the other's entry. Each side decides
-  // from the two names alone, so both reach the same verdict without talking to each other.
-  if (config_.name < entry.server) {
-    Publish(*mine);  // ours stays; restate it so the catalogue's newest entry is ours
-    return;
+  // A race: both servers spawned the id before either saw the other's entry.
+  switch (SettleRace(config_.name, entry.server)) {
+    case RaceVerdict::kKeep:
+      Publish(*mine);  // restate it so the catalogue's newest entry is ours
+      return;
+    case RaceVerdict::kWithdraw:
+      LeaveBarrier(entry.id, EventKind::kControllerUnregistered,
+                   "instance withdrawn (kept by '" + entry.server + "')", wall_now);
+      fleet_.Remove(entry.id);
+      transport_.WithdrawInstance(entry.id);
+      Emit(Severity::kWarning, EventKind::kKilled, ErrorCode::kDuplicateId, entry.id,
+           "also spawned on server '" + entry.server +
+               "' at the same moment; the server whose name sorts first keeps it",
+           wall_now);
+      return;
   }
-  LeaveBarrier(entry.id, EventKind::kControllerUnregistered, "instance withdrawn (kept by '" + entry.server + "')",
-               wall_now);
-  fleet_.Remove(entry.id);
-  transport_.WithdrawInstance(entry.id);
-  Emit(Severity::kWarning, EventKind::kKilled, ErrorCode::kDuplicateId, entry.id,
-       "also spawned on server '" + entry.server + "' at the same moment; the server whose name sorts first keeps it",
-       wall_now);
 }
 
 bool World::ForeignTopicCommand(const Envelope& envelope) const {
@@ -122,7 +115,7 @@ bool World::ForeignTopicCommand(const Envelope& envelope) const {
   else if (const auto* c = std::get_if<GoalCommand>(&envelope.command)) id = c->id;
   else if (const auto* c = std::get_if<TorqueWriterLost>(&envelope.command)) id = c->id;
   else return false;
-  return fleet_.Find(id) == nullptr && foreign_.count(id) > 0;
+  return foreign_.IgnoresSample(id, fleet_.Find(id) != nullptr);
 }
 
 void World::PublishEntry(const Instance& instance) {
@@ -147,13 +140,13 @@ std::optional<protocol::Reply> World::Spawn(const InstanceSpec& spec, const std:
   if (id.empty()) {
     // "<model>-<n>": the smallest n free in the fleet, not reserved by a spawn being planned and
     // not held by another server.
-    for (size_t n = 1; id.empty() || fleet_.Find(id) != nullptr || waiting_.count(id) > 0 || foreign_.count(id) > 0;
+    for (size_t n = 1; id.empty() || fleet_.Find(id) != nullptr || waiting_.count(id) > 0 || foreign_.Holds(id);
          ++n)
       id = spec.model + "-" + std::to_string(n);
   }
   ValidateId(id);
   if (fleet_.Find(id) != nullptr) throw CommandError(ErrorCode::kDuplicateId, "id: '" + id + "' is already in the fleet");
-  RequireNotForeign(id);
+  foreign_.RequireFree(id);
   auto instance = std::make_unique<Instance>(id, spec, config_.defaults, sim_time_, wall_now);
   if (!std::holds_alternative<control::NoGoal>(spec.goal)) {
     if (in_place || planner_ == nullptr) {
@@ -252,7 +245,7 @@ void World::Finish(PlanOutcome& outcome, double wall_now) {
     switch (p.kind) {
       case Pending::Kind::kSpawn:
         // Another server may have taken the id while this one was planning.
-        RequireNotForeign(p.id);
+        foreign_.RequireFree(p.id);
         // It starts now, in its initial state; the goal counts from the request.
         p.staged->StartAt(sim_time_, wall_now);
         p.staged->ApplyGoal(p.goal, std::move(outcome.plan));

@@ -15,6 +15,7 @@
 #include "sleigh/server/commands.h"
 #include "sleigh/server/config.h"
 #include "sleigh/server/fleet.h"
+#include "sleigh/server/foreign_ids.h"
 #include "sleigh/server/planner.h"
 #include "sleigh/server/transport.h"
 
@@ -30,13 +31,9 @@ namespace sleigh::server {
 // order; other instances and world control are not held up.
 //
 // Several servers, one fleet. Ids are unique across the servers of a domain: the transport posts
-// what the catalogue shows of the other servers (CatalogueEntry), and a spawn of an id that lives
-// on another server is refused (DUPLICATE_ID, naming that server); generated ids skip those ids
-// too. Two spawns of one id on two servers before either saw the other's entry (a race) are
-// settled when the entries cross: the server whose name sorts first keeps the id and restates
-// its entry, the other kills its copy (EV_KILLED, code DUPLICATE_ID) without disposing the
-// entry. Torque and goal samples for another server's instance are that server's business and
-// are ignored here without an event.
+// what the catalogue shows of the other servers (CatalogueEntry); a spawn of an id that lives
+// on another server is refused, generated ids skip those ids, a spawn race is settled by the two
+// names, and other servers' samples are ignored (the rules: foreign_ids.h).
 class World {
  public:
   World(const ServerConfig& config, Transport& transport);
@@ -90,8 +87,8 @@ class World {
   uint64_t tick() const { return tick_; }
   double sim_time() const { return sim_time_; }
   const Fleet& fleet() const { return fleet_; }
-  // Instances of the other servers, by id: the server that holds each.
-  const std::map<std::string, std::string>& foreign() const { return foreign_; }
+  // Instances of the other servers.
+  const ForeignIds& foreign() const { return foreign_; }
   const ServerConfig& config() const { return config_; }
   Transport& transport() { return transport_; }
 
@@ -127,9 +124,7 @@ class World {
   protocol::Reply Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked, double wall_now);
   void GoalSet(Instance& instance, double wall_now);
   Instance& Require(const std::string& id);
-  // Throws DUPLICATE_ID when another server holds `id`.
-  void RequireNotForeign(const std::string& id) const;
-  // A catalogue entry of another server; settles a spawn race (see the class comment).
+  // A catalogue entry of another server; settles a spawn race (foreign_ids.h).
   void Foreign(const CatalogueEntry& entry, double wall_now);
   // A torque or goal sample (no reply expected) for an instance another server holds.
   bool ForeignTopicCommand(const Envelope& envelope) const;
@@ -149,7 +144,7 @@ class World {
   uint64_t next_ticket_ = 0;
   std::map<uint64_t, Pending> pending_;                   // by ticket
   std::map<std::string, std::deque<Envelope>> waiting_;  // by id: commands behind its plan
-  std::map<std::string, std::string> foreign_;           // id -> the other server holding it
+  ForeignIds foreign_;                                   // ids the other servers hold
 };
 
 }  // namespace sleigh::server
