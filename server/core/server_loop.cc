@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sleigh/protocol/overloaded.h"
 #include "sleigh/protocol/version.h"
 
 namespace sleigh::server {
@@ -19,11 +20,6 @@ constexpr uint64_t kMaxStep = 1000000;     // ticks in one step request
 // [s] wall: how long a gated tick waits for its controllers before the unanswered states are
 // published again (a lost best-effort sample must not stall the barrier until its timeout).
 constexpr double kRepublishPeriod = 0.1;
-
-bool IsWorldControl(const Command& c) {
-  return std::holds_alternative<PauseCommand>(c) || std::holds_alternative<ResumeCommand>(c) ||
-         std::holds_alternative<StepCommand>(c) || std::holds_alternative<SetRateCommand>(c);
-}
 
 }  // namespace
 
@@ -143,64 +139,80 @@ void ServerLoop::Run() {
 }
 
 void ServerLoop::Dispatch(const Envelope& envelope, double now) {
-  if (IsWorldControl(envelope.command)) WorldControl(envelope, now);
-  else world_.Handle(envelope, now);
+  std::visit(protocol::Overloaded{
+                 [&](const FleetCommand& c) { world_.Handle(c, envelope.origin, now); },
+                 [&](const WorldControl& c) { Control(c, envelope.origin, now); },
+                 [&](const Notice& n) { world_.Handle(n, envelope.origin, now); },
+             },
+             envelope.command);
 }
 
-void ServerLoop::WorldControl(const Envelope& envelope, double now) {
-  const Command& command = envelope.command;
-  std::string what;
-  if (std::holds_alternative<PauseCommand>(command)) {
-    scheduler_.Pause();
-    what = "paused";
-  } else if (std::holds_alternative<ResumeCommand>(command)) {
-    if (scheduler_.paused()) world_.RestartWatchdogs(now);
-    scheduler_.Resume(now);
-    what = "resumed";
-  } else if (const auto* c = std::get_if<StepCommand>(&command)) {
-    if (!scheduler_.paused() && !scheduler_.gated()) {
-      world_.Reject(envelope.origin, "",
-                    {ErrorCode::kBadRequest, "step: the world is running in real time; pause first (or use lockstep)"},
-                    now);
-      return;
-    }
-    if (c->ticks < 1 || c->ticks > kMaxStep) {
-      world_.Reject(envelope.origin, "",
-                    {ErrorCode::kBadRequest, "step: ticks must be in 1.." + std::to_string(kMaxStep)}, now);
-      return;
-    }
-    // Paused time does not count for the command watchdogs: the world starts moving again now
-    // (steps already pending: it is moving, and the watchdogs count on).
-    if (scheduler_.pending_steps() == 0) world_.RestartWatchdogs(now);
-    const uint64_t target = world_.tick() + scheduler_.pending_steps() + c->ticks;
-    scheduler_.AddSteps(c->ticks);
-    if (envelope.origin) step_replies_.emplace_back(target, *envelope.origin);
-    world_.Emit(Severity::kInfo, EventKind::kWorldChanged, ErrorCode::kOk, "",
-                "step " + std::to_string(c->ticks) + " ticks", now);
-    return;  // replied when the ticks have run
-  } else if (const auto* c = std::get_if<SetRateCommand>(&command)) {
-    const bool bad_rate = !(std::isfinite(c->rate_hz) && c->rate_hz >= 0.0 && c->rate_hz <= 10000.0);
-    const bool bad_rtf = !(std::isfinite(c->rtf) && c->rtf >= 0.0);
-    if (bad_rate || bad_rtf) {
-      world_.Reject(envelope.origin, "",
-                    {ErrorCode::kInvalidParameter,
-                     bad_rate ? "rate_hz: must be in (0, 10000]" : "rtf: must be finite and > 0"},
-                    now);
-      return;
-    }
-    if (c->rate_hz > 0.0) scheduler_.SetRate(c->rate_hz, now);
-    if (c->rtf > 0.0) scheduler_.SetRtf(c->rtf);
-    if (c->mode != TimeMode::kKeep) {
-      if (scheduler_.gated()) world_.RestartWatchdogs(now);
-      scheduler_.SetMode(c->mode, now);
-    }
-    what = "rate " + models::FormatValue(scheduler_.rate_hz()) + " Hz, rtf " + models::FormatValue(scheduler_.rtf()) +
-           ", " + protocol::ToString(scheduler_.mode());
-  }
-  world_.Emit(Severity::kInfo, EventKind::kWorldChanged, ErrorCode::kOk, "", what, now);
+void ServerLoop::Control(const WorldControl& control, const std::optional<RequestOrigin>& origin, double now) {
+  // What changed, for the event; nothing when the command was rejected or replies later.
+  const std::optional<std::string> what =
+      std::visit(protocol::Overloaded{
+                     [&](const PauseCommand&) -> std::optional<std::string> {
+                       scheduler_.Pause();
+                       return "paused";
+                     },
+                     [&](const ResumeCommand&) -> std::optional<std::string> {
+                       if (scheduler_.paused()) world_.RestartWatchdogs(now);
+                       scheduler_.Resume(now);
+                       return "resumed";
+                     },
+                     [&](const StepCommand& c) { return Step(c, origin, now); },
+                     [&](const SetRateCommand& c) { return SetRate(c, origin, now); },
+                 },
+                 control);
+  if (!what) return;
+  world_.Emit(Severity::kInfo, EventKind::kWorldChanged, ErrorCode::kOk, "", *what, now);
   PublishClock(now);
   PublishServerInfo(now);
-  if (envelope.origin) world_.Reply(*envelope.origin, protocol::Reply{});
+  if (origin) world_.Reply(*origin, protocol::Reply{});
+}
+
+std::optional<std::string> ServerLoop::Step(const StepCommand& c, const std::optional<RequestOrigin>& origin,
+                                            double now) {
+  if (!scheduler_.paused() && !scheduler_.gated()) {
+    world_.Reject(origin, "",
+                  {ErrorCode::kBadRequest, "step: the world is running in real time; pause first (or use lockstep)"},
+                  now);
+    return std::nullopt;
+  }
+  if (c.ticks < 1 || c.ticks > kMaxStep) {
+    world_.Reject(origin, "", {ErrorCode::kBadRequest, "step: ticks must be in 1.." + std::to_string(kMaxStep)}, now);
+    return std::nullopt;
+  }
+  // Paused time does not count for the command watchdogs: the world starts moving again now
+  // (steps already pending: it is moving, and the watchdogs count on).
+  if (scheduler_.pending_steps() == 0) world_.RestartWatchdogs(now);
+  const uint64_t target = world_.tick() + scheduler_.pending_steps() + c.ticks;
+  scheduler_.AddSteps(c.ticks);
+  if (origin) step_replies_.emplace_back(target, *origin);
+  world_.Emit(Severity::kInfo, EventKind::kWorldChanged, ErrorCode::kOk, "",
+              "step " + std::to_string(c.ticks) + " ticks", now);
+  return std::nullopt;  // replied when the ticks have run
+}
+
+std::optional<std::string> ServerLoop::SetRate(const SetRateCommand& c, const std::optional<RequestOrigin>& origin,
+                                               double now) {
+  const bool bad_rate = !(std::isfinite(c.rate_hz) && c.rate_hz >= 0.0 && c.rate_hz <= 10000.0);
+  const bool bad_rtf = !(std::isfinite(c.rtf) && c.rtf >= 0.0);
+  if (bad_rate || bad_rtf) {
+    world_.Reject(origin, "",
+                  {ErrorCode::kInvalidParameter,
+                   bad_rate ? "rate_hz: must be in (0, 10000]" : "rtf: must be finite and > 0"},
+                  now);
+    return std::nullopt;
+  }
+  if (c.rate_hz > 0.0) scheduler_.SetRate(c.rate_hz, now);
+  if (c.rtf > 0.0) scheduler_.SetRtf(c.rtf);
+  if (c.mode != TimeMode::kKeep) {
+    if (scheduler_.gated()) world_.RestartWatchdogs(now);
+    scheduler_.SetMode(c.mode, now);
+  }
+  return "rate " + models::FormatValue(scheduler_.rate_hz()) + " Hz, rtf " + models::FormatValue(scheduler_.rtf()) +
+         ", " + protocol::ToString(scheduler_.mode());
 }
 
 void ServerLoop::PublishClock(double now) {

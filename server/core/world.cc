@@ -2,10 +2,13 @@
 
 #include <utility>
 
+#include "sleigh/protocol/overloaded.h"
 #include "sleigh/protocol/text.h"
 
 namespace sleigh::server {
 namespace {
+
+using protocol::Overloaded;
 
 std::string Describe(const models::ParamMap& values) {
   std::string s;
@@ -13,20 +16,29 @@ std::string Describe(const models::ParamMap& values) {
   return s.empty() ? "defaults" : s;
 }
 
-// The instance id a command is about, for events.
-struct TargetOf {
-  std::string operator()(const SpawnCommand& c) const { return c.spec.id; }
-  std::string operator()(const KillCommand& c) const { return c.id; }
-  std::string operator()(const ResetCommand& c) const { return c.id; }
-  std::string operator()(const SetParamsCommand& c) const { return c.id; }
-  std::string operator()(const TorqueCommand& c) const { return c.id; }
-  std::string operator()(const GoalCommand& c) const { return c.id; }
-  std::string operator()(const TorqueWriterLost& c) const { return c.id; }
-  std::string operator()(const RegisterControllerCommand& c) const { return c.id; }
-  std::string operator()(const UnregisterControllerCommand& c) const { return c.id; }
-  template <class Other>
-  std::string operator()(const Other&) const { return ""; }
+// What the dispatch needs of a fleet command before its handler: the instance it is about (for
+// events and the plan queue; empty: the fleet, or a spawn that lets the server pick) and whether,
+// coming without an origin, it is a topic sample (torque, goal, a lost torque writer), which is
+// another server's business when that server holds the instance.
+struct Subject {
+  std::string id;
+  bool sample = false;
 };
+Subject SubjectOf(const FleetCommand& command) {
+  return std::visit(Overloaded{
+                        [](const SpawnCommand& c) { return Subject{c.spec.id, false}; },
+                        [](const KillCommand& c) { return Subject{c.id, false}; },
+                        [](const ResetCommand& c) { return Subject{c.id, false}; },
+                        [](const SetParamsCommand& c) { return Subject{c.id, false}; },
+                        [](const ListCommand&) { return Subject{"", false}; },
+                        [](const TorqueCommand& c) { return Subject{c.id, true}; },
+                        [](const GoalCommand& c) { return Subject{c.id, true}; },
+                        [](const TorqueWriterLost& c) { return Subject{c.id, true}; },
+                        [](const RegisterControllerCommand& c) { return Subject{c.id, false}; },
+                        [](const UnregisterControllerCommand& c) { return Subject{c.id, false}; },
+                    },
+                    command);
+}
 
 }  // namespace
 
@@ -42,6 +54,69 @@ void World::SpawnFleet(double wall_now) {
     }
   }
 }
+
+// ---- Dispatch --------------------------------------------------------------------------------
+
+void World::Handle(const FleetCommand& command, const Origin& origin, double wall_now) {
+  const Subject subject = SubjectOf(command);
+  // a sample about another server's instance is that server's business: no event
+  if (!origin && subject.sample && foreign_.IgnoresSample(subject.id, fleet_.Find(subject.id) != nullptr)) return;
+  // an instance (or reserved id) whose plan is in flight: the command waits behind it, or is refused
+  if (const auto it = waiting_.find(subject.id); !subject.id.empty() && it != waiting_.end()) {
+    if (it->second.size() < kMaxWaiting) {
+      it->second.push_back({command, origin});
+    } else {
+      Reject(origin, subject.id,
+             {ErrorCode::kBadRequest, "id: '" + subject.id + "' has " + std::to_string(kMaxWaiting) +
+                                          " commands waiting behind its plan; try again when it is done"},
+             wall_now);
+    }
+    return;
+  }
+  // its handler; the one place that replies and turns an error into a rejection
+  Answer answer;
+  try {
+    answer = Apply(command, origin, wall_now);
+  } catch (const CommandError& e) {
+    Reject(origin, subject.id, Result{e.code(), e.what()}, wall_now);
+    return;
+  } catch (const std::exception& e) {
+    Reject(origin, subject.id, Result{ErrorCode::kInternal, std::string("unexpected: ") + e.what()}, wall_now);
+    return;
+  }
+  if (answer && origin) Reply(*origin, std::move(*answer));
+}
+
+World::Answer World::Apply(const FleetCommand& command, const Origin& origin, double wall_now) {
+  return std::visit(Overloaded{
+                        [&](const SpawnCommand& c) { return Spawn(c.spec, origin, wall_now, /*in_place=*/false); },
+                        [&](const KillCommand& c) { return Kill(c.id, wall_now); },
+                        [&](const ResetCommand& c) { return Reset(c, wall_now); },
+                        [&](const SetParamsCommand& c) { return SetParams(c, origin, wall_now); },
+                        [&](const ListCommand&) { return List(); },
+                        [&](const TorqueCommand& c) { return Torque(c, wall_now); },
+                        [&](const GoalCommand& c) { return SetGoal(c, origin, wall_now); },
+                        [&](const TorqueWriterLost& c) { return WriterLost(c.id, wall_now); },
+                        [&](const RegisterControllerCommand& c) { return RegisterController(c.id, wall_now); },
+                        [&](const UnregisterControllerCommand& c) { return UnregisterController(c.id, wall_now); },
+                    },
+                    command);
+}
+
+void World::Handle(const Notice& notice, const Origin& origin, double wall_now) {
+  std::visit(Overloaded{
+                 [&](const PlanDone& done) {
+                   if (done.outcome != nullptr) Finish(*done.outcome, wall_now);
+                 },
+                 [&](const CatalogueEntry& entry) { Foreign(entry, wall_now); },
+                 [&](const InvalidCommand& invalid) {
+                   Reject(origin, "", Result{invalid.code, invalid.message}, wall_now);
+                 },
+             },
+             notice);
+}
+
+// ---- Events, replies, catalogue entries ------------------------------------------------------
 
 void World::Emit(Severity severity, EventKind kind, ErrorCode code, const std::string& id,
                  const std::string& text, double wall_now) {
@@ -68,8 +143,7 @@ void World::Reply(const RequestOrigin& origin, protocol::Reply reply) {
   transport_.Reply(origin, reply);
 }
 
-void World::Reject(const std::optional<RequestOrigin>& origin, const std::string& id, const Result& result,
-                   double wall_now) {
+void World::Reject(const Origin& origin, const std::string& id, const Result& result, double wall_now) {
   Emit(Severity::kWarning, EventKind::kCommandRejected, result.code, id,
        std::string(protocol::ToString(result.code)) + ": " + result.message, wall_now);
   if (origin) {
@@ -78,44 +152,6 @@ void World::Reject(const std::optional<RequestOrigin>& origin, const std::string
     reply.message = result.message;
     Reply(*origin, std::move(reply));
   }
-}
-
-Instance& World::Require(const std::string& id) {
-  Instance* instance = fleet_.Find(id);
-  if (instance == nullptr) throw CommandError(ErrorCode::kUnknownInstance, "id: no instance '" + id + "'");
-  return *instance;
-}
-
-void World::Foreign(const CatalogueEntry& entry, double wall_now) {
-  if (!foreign_.Learn(entry)) return;
-  Instance* mine = fleet_.Find(entry.id);
-  if (mine == nullptr) return;
-  // A race: both servers spawned the id before either saw the other's entry.
-  switch (SettleRace(config_.name, entry.server)) {
-    case RaceVerdict::kKeep:
-      Publish(*mine);  // restate it so the catalogue's newest entry is ours
-      return;
-    case RaceVerdict::kWithdraw:
-      LeaveBarrier(entry.id, EventKind::kControllerUnregistered,
-                   "instance withdrawn (kept by '" + entry.server + "')", wall_now);
-      fleet_.Remove(entry.id);
-      transport_.WithdrawInstance(entry.id);
-      Emit(Severity::kWarning, EventKind::kKilled, ErrorCode::kDuplicateId, entry.id,
-           "also spawned on server '" + entry.server +
-               "' at the same moment; the server whose name sorts first keeps it",
-           wall_now);
-      return;
-  }
-}
-
-bool World::ForeignTopicCommand(const Envelope& envelope) const {
-  if (envelope.origin) return false;  // a request addressed to this server: it gets a reply
-  std::string id;
-  if (const auto* c = std::get_if<TorqueCommand>(&envelope.command)) id = c->id;
-  else if (const auto* c = std::get_if<GoalCommand>(&envelope.command)) id = c->id;
-  else if (const auto* c = std::get_if<TorqueWriterLost>(&envelope.command)) id = c->id;
-  else return false;
-  return foreign_.IgnoresSample(id, fleet_.Find(id) != nullptr);
 }
 
 void World::PublishEntry(const Instance& instance) {
@@ -129,8 +165,15 @@ void World::Publish(Instance& instance) {
   transport_.PublishState(instance.View(tick_));
 }
 
-std::optional<protocol::Reply> World::Spawn(const InstanceSpec& spec, const std::optional<RequestOrigin>& origin,
-                                      double wall_now, bool in_place) {
+// ---- Fleet commands --------------------------------------------------------------------------
+
+Instance& World::Require(const std::string& id) {
+  Instance* instance = fleet_.Find(id);
+  if (instance == nullptr) throw CommandError(ErrorCode::kUnknownInstance, "id: no instance '" + id + "'");
+  return *instance;
+}
+
+World::Answer World::Spawn(const InstanceSpec& spec, const Origin& origin, double wall_now, bool in_place) {
   size_t spawning = 0;
   for (const auto& [ticket, p] : pending_) spawning += p.kind == Pending::Kind::kSpawn;
   if (static_cast<int>(fleet_.size() + spawning) >= config_.capacity)
@@ -177,34 +220,31 @@ protocol::Reply World::Added(std::unique_ptr<Instance> instance, const models::P
   return reply;
 }
 
-std::optional<protocol::Reply> World::SetGoal(Instance& instance, const control::Goal& goal,
-                                        const std::optional<RequestOrigin>& origin) {
-  if (std::holds_alternative<control::NoGoal>(goal)) {
-    instance.ApplyGoal(goal, Plan{});
-    return protocol::Reply{};
-  }
-  if (planner_ == nullptr) {
-    instance.SetGoal(goal, sim_time_);
-    return protocol::Reply{};
-  }
-  Pending p;
-  p.kind = Pending::Kind::kGoal;
-  p.id = instance.id();
-  p.origin = origin;
-  p.goal = goal;
-  Submit(instance.RequestFor(goal, sim_time_), std::move(p));
-  return std::nullopt;
+World::Answer World::Kill(const std::string& id, double wall_now) {
+  Require(id);
+  LeaveBarrier(id, EventKind::kControllerUnregistered, "instance killed", wall_now);
+  fleet_.Remove(id);
+  transport_.RemoveInstance(id);
+  Emit(Severity::kInfo, EventKind::kKilled, ErrorCode::kOk, id, "killed", wall_now);
+  return protocol::Reply{};
 }
 
-std::optional<protocol::Reply> World::SetParams(Instance& instance, const models::ParamMap& params,
-                                          const std::optional<RequestOrigin>& origin, double wall_now) {
-  auto model = instance.PrepareParams(params);
+World::Answer World::Reset(const ResetCommand& c, double wall_now) {
+  Instance& instance = Require(c.id);
+  instance.Reset(c.init, sim_time_);
+  Publish(instance);
+  Emit(Severity::kInfo, EventKind::kReset, ErrorCode::kOk, c.id, "reset (" + Describe(c.init) + ")", wall_now);
+  return protocol::Reply{};
+}
+
+World::Answer World::SetParams(const SetParamsCommand& c, const Origin& origin, double wall_now) {
+  Instance& instance = Require(c.id);
+  auto model = instance.PrepareParams(c.params);
   const control::Goal& goal = instance.goal();
   if (std::holds_alternative<control::NoGoal>(goal) || planner_ == nullptr) {
     Plan plan = std::holds_alternative<control::NoGoal>(goal) ? Plan{} : MakePlan(instance.RequestFor(goal, sim_time_, *model));
     instance.ApplyParams(std::move(model), std::move(plan), sim_time_);
-    Publish(instance);
-    Emit(Severity::kInfo, EventKind::kParamsChanged, ErrorCode::kOk, instance.id(), Describe(params), wall_now);
+    ParamsChanged(instance, c.params, wall_now);
     return protocol::Reply{};
   }
   Pending p;
@@ -212,11 +252,55 @@ std::optional<protocol::Reply> World::SetParams(Instance& instance, const models
   p.id = instance.id();
   p.origin = origin;
   p.goal = goal;
-  p.asked = params;
+  p.asked = c.params;
   PlanRequest request = instance.RequestFor(goal, sim_time_, *model);
   p.model = std::move(model);
   Submit(std::move(request), std::move(p));
   return std::nullopt;
+}
+
+void World::ParamsChanged(Instance& instance, const models::ParamMap& asked, double wall_now) {
+  Publish(instance);
+  Emit(Severity::kInfo, EventKind::kParamsChanged, ErrorCode::kOk, instance.id(), Describe(asked), wall_now);
+}
+
+World::Answer World::List() const {
+  protocol::Reply reply;
+  reply.ids = fleet_.Ids();
+  return reply;
+}
+
+World::Answer World::Torque(const TorqueCommand& c, double wall_now) {
+  Instance& instance = Require(c.id);
+  // Before the checks: a rejected torque still answers (barrier.h), so a fleet in lockstep does
+  // not stall on one bad value; the instance keeps its torque and the rejection is an event.
+  barrier_.Answer(c.id, c.answers, tick_, wall_now);
+  const ControlMode before = instance.mode();
+  if (instance.CommandTorque(c.tau, c.source, wall_now))
+    Emit(Severity::kInfo, EventKind::kGoalCancelled, ErrorCode::kOk, c.id,
+         std::string("torque command took over from the ") + protocol::ToString(before) + " controller", wall_now);
+  if (before != instance.mode()) PublishEntry(instance);
+  return protocol::Reply{};
+}
+
+World::Answer World::SetGoal(const GoalCommand& c, const Origin& origin, double wall_now) {
+  Instance& instance = Require(c.id);
+  if (std::holds_alternative<control::NoGoal>(c.goal)) {
+    instance.ApplyGoal(c.goal, Plan{});
+  } else if (planner_ == nullptr) {
+    instance.SetGoal(c.goal, sim_time_);
+  } else {
+    Pending p;
+    p.kind = Pending::Kind::kGoal;
+    p.id = instance.id();
+    p.origin = origin;
+    p.goal = c.goal;
+    PlanRequest request = instance.RequestFor(c.goal, sim_time_);
+    Submit(std::move(request), std::move(p));
+    return std::nullopt;
+  }
+  GoalSet(instance, wall_now);
+  return protocol::Reply{};
 }
 
 void World::GoalSet(Instance& instance, double wall_now) {
@@ -226,6 +310,35 @@ void World::GoalSet(Instance& instance, double wall_now) {
   Emit(Severity::kInfo, EventKind::kGoalSet, ErrorCode::kOk, instance.id(), control::GoalKind(instance.goal()),
        wall_now);
 }
+
+World::Answer World::WriterLost(const std::string& id, double wall_now) {
+  Instance* instance = fleet_.Find(id);
+  if (instance != nullptr && instance->LoseTorqueWriter())
+    Emit(Severity::kWarning, EventKind::kTorqueWriterLost, ErrorCode::kOk, id,
+         "torque writer lost (liveliness lapsed or writer gone): zero torque", wall_now);
+  LeaveBarrier(id, EventKind::kControllerDropped, "its torque writer's liveliness lapsed", wall_now);
+  return protocol::Reply{};
+}
+
+World::Answer World::RegisterController(const std::string& id, double wall_now) {
+  Instance& instance = Require(id);
+  if (!instance.Snapshot().actuated)
+    throw CommandError(ErrorCode::kNotActuated, "id: '" + id + "' has no actuator to control");
+  if (barrier_.Register(id, wall_now))  // again: already registered, nothing changes
+    Emit(Severity::kInfo, EventKind::kControllerRegistered, ErrorCode::kOk, id,
+         "lockstep controller registered (" + std::to_string(barrier_.size()) + " in the barrier)", wall_now);
+  return protocol::Reply{};
+}
+
+World::Answer World::UnregisterController(const std::string& id, double wall_now) {
+  Require(id);
+  if (!barrier_.Registered(id))
+    throw CommandError(ErrorCode::kBadRequest, "id: '" + id + "' has no registered controller");
+  LeaveBarrier(id, EventKind::kControllerUnregistered, "unregistered", wall_now);
+  return protocol::Reply{};
+}
+
+// ---- Plans and other servers (notices) -------------------------------------------------------
 
 void World::Submit(PlanRequest request, Pending pending) {
   const uint64_t ticket = ++next_ticket_;
@@ -260,8 +373,7 @@ void World::Finish(PlanOutcome& outcome, double wall_now) {
       case Pending::Kind::kParams: {
         Instance& instance = Require(p.id);
         instance.ApplyParams(std::move(p.model), std::move(outcome.plan), sim_time_);
-        Publish(instance);
-        Emit(Severity::kInfo, EventKind::kParamsChanged, ErrorCode::kOk, p.id, Describe(p.asked), wall_now);
+        ParamsChanged(instance, p.asked, wall_now);
         break;
       }
     }
@@ -277,115 +389,43 @@ void World::Finish(PlanOutcome& outcome, double wall_now) {
 void World::Release(const std::string& id, double wall_now) {
   const auto it = waiting_.find(id);
   if (it == waiting_.end()) return;
-  std::deque<Envelope> queue = std::move(it->second);
+  std::deque<Waiting> queue = std::move(it->second);
   waiting_.erase(it);
   while (!queue.empty()) {
-    const Envelope next = std::move(queue.front());
+    const Waiting next = std::move(queue.front());
     queue.pop_front();
-    Handle(next, wall_now);
+    Handle(next.command, next.origin, wall_now);
     const auto again = waiting_.find(id);
     if (again != waiting_.end()) {  // it started a plan of its own: the rest waits behind that
-      for (auto& e : queue) again->second.push_back(std::move(e));
+      for (auto& w : queue) again->second.push_back(std::move(w));
       return;
     }
   }
 }
 
-void World::Handle(const Envelope& envelope, double wall_now) {
-  if (const auto* done = std::get_if<PlanDone>(&envelope.command)) {
-    if (done->outcome != nullptr) Finish(*done->outcome, wall_now);
-    return;
+void World::Foreign(const CatalogueEntry& entry, double wall_now) {
+  if (!foreign_.Learn(entry)) return;
+  Instance* mine = fleet_.Find(entry.id);
+  if (mine == nullptr) return;
+  // A race: both servers spawned the id before either saw the other's entry.
+  switch (SettleRace(config_.name, entry.server)) {
+    case RaceVerdict::kKeep:
+      Publish(*mine);  // restate it so the catalogue's newest entry is ours
+      return;
+    case RaceVerdict::kWithdraw:
+      LeaveBarrier(entry.id, EventKind::kControllerUnregistered,
+                   "instance withdrawn (kept by '" + entry.server + "')", wall_now);
+      fleet_.Remove(entry.id);
+      transport_.WithdrawInstance(entry.id);
+      Emit(Severity::kWarning, EventKind::kKilled, ErrorCode::kDuplicateId, entry.id,
+           "also spawned on server '" + entry.server +
+               "' at the same moment; the server whose name sorts first keeps it",
+           wall_now);
+      return;
   }
-  if (const auto* entry = std::get_if<CatalogueEntry>(&envelope.command)) {
-    Foreign(*entry, wall_now);
-    return;
-  }
-  if (ForeignTopicCommand(envelope)) return;
-  const std::string target = std::visit(TargetOf{}, envelope.command);
-  if (const auto it = waiting_.find(target); !target.empty() && it != waiting_.end()) {
-    if (it->second.size() < kMaxWaiting) {
-      it->second.push_back(envelope);
-    } else {
-      Reject(envelope.origin, target,
-             {ErrorCode::kBadRequest, "id: '" + target + "' has " + std::to_string(kMaxWaiting) +
-                                          " commands waiting behind its plan; try again when it is done"},
-             wall_now);
-    }
-    return;
-  }
-  std::optional<protocol::Reply> reply;
-  try {
-    reply = Apply(envelope, wall_now);
-  } catch (const CommandError& e) {
-    Reject(envelope.origin, target, Result{e.code(), e.what()}, wall_now);
-    return;
-  } catch (const std::exception& e) {
-    Reject(envelope.origin, target, Result{ErrorCode::kInternal, std::string("unexpected: ") + e.what()}, wall_now);
-    return;
-  }
-  if (reply && envelope.origin) Reply(*envelope.origin, std::move(*reply));
 }
 
-std::optional<protocol::Reply> World::Apply(const Envelope& envelope, double wall_now) {
-  protocol::Reply reply;
-  const Command& command = envelope.command;
-  if (const auto* c = std::get_if<SpawnCommand>(&command)) {
-    return Spawn(c->spec, envelope.origin, wall_now, /*in_place=*/false);
-  } else if (const auto* c = std::get_if<KillCommand>(&command)) {
-    Require(c->id);
-    LeaveBarrier(c->id, EventKind::kControllerUnregistered, "instance killed", wall_now);
-    fleet_.Remove(c->id);
-    transport_.RemoveInstance(c->id);
-    Emit(Severity::kInfo, EventKind::kKilled, ErrorCode::kOk, c->id, "killed", wall_now);
-  } else if (const auto* c = std::get_if<ResetCommand>(&command)) {
-    Instance& instance = Require(c->id);
-    instance.Reset(c->init, sim_time_);
-    Publish(instance);
-    Emit(Severity::kInfo, EventKind::kReset, ErrorCode::kOk, c->id, "reset (" + Describe(c->init) + ")", wall_now);
-  } else if (const auto* c = std::get_if<SetParamsCommand>(&command)) {
-    return SetParams(Require(c->id), c->params, envelope.origin, wall_now);
-  } else if (std::holds_alternative<ListCommand>(command)) {
-    reply.ids = fleet_.Ids();
-  } else if (const auto* c = std::get_if<TorqueCommand>(&command)) {
-    Instance& instance = Require(c->id);
-    // Before the checks: a rejected torque still answers (barrier.h), so a fleet in lockstep does
-    // not stall on one bad value; the instance keeps its torque and the rejection is an event.
-    barrier_.Answer(c->id, c->answers, tick_, wall_now);
-    const ControlMode before = instance.mode();
-    if (instance.CommandTorque(c->tau, c->source, wall_now))
-      Emit(Severity::kInfo, EventKind::kGoalCancelled, ErrorCode::kOk, c->id,
-           std::string("torque command took over from the ") + protocol::ToString(before) + " controller", wall_now);
-    if (before != instance.mode()) PublishEntry(instance);
-  } else if (const auto* c = std::get_if<GoalCommand>(&command)) {
-    Instance& instance = Require(c->id);
-    auto done = SetGoal(instance, c->goal, envelope.origin);
-    if (done) GoalSet(instance, wall_now);
-    return done;
-  } else if (const auto* c = std::get_if<TorqueWriterLost>(&command)) {
-    Instance* instance = fleet_.Find(c->id);
-    if (instance != nullptr && instance->LoseTorqueWriter())
-      Emit(Severity::kWarning, EventKind::kTorqueWriterLost, ErrorCode::kOk, c->id,
-           "torque writer lost (liveliness lapsed or writer gone): zero torque", wall_now);
-    LeaveBarrier(c->id, EventKind::kControllerDropped, "its torque writer's liveliness lapsed", wall_now);
-  } else if (const auto* c = std::get_if<RegisterControllerCommand>(&command)) {
-    Instance& instance = Require(c->id);
-    if (!instance.Snapshot().actuated)
-      throw CommandError(ErrorCode::kNotActuated, "id: '" + c->id + "' has no actuator to control");
-    if (barrier_.Register(c->id, wall_now))  // again: already registered, nothing changes
-      Emit(Severity::kInfo, EventKind::kControllerRegistered, ErrorCode::kOk, c->id,
-           "lockstep controller registered (" + std::to_string(barrier_.size()) + " in the barrier)", wall_now);
-  } else if (const auto* c = std::get_if<UnregisterControllerCommand>(&command)) {
-    Require(c->id);
-    if (!barrier_.Registered(c->id))
-      throw CommandError(ErrorCode::kBadRequest, "id: '" + c->id + "' has no registered controller");
-    LeaveBarrier(c->id, EventKind::kControllerUnregistered, "unregistered", wall_now);
-  } else if (const auto* c = std::get_if<InvalidCommand>(&command)) {
-    throw CommandError(c->code, c->message);
-  } else {
-    throw CommandError(ErrorCode::kBadRequest, "world control is not a fleet command");
-  }
-  return reply;
-}
+// ---- Time ------------------------------------------------------------------------------------
 
 void World::Tick(double dt, double wall_now) {
   const double t_to = sim_time_ + dt;

@@ -12,7 +12,8 @@ namespace {
 using wire::CopyBounded;
 
 // A request as the core executes it: spawn with the core's InstanceSpec, torque with its source;
-// every other request is a core command as it is.
+// every other request is a core command as it is, and lands in its kind (commands.h) by type: a
+// request with no core command, or one in two kinds, does not compile.
 Command ToCommand(protocol::Request request) {
   return std::visit(protocol::Overloaded{
                         [](protocol::SpawnRequest&& r) -> Command {

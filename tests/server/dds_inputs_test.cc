@@ -71,13 +71,17 @@ TEST(DdsInputs, AnExceptionForOneSampleBecomesATypedErrorAndReadingGoesOn) {
   }
   ASSERT_TRUE(posted.WaitFor(2, 5s));
   std::lock_guard<std::mutex> lock(posted.mu);
-  const auto* error = std::get_if<InvalidCommand>(&posted.envelopes[0].command);
+  const auto* notice = std::get_if<Notice>(&posted.envelopes[0].command);
+  ASSERT_NE(notice, nullptr);
+  const auto* error = std::get_if<InvalidCommand>(notice);
   ASSERT_NE(error, nullptr);
   EXPECT_EQ(error->code, ErrorCode::kInternal);
   EXPECT_NE(error->message.find("no memory for this one"), std::string::npos) << error->message;
   ASSERT_TRUE(posted.envelopes[0].origin);
   EXPECT_EQ(posted.envelopes[0].origin->seq, 1u);  // replied to the request that failed
-  EXPECT_TRUE(std::holds_alternative<ListCommand>(posted.envelopes[1].command));
+  const auto* fleet = std::get_if<FleetCommand>(&posted.envelopes[1].command);
+  ASSERT_NE(fleet, nullptr);
+  EXPECT_TRUE(std::holds_alternative<ListCommand>(*fleet));
   EXPECT_EQ(posted.envelopes[1].origin->seq, 2u);
 }
 

@@ -34,15 +34,15 @@ class LockstepWorld : public ::testing::Test {
     s.model = model;
     return s;
   }
-  protocol::Reply Request(Command command) {
+  protocol::Reply Request(FleetCommand command) {
     RequestOrigin origin;
     origin.seq = ++seq_;
-    world_.Handle({std::move(command), origin}, wall_);
+    world_.Handle(std::move(command), origin, wall_);
     EXPECT_FALSE(transport_.replies.empty());
     return transport_.replies.back().data;
   }
   void Answer(const std::string& id, double tau, uint64_t answers) {
-    world_.Handle({TorqueCommand{id, tau, TorqueSource::kTopic, answers}, std::nullopt}, wall_);
+    world_.Handle(TorqueCommand{id, tau, TorqueSource::kTopic, answers}, std::nullopt, wall_);
   }
   size_t Events(EventKind kind) const { return transport_.EventsOf(kind).size(); }
 
@@ -92,7 +92,7 @@ TEST_F(LockstepWorld, KillLostWriterAndTimeoutTakeAControllerOut) {
   world_.Tick(kDt, wall_ += kDt);
   Request(KillCommand{"a"});
   EXPECT_EQ(Events(EventKind::kControllerUnregistered), 1u);
-  world_.Handle({TorqueWriterLost{"b"}, std::nullopt}, wall_);
+  world_.Handle(TorqueWriterLost{"b"}, std::nullopt, wall_);
   EXPECT_EQ(Events(EventKind::kControllerDropped), 1u);
   EXPECT_EQ(world_.fleet().Find("b")->held_torque(), 0.0);  // the fail-safe as before
   EXPECT_TRUE(world_.BarrierComplete());
@@ -122,9 +122,9 @@ TEST(LockstepWorldDecimated, RegisteredInstancesPublishEveryTick) {
     InstanceSpec spec;
     spec.id = id;
     spec.model = "viscous";
-    world.Handle({SpawnCommand{spec}, RequestOrigin{}}, 0.0);
+    world.Handle(SpawnCommand{spec}, RequestOrigin{}, 0.0);
   }
-  world.Handle({RegisterControllerCommand{"a"}, RequestOrigin{}}, 0.0);
+  world.Handle(RegisterControllerCommand{"a"}, RequestOrigin{}, 0.0);
   const size_t a0 = transport.StatesOf("a").size(), b0 = transport.StatesOf("b").size();
   for (int k = 0; k < 10; ++k) world.Tick(kDt, 0.01 * k);
   EXPECT_EQ(transport.StatesOf("a").size(), a0 + 10);

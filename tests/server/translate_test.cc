@@ -1,4 +1,5 @@
-// The DDS adapter's translation of requests into core commands (no DDS entities: plain samples).
+// The DDS adapter's translation of requests and samples into core commands (no DDS entities:
+// plain samples).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -7,6 +8,12 @@
 
 namespace sleigh::server::dds {
 namespace {
+
+// The InvalidCommand an envelope carries, or nullptr.
+const InvalidCommand* InvalidOf(const Envelope& e) {
+  const auto* notice = std::get_if<Notice>(&e.command);
+  return notice == nullptr ? nullptr : std::get_if<InvalidCommand>(notice);
+}
 
 // A name given twice in a spawn's init is a BAD_REQUEST whose message says which list.
 TEST(Translate, DuplicateNamesSayWhichList) {
@@ -21,7 +28,7 @@ TEST(Translate, DuplicateNamesSayWhichList) {
   Envelope e = FromWire(r);
   ASSERT_TRUE(e.origin);
   EXPECT_EQ(e.origin->seq, 3u);
-  const auto* invalid = std::get_if<InvalidCommand>(&e.command);
+  const auto* invalid = InvalidOf(e);
   ASSERT_NE(invalid, nullptr);
   EXPECT_EQ(invalid->code, ErrorCode::kBadRequest);
   EXPECT_EQ(invalid->message, "init.u: given twice");
@@ -29,13 +36,54 @@ TEST(Translate, DuplicateNamesSayWhichList) {
   r.body._u.spawn.init = {};
   r.body._u.spawn.params = {2, 2, twice, false};
   e = FromWire(r);
-  ASSERT_NE(std::get_if<InvalidCommand>(&e.command), nullptr);
-  EXPECT_EQ(std::get<InvalidCommand>(e.command).message, "params.u: given twice");
+  ASSERT_NE(InvalidOf(e), nullptr);
+  EXPECT_EQ(InvalidOf(e)->message, "params.u: given twice");
 
   r.body._d = sleigh_OP_SET_PARAMS;
   r.body._u.set_params = {};
   r.body._u.set_params.params = {2, 2, twice, false};
-  EXPECT_EQ(std::get<InvalidCommand>(FromWire(r).command).message, "params.u: given twice");
+  e = FromWire(r);
+  ASSERT_NE(InvalidOf(e), nullptr);
+  EXPECT_EQ(InvalidOf(e)->message, "params.u: given twice");
+}
+
+// Every request lands in its kind: world control for the loop, everything else for the world's
+// fleet handlers (nothing a valid request becomes is a notice). A torque request is held
+// (source kRequest); a sample of sleigh/torque is streamed and carries the state it answers.
+TEST(Translate, EveryRequestBecomesACommandOfItsKind) {
+  for (int op = 0; op < static_cast<int>(protocol::kOpCount); ++op) {
+    sleigh_Request r{};
+    r.body._d = static_cast<decltype(r.body._d)>(op);
+    const Envelope e = FromWire(r);
+    const bool control = op == sleigh_OP_PAUSE || op == sleigh_OP_RESUME || op == sleigh_OP_STEP ||
+                         op == sleigh_OP_SET_RATE;
+    EXPECT_EQ(std::holds_alternative<WorldControl>(e.command), control) << op;
+    EXPECT_EQ(std::holds_alternative<FleetCommand>(e.command), !control) << op;
+    ASSERT_TRUE(e.origin) << op;
+    EXPECT_EQ(static_cast<int>(e.origin->op), op);
+  }
+  sleigh_Request r{};
+  r.body._d = sleigh_OP_TORQUE;
+  std::strcpy(r.body._u.torque.id, "v1");
+  r.body._u.torque.tau = 0.25;
+  const Envelope request = FromWire(r);
+  const auto* held = std::get_if<TorqueCommand>(&std::get<FleetCommand>(request.command));
+  ASSERT_NE(held, nullptr);
+  EXPECT_EQ(held->id, "v1");
+  EXPECT_EQ(held->tau, 0.25);
+  EXPECT_EQ(held->source, TorqueSource::kRequest);
+
+  sleigh_TorqueCommand sample{};
+  std::strcpy(sample.id, "v1");
+  sample.tau = -0.5;
+  sample.answers = 42;
+  const Envelope streamed = FromWire(sample);
+  EXPECT_FALSE(streamed.origin);
+  const auto* topic = std::get_if<TorqueCommand>(&std::get<FleetCommand>(streamed.command));
+  ASSERT_NE(topic, nullptr);
+  EXPECT_EQ(topic->tau, -0.5);
+  EXPECT_EQ(topic->source, TorqueSource::kTopic);
+  EXPECT_EQ(topic->answers, 42u);
 }
 
 }  // namespace

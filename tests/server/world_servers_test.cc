@@ -26,16 +26,16 @@ class WorldServersTest : public ::testing::Test {
     c.name = name;
     return c;
   }
-  protocol::Reply Request(Command command) {
+  protocol::Reply Request(FleetCommand command) {
     RequestOrigin origin;
     origin.seq = ++seq_;
-    world_.Handle({std::move(command), origin}, 0.0);
+    world_.Handle(std::move(command), origin, 0.0);
     EXPECT_FALSE(transport_.replies.empty());
     return transport_.replies.back().data;
   }
   // What the transport posts for another server's catalogue entry (server "" = gone).
   void Entry(const std::string& id, const std::string& server) {
-    world_.Handle({CatalogueEntry{id, server}, std::nullopt}, 0.0);
+    world_.Handle(CatalogueEntry{id, server}, std::nullopt, 0.0);
   }
 
   ServerConfig config_;
@@ -91,12 +91,12 @@ TEST_F(WorldServersTest, TheOtherServersTorqueAndGoalSamplesAreIgnoredSilently) 
   ASSERT_TRUE(Request(SpawnCommand{Spec("mine")}).ok());
   Entry("theirs", "a");
   const size_t events = transport_.events.size();
-  world_.Handle({TorqueCommand{"theirs", 0.5, TorqueSource::kTopic}, std::nullopt}, 0.0);
-  world_.Handle({GoalCommand{"theirs", control::NoGoal{}}, std::nullopt}, 0.0);
-  world_.Handle({TorqueWriterLost{"theirs"}, std::nullopt}, 0.0);
+  world_.Handle(TorqueCommand{"theirs", 0.5, TorqueSource::kTopic}, std::nullopt, 0.0);
+  world_.Handle(GoalCommand{"theirs", control::NoGoal{}}, std::nullopt, 0.0);
+  world_.Handle(TorqueWriterLost{"theirs"}, std::nullopt, 0.0);
   EXPECT_EQ(transport_.events.size(), events);
   // An id no server holds is still rejected with an event, and a request still gets its reply.
-  world_.Handle({TorqueCommand{"nobody", 0.5, TorqueSource::kTopic}, std::nullopt}, 0.0);
+  world_.Handle(TorqueCommand{"nobody", 0.5, TorqueSource::kTopic}, std::nullopt, 0.0);
   EXPECT_EQ(transport_.events.size(), events + 1);
   EXPECT_EQ(Request(TorqueCommand{"theirs", 0.5, TorqueSource::kRequest}).code, ErrorCode::kUnknownInstance);
 }

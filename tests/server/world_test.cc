@@ -40,7 +40,7 @@ class ManualPlanner : public Planner {
     ASSERT_FALSE(jobs.empty());
     auto [ticket, request] = std::move(jobs.front());
     jobs.pop_front();
-    world.Handle({PlanDone{std::make_shared<PlanOutcome>(RunPlan(ticket, request))}, std::nullopt}, wall_now);
+    world.Handle(PlanDone{std::make_shared<PlanOutcome>(RunPlan(ticket, request))}, std::nullopt, wall_now);
   }
   std::deque<std::pair<uint64_t, PlanRequest>> jobs;
 };
@@ -50,10 +50,10 @@ class WorldTest : public ::testing::Test {
   WorldTest() : world_(config_, transport_) {}
 
   // Handles a command as a request without expecting a reply yet; returns its seq.
-  uint64_t Send(Command command) {
+  uint64_t Send(FleetCommand command) {
     RequestOrigin origin;
     origin.seq = ++seq_;
-    world_.Handle({std::move(command), origin}, wall_);
+    world_.Handle(std::move(command), origin, wall_);
     return seq_;
   }
   // The reply to request `seq`, if there is one.
@@ -64,10 +64,10 @@ class WorldTest : public ::testing::Test {
   }
 
   // Handles a command as a request and returns the reply.
-  protocol::Reply Request(Command command) {
+  protocol::Reply Request(FleetCommand command) {
     RequestOrigin origin;
     origin.seq = ++seq_;
-    world_.Handle({std::move(command), origin}, wall_);
+    world_.Handle(std::move(command), origin, wall_);
     EXPECT_FALSE(transport_.replies.empty());
     EXPECT_EQ(transport_.replies.back().origin.seq, seq_);
     return transport_.replies.back().data;
@@ -163,8 +163,8 @@ TEST_F(WorldTest, BadSpawnsGetTypedErrorsAndChangeNothing) {
 TEST_F(WorldTest, CapacityIsEnforced) {
   config_.capacity = 1;
   World small(config_, transport_);
-  small.Handle({SpawnCommand{Spec("a", "viscous")}, RequestOrigin{}}, 0.0);
-  small.Handle({SpawnCommand{Spec("b", "viscous")}, RequestOrigin{}}, 0.0);
+  small.Handle(SpawnCommand{Spec("a", "viscous")}, RequestOrigin{}, 0.0);
+  small.Handle(SpawnCommand{Spec("b", "viscous")}, RequestOrigin{}, 0.0);
   EXPECT_EQ(transport_.replies.back().data.code, ErrorCode::kCapacity);
   EXPECT_EQ(small.fleet().size(), 1u);
 }
@@ -319,7 +319,7 @@ TEST_F(WorldTest, AFaultStopsOnlyThatInstance) {
 
   FakeTransport alone_transport;
   World alone(config_, alone_transport);
-  alone.Handle({SpawnCommand{good}, std::nullopt}, 0.0);
+  alone.Handle(SpawnCommand{good}, std::nullopt, 0.0);
   for (int i = 0; i < 50; ++i) alone.Tick(kDt, 0.0);
   const Instance* ref = alone.fleet().Find("good");
   for (int i = 0; i < ref->model().nx(); ++i) EXPECT_EQ(StateOf("good")[i], ref->state()[i]) << i;
@@ -352,11 +352,11 @@ TEST_F(WorldTest, CommandTimeoutZeroesTheTorqueOnceWithAnEvent) {
 TEST_F(WorldTest, LosingTheTorqueWriterZeroesTopicTorqueOnly) {
   ASSERT_TRUE(Request(SpawnCommand{Spec("topic", "viscous")}).ok());
   ASSERT_TRUE(Request(SpawnCommand{Spec("request", "viscous")}).ok());
-  world_.Handle({TorqueCommand{"topic", 1.0, TorqueSource::kTopic}, std::nullopt}, wall_);
-  world_.Handle({TorqueCommand{"request", 1.0, TorqueSource::kRequest}, std::nullopt}, wall_);
-  world_.Handle({TorqueWriterLost{"topic"}, std::nullopt}, wall_);
-  world_.Handle({TorqueWriterLost{"request"}, std::nullopt}, wall_);
-  world_.Handle({TorqueWriterLost{"topic"}, std::nullopt}, wall_);  // once is enough
+  world_.Handle(TorqueCommand{"topic", 1.0, TorqueSource::kTopic}, std::nullopt, wall_);
+  world_.Handle(TorqueCommand{"request", 1.0, TorqueSource::kRequest}, std::nullopt, wall_);
+  world_.Handle(TorqueWriterLost{"topic"}, std::nullopt, wall_);
+  world_.Handle(TorqueWriterLost{"request"}, std::nullopt, wall_);
+  world_.Handle(TorqueWriterLost{"topic"}, std::nullopt, wall_);  // once is enough
   EXPECT_EQ(Get("topic").held_torque(), 0.0);
   EXPECT_EQ(Get("request").held_torque(), 1.0);
   const auto lost = transport_.EventsOf(EventKind::kTorqueWriterLost);
@@ -438,7 +438,7 @@ TEST_F(WorldTest, StatesArePublishedEveryDecimationTicks) {
   config_.state_decimation = 5;
   FakeTransport t;
   World w(config_, t);
-  w.Handle({SpawnCommand{Spec("a", "viscous")}, std::nullopt}, 0.0);
+  w.Handle(SpawnCommand{Spec("a", "viscous")}, std::nullopt, 0.0);
   for (int i = 0; i < 20; ++i) w.Tick(kDt, 0.0);
   const auto states = t.StatesOf("a");
   ASSERT_EQ(states.size(), 5u);  // spawn + ticks 5, 10, 15, 20
@@ -609,7 +609,7 @@ bool ValidUtf8(const std::string& s) {
 TEST_F(WorldTest, LongEventTextsAreCutOnACharacterBoundary) {
   std::string message(238, 'a');
   for (int i = 0; i < 20; ++i) message += "\xc3\xa9";  // U+00E9
-  world_.Handle({InvalidCommand{ErrorCode::kBadRequest, message}, std::nullopt}, wall_);
+  world_.Handle(InvalidCommand{ErrorCode::kBadRequest, message}, std::nullopt, wall_);
   const auto rejected = transport_.EventsOf(EventKind::kCommandRejected);
   ASSERT_EQ(rejected.size(), 1u);
   const std::string& text = rejected[0].text;

@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <deque>
 #include <mutex>
+#include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -39,8 +41,15 @@ class ServerLoop {
   double Now() const;
 
  private:
+  // Hands each kind of command to its owner: fleet commands and notices to the world, world
+  // control to Control.
   void Dispatch(const Envelope& envelope, double now);
-  void WorldControl(const Envelope& envelope, double now);
+  // Pause, resume, step, rate: the scheduler's. Replied to with an event, a Clock and a
+  // ServerInfo; a step when its last tick has run.
+  void Control(const WorldControl& control, const std::optional<RequestOrigin>& origin, double now);
+  // Each returns what changed (for the event), or nothing when it was rejected or replies later.
+  std::optional<std::string> Step(const StepCommand& c, const std::optional<RequestOrigin>& origin, double now);
+  std::optional<std::string> SetRate(const SetRateCommand& c, const std::optional<RequestOrigin>& origin, double now);
   // When the next tick may start: the scheduler's time, except that a gated (lockstep) tick also
   // needs its barrier complete and no plan in flight; +inf until then.
   double TickDueAt() const;

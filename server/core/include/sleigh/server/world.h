@@ -2,6 +2,30 @@
 // typed results, advances every instance one tick, and publishes through the Transport.
 // No clocks and no threads here: the caller passes dt and the wall time (ServerLoop in sleighd,
 // the test directly), so the core is deterministic under test.
+//
+// Dispatch. A fleet command goes through one Handle: a topic sample about another server's
+// instance is dropped (foreign_ids.h), a command about an instance whose plan is in flight
+// waits behind it, and every other command is visited once, by type, to its
+// handler (an exhaustive overload set: a command kind without a handler does not compile).
+// A handler returns the reply or throws CommandError; Handle is the one place that replies and
+// turns an error into a rejection, so a rejected command changes nothing, gets an
+// EV_COMMAND_REJECTED event and, for a request, a reply with the error code. Notices (a finished
+// plan, another server's catalogue entry, an untranslatable request) have their own Handle.
+// World control is the loop's and has no way in here.
+//
+// Planning. A spawn with a goal, a goal and a parameter change of an instance with a goal need a
+// controller built by MakePlan. Without a Planner (the default: tests, config checks) the world
+// plans in place. With one (sleighd: a thread), it submits the PlanRequest and goes on: the
+// instance keeps stepping in its previous mode (a spawn is not in the fleet yet, its id is
+// reserved), and the command is applied and replied to when its PlanDone comes back, at the
+// simulated time of that moment (the goal's forcing phase counts from the request). Later
+// commands for that instance (or id) wait behind the plan and are applied after it, in their
+// order; other instances and world control are not held up.
+//
+// Several servers, one fleet. Ids are unique across the servers of a domain: the transport posts
+// what the catalogue shows of the other servers (CatalogueEntry); a spawn of an id that lives
+// on another server is refused, generated ids skip those ids, a spawn race is settled by the two
+// names, and other servers' samples are ignored (the rules: foreign_ids.h).
 #pragma once
 
 #include <cstdint>
@@ -21,19 +45,6 @@
 
 namespace sleigh::server {
 
-// Planning. A spawn with a goal, a goal and a parameter change of an instance with a goal need a
-// controller built by MakePlan. Without a Planner (the default: tests, config checks) the world
-// plans in place. With one (sleighd: a thread), it submits the PlanRequest and goes on: the
-// instance keeps stepping in its previous mode (a spawn is not in the fleet yet, its id is
-// reserved), and the command is applied and replied to when its PlanDone comes back, at the
-// simulated time of that moment (the goal's forcing phase counts from the request). Later
-// commands for that instance (or id) wait behind the plan and are applied after it, in their
-// order; other instances and world control are not held up.
-//
-// Several servers, one fleet. Ids are unique across the servers of a domain: the transport posts
-// what the catalogue shows of the other servers (CatalogueEntry); a spawn of an id that lives
-// on another server is refused, generated ids skip those ids, a spawn race is settled by the two
-// names, and other servers' samples are ignored (the rules: foreign_ids.h).
 class World {
  public:
   World(const ServerConfig& config, Transport& transport);
@@ -46,11 +57,10 @@ class World {
   // the fleet).
   void SpawnFleet(double wall_now);
 
-  // Fleet commands: spawn, kill, reset, set params, list, torque, goal, torque writer lost,
-  // invalid, and finished plans. A rejected command changes nothing, gets an EV_COMMAND_REJECTED
-  // event and, for a request, a reply with the error code. World control (pause, resume, step,
-  // rate) is the loop's; handed here it is rejected as BAD_REQUEST.
-  void Handle(const Envelope& envelope, double wall_now);
+  // A fleet command; `origin`: where the reply goes (a request), or none (a topic sample).
+  void Handle(const FleetCommand& command, const std::optional<RequestOrigin>& origin, double wall_now);
+  // A notice; `origin` is that of the request an InvalidCommand stands for (replied with its code).
+  void Handle(const Notice& notice, const std::optional<RequestOrigin>& origin, double wall_now);
 
   // Plans submitted and not back yet.
   size_t plans_pending() const { return pending_.size(); }
@@ -101,33 +111,50 @@ class World {
     enum class Kind { kSpawn, kGoal, kParams } kind = Kind::kGoal;
     std::string id;
     std::optional<RequestOrigin> origin;
-    control::Goal goal;                      // spawn, goal: what was planned
-    std::unique_ptr<Instance> staged;        // spawn: validated, not in the fleet yet
-    std::unique_ptr<models::Model> model;    // params: the model of the new parameters
-    models::ParamMap asked;                  // spawn, params: as given (for the event)
+    control::Goal goal;                    // spawn, goal: what was planned
+    std::unique_ptr<Instance> staged;      // spawn: validated, not in the fleet yet
+    std::unique_ptr<models::Model> model;  // params: the model of the new parameters
+    models::ParamMap asked;                // spawn, params: as given (for the event)
+  };
+  // A command that waits behind a plan.
+  struct Waiting {
+    FleetCommand command;
+    std::optional<RequestOrigin> origin;
   };
 
-  // nullopt: the reply comes when the plan is done.
-  std::optional<protocol::Reply> Apply(const Envelope& envelope, double wall_now);
-  std::optional<protocol::Reply> Spawn(const InstanceSpec& spec, const std::optional<RequestOrigin>& origin,
-                                 double wall_now, bool in_place);
-  std::optional<protocol::Reply> SetGoal(Instance& instance, const control::Goal& goal,
-                                   const std::optional<RequestOrigin>& origin);
-  std::optional<protocol::Reply> SetParams(Instance& instance, const models::ParamMap& params,
-                                     const std::optional<RequestOrigin>& origin, double wall_now);
-  // Hands `request` to the planner; `pending` is completed when it returns.
-  void Submit(PlanRequest request, Pending pending);
-  void Finish(PlanOutcome& outcome, double wall_now);
-  // The commands that waited behind the plan of `id`, in order.
-  void Release(const std::string& id, double wall_now);
+  using Origin = std::optional<RequestOrigin>;
+  // What a handler returns: the reply, or nothing when the reply comes with its plan.
+  using Answer = std::optional<protocol::Reply>;
 
-  protocol::Reply Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked, double wall_now);
-  void GoalSet(Instance& instance, double wall_now);
-  Instance& Require(const std::string& id);
+  // The handler of each fleet command; each throws CommandError and changes nothing when the
+  // command is rejected.
+  Answer Apply(const FleetCommand& command, const Origin& origin, double wall_now);
+  Answer Spawn(const InstanceSpec& spec, const Origin& origin, double wall_now, bool in_place);
+  Answer Kill(const std::string& id, double wall_now);
+  Answer Reset(const ResetCommand& command, double wall_now);
+  Answer SetParams(const SetParamsCommand& command, const Origin& origin, double wall_now);
+  Answer List() const;
+  Answer Torque(const TorqueCommand& command, double wall_now);
+  Answer SetGoal(const GoalCommand& command, const Origin& origin, double wall_now);
+  Answer WriterLost(const std::string& id, double wall_now);
+  Answer RegisterController(const std::string& id, double wall_now);
+  Answer UnregisterController(const std::string& id, double wall_now);
+
+  // Notices.
+  // A plan is back: applies (or rejects) its command, replies, then handles the commands that
+  // waited behind it.
+  void Finish(PlanOutcome& outcome, double wall_now);
   // A catalogue entry of another server; settles a spawn race (foreign_ids.h).
   void Foreign(const CatalogueEntry& entry, double wall_now);
-  // A torque or goal sample (no reply expected) for an instance another server holds.
-  bool ForeignTopicCommand(const Envelope& envelope) const;
+
+  // Hands `request` to the planner; `pending` is completed when it returns.
+  void Submit(PlanRequest request, Pending pending);
+  // The commands that waited behind the plan of `id`, in order.
+  void Release(const std::string& id, double wall_now);
+  protocol::Reply Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked, double wall_now);
+  void GoalSet(Instance& instance, double wall_now);
+  void ParamsChanged(Instance& instance, const models::ParamMap& asked, double wall_now);
+  Instance& Require(const std::string& id);
   void Publish(Instance& instance);  // catalogue entry + current state
   void PublishEntry(const Instance& instance);  // catalogue entry, with this server's name
   // Takes `id` out of the barrier (if registered) with an event of `kind` saying `why`.
@@ -137,14 +164,14 @@ class World {
   Transport& transport_;
   Planner* planner_ = nullptr;
   Fleet fleet_;
-  Barrier barrier_;  // lockstep controllers, by instance
+  Barrier barrier_;     // lockstep controllers, by instance
+  ForeignIds foreign_;  // ids the other servers hold
   uint64_t tick_ = 0;
   double sim_time_ = 0.0;  // [s]
   uint64_t event_seq_ = 0;
   uint64_t next_ticket_ = 0;
-  std::map<uint64_t, Pending> pending_;                   // by ticket
-  std::map<std::string, std::deque<Envelope>> waiting_;  // by id: commands behind its plan
-  ForeignIds foreign_;                                   // ids the other servers hold
+  std::map<uint64_t, Pending> pending_;                 // by ticket
+  std::map<std::string, std::deque<Waiting>> waiting_;  // by id: commands behind its plan
 };
 
 }  // namespace sleigh::server
