@@ -13,6 +13,7 @@ add_library(sleigh_server_core STATIC
   core/world.cc
   core/barrier.cc
   core/foreign_ids.cc
+  core/plan_queue.cc
   core/scheduler.cc
   core/server_loop.cc
 )

@@ -62,15 +62,12 @@ void World::Handle(const FleetCommand& command, const Origin& origin, double wal
   // a sample about another server's instance is that server's business: no event
   if (!origin && subject.sample && foreign_.IgnoresSample(subject.id, fleet_.Find(subject.id) != nullptr)) return;
   // an instance (or reserved id) whose plan is in flight: the command waits behind it, or is refused
-  if (const auto it = waiting_.find(subject.id); !subject.id.empty() && it != waiting_.end()) {
-    if (it->second.size() < kMaxWaiting) {
-      it->second.push_back({command, origin});
-    } else {
+  if (!subject.id.empty() && plans_.Holds(subject.id)) {
+    if (!plans_.Wait(subject.id, {command, origin}))
       Reject(origin, subject.id,
-             {ErrorCode::kBadRequest, "id: '" + subject.id + "' has " + std::to_string(kMaxWaiting) +
+             {ErrorCode::kBadRequest, "id: '" + subject.id + "' has " + std::to_string(PlanQueue::kMaxWaiting) +
                                           " commands waiting behind its plan; try again when it is done"},
              wall_now);
-    }
     return;
   }
   // its handler; the one place that replies and turns an error into a rejection
@@ -174,17 +171,14 @@ Instance& World::Require(const std::string& id) {
 }
 
 World::Answer World::Spawn(const InstanceSpec& spec, const Origin& origin, double wall_now, bool in_place) {
-  size_t spawning = 0;
-  for (const auto& [ticket, p] : pending_) spawning += p.kind == Pending::Kind::kSpawn;
-  if (static_cast<int>(fleet_.size() + spawning) >= config_.capacity)
+  if (static_cast<int>(fleet_.size() + plans_.spawning()) >= config_.capacity)
     throw CommandError(ErrorCode::kCapacity,
                        "the fleet is full (capacity " + std::to_string(config_.capacity) + ")");
   std::string id = spec.id;
   if (id.empty()) {
     // "<model>-<n>": the smallest n free in the fleet, not reserved by a spawn being planned and
     // not held by another server.
-    for (size_t n = 1; id.empty() || fleet_.Find(id) != nullptr || waiting_.count(id) > 0 || foreign_.Holds(id);
-         ++n)
+    for (size_t n = 1; id.empty() || fleet_.Find(id) != nullptr || plans_.Holds(id) || foreign_.Holds(id); ++n)
       id = spec.model + "-" + std::to_string(n);
   }
   ValidateId(id);
@@ -341,17 +335,14 @@ World::Answer World::UnregisterController(const std::string& id, double wall_now
 // ---- Plans and other servers (notices) -------------------------------------------------------
 
 void World::Submit(PlanRequest request, Pending pending) {
-  const uint64_t ticket = ++next_ticket_;
-  waiting_[pending.id];  // later commands for this id wait behind the plan
-  pending_.emplace(ticket, std::move(pending));
+  const uint64_t ticket = plans_.Start(std::move(pending));
   planner_->Submit(ticket, std::move(request));
 }
 
 void World::Finish(PlanOutcome& outcome, double wall_now) {
-  const auto it = pending_.find(outcome.ticket);
-  if (it == pending_.end()) return;  // not ours
-  Pending p = std::move(it->second);
-  pending_.erase(it);
+  std::optional<Pending> finished = plans_.Finish(outcome.ticket);
+  if (!finished) return;  // not ours
+  Pending& p = *finished;
   try {
     if (!outcome.result.ok()) throw CommandError(outcome.result.code, outcome.result.message);
     protocol::Reply reply;
@@ -383,24 +374,9 @@ void World::Finish(PlanOutcome& outcome, double wall_now) {
   } catch (const std::exception& e) {
     Reject(p.origin, p.id, Result{ErrorCode::kInternal, std::string("unexpected: ") + e.what()}, wall_now);
   }
-  Release(p.id, wall_now);
-}
-
-void World::Release(const std::string& id, double wall_now) {
-  const auto it = waiting_.find(id);
-  if (it == waiting_.end()) return;
-  std::deque<Waiting> queue = std::move(it->second);
-  waiting_.erase(it);
-  while (!queue.empty()) {
-    const Waiting next = std::move(queue.front());
-    queue.pop_front();
-    Handle(next.command, next.origin, wall_now);
-    const auto again = waiting_.find(id);
-    if (again != waiting_.end()) {  // it started a plan of its own: the rest waits behind that
-      for (auto& w : queue) again->second.push_back(std::move(w));
-      return;
-    }
-  }
+  // The commands that waited behind the plan, in their order (a new plan holds the rest).
+  while (std::optional<PlanQueue::Waiting> next = plans_.NextReleased(p.id))
+    Handle(next->command, next->origin, wall_now);
 }
 
 void World::Foreign(const CatalogueEntry& entry, double wall_now) {

@@ -491,6 +491,33 @@ TEST_F(WorldTest, APlannedGoalAppliesWhenItsPlanIsBackAndLaterCommandsWait) {
   EXPECT_LT(transport_.EventsOf(EventKind::kGoalSet)[0].seq, transport_.EventsOf(EventKind::kGoalCancelled)[0].seq);
 }
 
+// At most PlanQueue::kMaxWaiting commands wait behind one plan: the next is refused with
+// BAD_REQUEST (and an event) and changes nothing; those that waited apply in their order.
+TEST_F(WorldTest, AFloodBehindAPlanIsRefusedBeyondTheBound) {
+  ManualPlanner planner;
+  world_.SetPlanner(&planner);
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).ok());
+  const uint64_t goal = Send(GoalCommand{"a", control::PeriodicGoal{{2.0, 1.0}}});
+  for (size_t k = 1; k <= PlanQueue::kMaxWaiting; ++k)  // a streamed torque per sample: 0.001, ..., 1.024 N m
+    world_.Handle(TorqueCommand{"a", 0.001 * static_cast<double>(k), TorqueSource::kTopic}, std::nullopt, wall_);
+  EXPECT_EQ(world_.plans().waiting("a"), PlanQueue::kMaxWaiting);
+  EXPECT_TRUE(transport_.EventsOf(EventKind::kCommandRejected).empty());
+  const protocol::Reply refused = Request(TorqueCommand{"a", 5.0, TorqueSource::kRequest});
+  EXPECT_EQ(refused.code, ErrorCode::kBadRequest);
+  EXPECT_NE(refused.message.find("1024 commands waiting behind its plan"), std::string::npos) << refused.message;
+  ASSERT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 1u);
+  EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected)[0].id, "a");
+  EXPECT_EQ(world_.plans().waiting("a"), PlanQueue::kMaxWaiting);
+
+  planner.FinishOne(world_, wall_);
+  ASSERT_TRUE(ReplyTo(goal));
+  EXPECT_TRUE(ReplyTo(goal)->ok());
+  EXPECT_EQ(world_.plans().waiting("a"), 0u);
+  EXPECT_EQ(Get("a").mode(), ControlMode::kExternal);
+  EXPECT_EQ(Get("a").held_torque(), 0.001 * static_cast<double>(PlanQueue::kMaxWaiting));  // the last one, not 5
+  EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 1u);
+}
+
 // A spawn with a goal enters the fleet when its plan is back; its id is reserved meanwhile (a
 // second spawn of it waits and then is a duplicate; generated ids skip it).
 TEST_F(WorldTest, APlannedSpawnReservesItsId) {

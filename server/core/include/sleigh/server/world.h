@@ -5,7 +5,7 @@
 //
 // Dispatch. A fleet command goes through one Handle: a topic sample about another server's
 // instance is dropped (foreign_ids.h), a command about an instance whose plan is in flight
-// waits behind it, and every other command is visited once, by type, to its
+// waits behind it (plan_queue.h), and every other command is visited once, by type, to its
 // handler (an exhaustive overload set: a command kind without a handler does not compile).
 // A handler returns the reply or throws CommandError; Handle is the one place that replies and
 // turns an error into a rejection, so a rejected command changes nothing, gets an
@@ -20,7 +20,7 @@
 // reserved), and the command is applied and replied to when its PlanDone comes back, at the
 // simulated time of that moment (the goal's forcing phase counts from the request). Later
 // commands for that instance (or id) wait behind the plan and are applied after it, in their
-// order; other instances and world control are not held up.
+// order; other instances and world control are not held up (the rules: plan_queue.h).
 //
 // Several servers, one fleet. Ids are unique across the servers of a domain: the transport posts
 // what the catalogue shows of the other servers (CatalogueEntry); a spawn of an id that lives
@@ -29,8 +29,6 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -40,6 +38,7 @@
 #include "sleigh/server/config.h"
 #include "sleigh/server/fleet.h"
 #include "sleigh/server/foreign_ids.h"
+#include "sleigh/server/plan_queue.h"
 #include "sleigh/server/planner.h"
 #include "sleigh/server/transport.h"
 
@@ -63,7 +62,7 @@ class World {
   void Handle(const Notice& notice, const std::optional<RequestOrigin>& origin, double wall_now);
 
   // Plans submitted and not back yet.
-  size_t plans_pending() const { return pending_.size(); }
+  size_t plans_pending() const { return plans_.pending(); }
 
   // One tick: the command watchdogs, then every running instance advances from sim_time() to
   // sim_time() + dt [s] (in fleet order; a fault stops only that instance), then states,
@@ -99,30 +98,13 @@ class World {
   const Fleet& fleet() const { return fleet_; }
   // Instances of the other servers.
   const ForeignIds& foreign() const { return foreign_; }
+  const PlanQueue& plans() const { return plans_; }
   const ServerConfig& config() const { return config_; }
   Transport& transport() { return transport_; }
 
-  // Commands that may wait behind one instance's plan, at most (a flood is refused).
-  static constexpr size_t kMaxWaiting = 1024;
-
  private:
-  // A command waiting for its plan.
-  struct Pending {
-    enum class Kind { kSpawn, kGoal, kParams } kind = Kind::kGoal;
-    std::string id;
-    std::optional<RequestOrigin> origin;
-    control::Goal goal;                    // spawn, goal: what was planned
-    std::unique_ptr<Instance> staged;      // spawn: validated, not in the fleet yet
-    std::unique_ptr<models::Model> model;  // params: the model of the new parameters
-    models::ParamMap asked;                // spawn, params: as given (for the event)
-  };
-  // A command that waits behind a plan.
-  struct Waiting {
-    FleetCommand command;
-    std::optional<RequestOrigin> origin;
-  };
-
   using Origin = std::optional<RequestOrigin>;
+  using Pending = PlanQueue::Pending;  // a command whose plan is being made
   // What a handler returns: the reply, or nothing when the reply comes with its plan.
   using Answer = std::optional<protocol::Reply>;
 
@@ -149,8 +131,6 @@ class World {
 
   // Hands `request` to the planner; `pending` is completed when it returns.
   void Submit(PlanRequest request, Pending pending);
-  // The commands that waited behind the plan of `id`, in order.
-  void Release(const std::string& id, double wall_now);
   protocol::Reply Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked, double wall_now);
   void GoalSet(Instance& instance, double wall_now);
   void ParamsChanged(Instance& instance, const models::ParamMap& asked, double wall_now);
@@ -165,13 +145,11 @@ class World {
   Planner* planner_ = nullptr;
   Fleet fleet_;
   Barrier barrier_;     // lockstep controllers, by instance
+  PlanQueue plans_;     // plans in flight, commands waiting behind them
   ForeignIds foreign_;  // ids the other servers hold
   uint64_t tick_ = 0;
   double sim_time_ = 0.0;  // [s]
   uint64_t event_seq_ = 0;
-  uint64_t next_ticket_ = 0;
-  std::map<uint64_t, Pending> pending_;                 // by ticket
-  std::map<std::string, std::deque<Waiting>> waiting_;  // by id: commands behind its plan
 };
 
 }  // namespace sleigh::server
