@@ -69,6 +69,7 @@ sleigh_add_test(control_test
     control/surrogate_fit_test.cc
     control/shooting_test.cc
     control/well_switch_test.cc
+    control/restart_test.cc
   LIBS sleigh::models
   LABELS control)
 

@@ -64,6 +64,10 @@ class OpenLoopController final : public Controller {
     s.tau0 = torque_.tau0;
     return s;
   }
+  // No state and no phase of its own: the torque is a function of t alone.
+  std::unique_ptr<Controller> Restart(double) const override {
+    return std::make_unique<OpenLoopController>(kind_, torque_);
+  }
 
  private:
   std::string kind_;

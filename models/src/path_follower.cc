@@ -133,6 +133,10 @@ bool PathFollower::Update(double t, const double* x) {
   return changed;
 }
 
+std::unique_ptr<Controller> PathFollower::Restart(double t) const {
+  return std::make_unique<PathFollower>(p_, goal_, t, options_);
+}
+
 ControllerStatus PathFollower::Status() const {
   ControllerStatus s;
   s.kind = "path";

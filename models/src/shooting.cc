@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "sleigh/sim/newton.h"
 
@@ -183,16 +184,32 @@ ShootingSpeedPlan SolveSpeedByShooting(const models::Model& model, double speed,
   return plan;
 }
 
-ShootingSpeedController::ShootingSpeedController(const models::Model& model,
-                                                 const SpeedHeadingGoal& goal, double t0,
-                                                 OuterLoop loop)
-    : goal_(goal), t0_(t0), loop_(loop), meter_(t0, 2.0 * kPi / goal.Omega) {
+namespace {
+
+ShootingSpeedPlan PlanSpeed(const models::Model& model, const SpeedHeadingGoal& goal) {
   if (IsSet(goal.heading))
     throw models::ParameterError("heading", "heading control is available for the viscous sleigh only; "
                                             "give a speed alone for model '" + model.info().id + "'");
-  plan_ = SolveSpeedByShooting(model, goal.speed, goal.Omega);
-  if (!plan_.report.converged) throw models::ParameterError("speed", plan_.report.message);
-  A_ = plan_.A;
+  ShootingSpeedPlan plan = SolveSpeedByShooting(model, goal.speed, goal.Omega);
+  if (!plan.report.converged) throw models::ParameterError("speed", plan.report.message);
+  return plan;
+}
+
+}  // namespace
+
+ShootingSpeedController::ShootingSpeedController(const models::Model& model,
+                                                 const SpeedHeadingGoal& goal, double t0,
+                                                 OuterLoop loop)
+    : ShootingSpeedController(goal, t0, loop, PlanSpeed(model, goal)) {}
+
+ShootingSpeedController::ShootingSpeedController(const SpeedHeadingGoal& goal, double t0,
+                                                 OuterLoop loop, ShootingSpeedPlan plan)
+    : goal_(goal), t0_(t0), loop_(loop), plan_(std::move(plan)), A_(plan_.A),
+      meter_(t0, 2.0 * kPi / goal.Omega) {}
+
+std::unique_ptr<Controller> ShootingSpeedController::Restart(double) const {
+  // The constructor is private: no make_unique.
+  return std::unique_ptr<Controller>(new ShootingSpeedController(goal_, t0_, loop_, plan_));
 }
 
 double ShootingSpeedController::Torque(double t, const double*) const {

@@ -91,6 +91,10 @@ bool SpeedHeadingController::Update(double t, const double* x) {
   return changed;
 }
 
+std::unique_ptr<Controller> SpeedHeadingController::Restart(double t) const {
+  return std::make_unique<SpeedHeadingController>(p_, goal_, t, loop_);
+}
+
 ControllerStatus SpeedHeadingController::Status() const {
   ControllerStatus s;
   s.kind = "speed_heading";

@@ -23,6 +23,10 @@ bool WellSwitchController::Update(double t, const double* x) {
   return true;
 }
 
+std::unique_ptr<Controller> WellSwitchController::Restart(double t) const {
+  return std::make_unique<WellSwitchController>(wells_, goal_, t);
+}
+
 ControllerStatus WellSwitchController::Status() const {
   ControllerStatus s;
   s.kind = "well";

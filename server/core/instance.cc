@@ -99,11 +99,8 @@ void Instance::RequireNotFaulted() const {
 void Instance::InstallController(Plan plan) {
   // The old controller goes before the model it was built on.
   controller_.reset();
-  shooting_as_planned_.reset();
   controller_model_ = std::move(plan.model);
   controller_ = std::move(plan.controller);
-  if (const auto* shooting = dynamic_cast<const control::ShootingSpeedController*>(controller_.get()))
-    shooting_as_planned_ = std::make_unique<control::ShootingSpeedController>(*shooting);
   saturated_ = false;
   saturation_reported_ = false;
 }
@@ -165,22 +162,13 @@ void Instance::Reset(const models::ParamMap& init, double t) {
   } catch (const ParameterError& e) {
     throw FieldError(ErrorCode::kInvalidState, "init.", e);
   }
+  // A shooting plan as planned, the cheap controllers made again at t (Controller::Restart). The
+  // model they were planned on has the instance's parameters and stays.
   std::unique_ptr<control::Controller> restarted;
-  if (shooting_as_planned_ != nullptr) {
-    restarted = std::make_unique<control::ShootingSpeedController>(*shooting_as_planned_);
-  } else if (!std::holds_alternative<control::NoGoal>(goal_)) {
-    // Not a shooting plan: harmonic balance (< 1 ms), open loop or well switching; re-made at
-    // t, on the instance's own model, as at spawn.
-    PlanRequest r;
-    r.model = model_id_;
-    r.params = params_;
-    r.goal = goal_;
-    r.t0 = t;
-    r.torque_limit = torque_limit_;
-    Plan plan = MakePlan(r);
-    restarted = std::move(plan.controller);
-    controller_.reset();
-    controller_model_ = std::move(plan.model);
+  try {
+    if (controller_ != nullptr) restarted = controller_->Restart(t);
+  } catch (const ParameterError& e) {
+    throw FieldError(ErrorCode::kInvalidGoal, "goal.", e);
   }
   integrator_->Reset(t, x0);
   controller_ = std::move(restarted);

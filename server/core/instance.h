@@ -32,7 +32,6 @@
 #include "config.h"
 #include "planner.h"
 #include "sleigh/control/controller.h"
-#include "sleigh/control/shooting.h"
 #include "sleigh/models/model.h"
 #include "sleigh/sim/integrator.h"
 #include "types.h"
@@ -119,8 +118,7 @@ class Instance {
  private:
   double TorqueAt(double t, const double* x) const;
   void RequireNotFaulted() const;
-  // Takes over a plan's controller (and the model it was built on); keeps a copy of a shooting
-  // controller for Reset.
+  // Takes over a plan's controller (and the model it was built on).
   void InstallController(Plan plan);
 
   std::string id_;
@@ -132,7 +130,6 @@ class Instance {
   std::unique_ptr<models::Model> controller_model_;  // the model the controller was planned on
   std::unique_ptr<sim::Integrator> integrator_;
   std::unique_ptr<control::Controller> controller_;
-  std::unique_ptr<control::ShootingSpeedController> shooting_as_planned_;  // for Reset
   control::Goal goal_;
   ControlMode mode_ = ControlMode::kNone;
   InstanceStatus status_ = InstanceStatus::kRunning;

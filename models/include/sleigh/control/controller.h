@@ -8,6 +8,21 @@
 //    integral terms, pursuit goal point, switching). It returns true when the torque law changed
 //    discontinuously, so the owner restarts the integrator's history (MarkDiscontinuity).
 //  * Status() says what the controller computed and how tracking goes.
+//  * Restart(t) is the controller for the same goal on the same model as if the run began
+//    again at t (the server's reset: back to an initial state, the goal kept). What is cheap to
+//    plan is made again at t exactly as MakeController(model, goal, t) makes it: open loop, well
+//    switching, harmonic balance (speed/heading, path; under a millisecond, solved cold as at
+//    spawn, not warm from the outer loop's last plan). The shooting speed plan (0.2-0.9 s) is not
+//    solved again: the restart is the controller as it was right after planning, its forcing
+//    phase still counting from the t0 the goal was set at. Called between integration
+//    intervals, never in the right-hand side; it may allocate. Throws ParameterError only where
+//    MakeController would (a harmonic-balance solve that fails; the same inputs solve the same
+//    way, so not in practice).
+// Why Restart(t) and not Clone() plus a reset of the copy: a copy carries what Update changed
+// since (the outer loops' amplitude and commanded speed, the period meter, the switch), and each
+// controller would need a second, hand-kept list of what to put back. Each controller already
+// holds what it was made from (goal, t0, the model's parameters, the solved plan), so it builds
+// itself again from that, and a member added later starts as the constructor starts it.
 #pragma once
 
 #include <memory>
@@ -45,6 +60,7 @@ class Controller {
   virtual double Torque(double t, const double* x) const = 0;
   virtual bool Update(double t, const double* x) = 0;
   virtual ControllerStatus Status() const = 0;
+  virtual std::unique_ptr<Controller> Restart(double t) const = 0;
 };
 
 // Builds the controller for a goal on a model. Throws models::ParameterError naming the bad

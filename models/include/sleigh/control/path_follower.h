@@ -48,6 +48,8 @@ class PathFollower final : public Controller {
   double Torque(double t, const double* x) const override;
   bool Update(double t, const double* x) override;
   ControllerStatus Status() const override;
+  // Planned again at t from the goal as given (the outer loop's corrections are dropped).
+  std::unique_ptr<Controller> Restart(double t) const override;
 
   // Lateral offset delta(phase) of P on the planned cycle [m], for tests and tools.
   double Delta(double t) const;

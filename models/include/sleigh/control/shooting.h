@@ -57,8 +57,15 @@ class ShootingSpeedController final : public Controller {
   double Torque(double t, const double* x) const override;
   bool Update(double t, const double* x) override;
   ControllerStatus Status() const override;
+  // The controller as planned, without solving again: the plan's amplitude, a fresh period
+  // meter, the forcing phase still counting from the t0 the goal was set at (t is not used).
+  std::unique_ptr<Controller> Restart(double t) const override;
 
  private:
+  // The controller right after planning: A = plan.A, nothing measured yet.
+  ShootingSpeedController(const SpeedHeadingGoal& goal, double t0, OuterLoop loop,
+                          ShootingSpeedPlan plan);
+
   SpeedHeadingGoal goal_;
   double t0_;
   OuterLoop loop_;

@@ -41,6 +41,8 @@ class SpeedHeadingController final : public Controller {
   double Torque(double t, const double* x) const override;
   bool Update(double t, const double* x) override;
   ControllerStatus Status() const override;
+  // Solved again at t from the goal (cold, as the constructor does).
+  std::unique_ptr<Controller> Restart(double t) const override;
 
  private:
   bool Plan(double v_cmd);  // false (plan unchanged) when the solve fails

@@ -17,6 +17,8 @@ class WellSwitchController final : public Controller {
   double Torque(double t, const double* x) const override;
   bool Update(double t, const double* x) override;
   ControllerStatus Status() const override;
+  // PD again from t, towards the same well with the same gains.
+  std::unique_ptr<Controller> Restart(double t) const override;
 
  private:
   models::Wells wells_;
