@@ -70,6 +70,7 @@ sleigh_add_test(control_test
     control/shooting_test.cc
     control/well_switch_test.cc
     control/restart_test.cc
+    control/control_facts_test.cc
   LIBS sleigh::models
   LABELS control)
 

@@ -107,7 +107,17 @@ const ModelInfo& CompliantSystem::Info() {
       {{"u", "m/s", false, "longitudinal velocity of the wheel P"},
        {"omega1", "rad/s", false, "angular velocity theta_dot"},
        {"omega2", "rad/s", false, "shape rate phi_dot"}},
-      "balanced rotor reaction torque on the body [N m]");
+      "balanced rotor reaction torque on the body [N m]",
+      [] {
+        // Speed goals by shooting. Well goals: K_p = 2, K_d = 0.5 by default. Not the text's
+        // (it shows the law on the Kresling sleigh only): the torque acts on the body and
+        // reaches phi only through the coupling, and Fig. 8.12's 400 peaks at thousands of N m
+        // here and rings; these settle in ~20 s (the switch completes at 17.7 s from the closed
+        // well, well_switch_test).
+        ControlFacts control;
+        control.well_gains = PdGains{2.0, 0.5};
+        return control;
+      }());
   return info;
 }
 

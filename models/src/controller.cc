@@ -74,6 +74,20 @@ class OpenLoopController final : public Controller {
   PeriodicTorque torque_;
 };
 
+// The viscous sleigh's parameters of a model whose speed goals are planned by harmonic balance
+// (ModelInfo::control).
+models::ViscousParams ViscousParamsOf(const models::Model& model) {
+  return models::ViscousSystem::Table().Apply(model.Params());
+}
+
+// "compliant, kresling": the catalogue's models with default well gains, for messages.
+std::string BistableModels() {
+  std::string ids;
+  for (const auto& info : models::Catalogue())
+    if (info.control.well_gains) ids += (ids.empty() ? "" : ", ") + info.id;
+  return ids;
+}
+
 }  // namespace
 
 std::string GoalKind(const Goal& goal) { return std::visit(KindVisitor{}, goal); }
@@ -112,24 +126,24 @@ std::unique_ptr<Controller> MakeController(const models::Model& model, const Goa
   if (const auto* g = std::get_if<PeriodicGoal>(&goal))
     return std::make_unique<OpenLoopController>(kind, g->torque);
   const std::string& id = model.info().id;
-  if (id == "viscous") {
-    const auto p = models::ViscousSystem::Table().Apply(model.Params());
-    if (const auto* g = std::get_if<SpeedHeadingGoal>(&goal))
-      return std::make_unique<SpeedHeadingController>(p, *g, t0);
-    if (const auto* g = std::get_if<PathGoal>(&goal))
-      return std::make_unique<PathFollower>(p, *g, t0);
+  const models::ControlFacts& facts = model.info().control;
+  if (const auto* g = std::get_if<SpeedHeadingGoal>(&goal)) {
+    if (facts.speed == models::SpeedPlan::kHarmonicBalance)
+      return std::make_unique<SpeedHeadingController>(ViscousParamsOf(model), *g, t0);
+    return std::make_unique<ShootingSpeedController>(model, *g, t0);
   }
+  if (const auto* g = std::get_if<PathGoal>(&goal); g != nullptr && facts.path_goals)
+    return std::make_unique<PathFollower>(ViscousParamsOf(model), *g, t0);
   if (const auto* g = std::get_if<WellGoal>(&goal)) {
     const auto wells = models::ShapeWells(model);
-    if (!wells) throw ParameterError("goal", "well goals need a bistable model (compliant, kresling); '" + id + "' is not");
+    if (!wells) throw ParameterError("goal", "well goals need a bistable model (" + BistableModels() + "); '" + id + "' is not");
     WellGoal with_gains = *g;
-    const bool kresling = id == "kresling";
-    if (!IsSet(with_gains.Kp)) with_gains.Kp = kresling ? 400.0 : 2.0;
-    if (!IsSet(with_gains.Kd)) with_gains.Kd = kresling ? 400.0 : 0.5;
+    if (!facts.well_gains && !(IsSet(g->Kp) && IsSet(g->Kd)))
+      throw ParameterError("Kp", "model '" + id + "' has no default well gains; give Kp and Kd");
+    if (!IsSet(with_gains.Kp)) with_gains.Kp = facts.well_gains->Kp;
+    if (!IsSet(with_gains.Kd)) with_gains.Kd = facts.well_gains->Kd;
     return std::make_unique<WellSwitchController>(*wells, with_gains, t0);
   }
-  if (const auto* g = std::get_if<SpeedHeadingGoal>(&goal))
-    return std::make_unique<ShootingSpeedController>(model, *g, t0);
   if (std::holds_alternative<PathGoal>(goal))
     throw ParameterError("goal", "path goals are available for the viscous sleigh only (vector pursuit on "
                                  "Chapter 4's harmonic balance); '" + id + "' takes speed goals");

@@ -55,7 +55,15 @@ const ModelInfo& KreslingSystem::Info() {
       {{"u", "m/s", false, "longitudinal velocity of the wheel P"},
        {"omega1", "rad/s", false, "angular velocity theta_dot"},
        {"omega2", "rad/s", false, "segment rotation rate alpha_dot"}},
-      "torque on the segment's free face about Y_b [N m]");
+      "torque on the segment's free face about Y_b [N m]",
+      [] {
+        // Speed goals by shooting. Well goals: K_p = K_d = 400 by default, Fig. 8.12's gains (the
+        // torque drives alpha directly; alpha_c -> alpha_e in under 5 s, 2.67 s measured in
+        // well_switch_test).
+        ControlFacts control;
+        control.well_gains = PdGains{400.0, 400.0};
+        return control;
+      }());
   return info;
 }
 

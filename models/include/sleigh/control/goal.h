@@ -69,9 +69,10 @@ struct PathGoal {
 // `tolerance` of the target well, then resume the periodic input `resume`.
 struct WellGoal {
   int well = 1;            // 0: the well at the smaller shape angle, 1: the larger
-  // Unset gains take the model's default: K_p = K_d = 400 on the Kresling sleigh (Fig. 8.12);
-  // K_p = 2, K_d = 0.5 on the compliant sleigh, whose torque reaches phi only through the
-  // coupling (400 there peaks at thousands of N m and rings; these settle in ~20 s).
+  // Unset gains take the model's default, ModelInfo::control.well_gains: K_p = K_d = 400 on the
+  // Kresling sleigh (Fig. 8.12); K_p = 2, K_d = 0.5 on the compliant sleigh, whose torque
+  // reaches phi only through the coupling (400 there peaks at thousands of N m and rings; these
+  // settle in ~20 s).
   double Kp = kUnset;      // [N m/rad]
   double Kd = kUnset;      // [N m s/rad]
   double tolerance = 0.01; // [rad] e

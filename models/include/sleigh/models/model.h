@@ -25,6 +25,34 @@ struct Coordinate {
   std::string description;  // one line
 };
 
+// How the server-side controllers (control/controller.h, MakeController) serve the goals on an
+// actuated model: per-model facts, kept in the catalogue entry rather than in tests of the id.
+enum class SpeedPlan {
+  // A periodic orbit by shooting and an amplitude search (control/shooting.h): any periodically
+  // driven model; speed only, no heading law.
+  kShooting,
+  // Chapter 3-4's harmonic balance (control/harmonic_balance.h) on the viscous sleigh's reduced
+  // equations (3.1)-(3.2): speed with or without a heading ((4.4), (3.11)). The model's
+  // parameters must be the viscous sleigh's (m, I, b, c): the plan is solved on them.
+  kHarmonicBalance,
+};
+
+// The PD law of a well goal, tau = -K_p (s - s_d) - K_d s_dot (8.2.4).
+struct PdGains {
+  double Kp = 0.0;  // [N m/rad]
+  double Kd = 0.0;  // [N m s/rad]
+};
+
+struct ControlFacts {
+  SpeedPlan speed = SpeedPlan::kShooting;  // what plans a speed goal
+  // Path goals: vector pursuit (4.1.1) on Chapter 4's harmonic balance; only with
+  // speed = kHarmonicBalance.
+  bool path_goals = false;
+  // Bistable models (ShapeWells): the gains a well goal takes when it gives none. The model's
+  // Info() says where they come from. Unset on every other model.
+  std::optional<PdGains> well_gains;
+};
+
 struct ModelInfo {
   std::string id;          // catalogue id, e.g. "viscous"
   std::string summary;     // one line: what the model is
@@ -39,6 +67,7 @@ struct ModelInfo {
   // is a ParameterError. Empty for most models.
   std::vector<ParamSpec> scaled_params;
   std::string scaled_note;  // one line: how the scaled set maps to `params`
+  ControlFacts control;     // which controllers serve its goals (actuated models)
 };
 
 // Which implementation evaluates the reduced equations.

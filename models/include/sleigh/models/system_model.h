@@ -99,7 +99,8 @@ class SystemModel final : public Model {
 // Builds the ModelInfo of a System from its field table and coordinate lists.
 template <class System>
 ModelInfo MakeInfo(std::string id, std::string summary, std::string reference,
-                   std::vector<Coordinate> q, std::vector<Coordinate> v, std::string input) {
+                   std::vector<Coordinate> q, std::vector<Coordinate> v, std::string input,
+                   ControlFacts control = {}) {
   ModelInfo info;
   info.id = std::move(id);
   info.summary = std::move(summary);
@@ -109,6 +110,7 @@ ModelInfo MakeInfo(std::string id, std::string summary, std::string reference,
   info.v = std::move(v);
   info.input = std::move(input);
   info.has_closed_form = System::kHasClosedForm;
+  info.control = control;
   return info;
 }
 
