@@ -56,6 +56,7 @@ sleigh_add_test(models_test
     models/compliant_test.cc
     models/kresling_test.cc
     models/engine_vs_closed_form_test.cc
+    models/planar_body_test.cc
     models/validation_test.cc
     unit/integrator_test.cc
   LIBS sleigh::models

@@ -18,6 +18,7 @@
 
 #include <cmath>
 
+#include "sleigh/models/planar_body.h"
 #include "sleigh/models/system_model.h"
 
 namespace sleigh::models {
@@ -52,22 +53,11 @@ struct ChaplyginSystem {
   }
   template <class T>
   static Mat<T, 1, 3> Constraint(const Params& p, const Vec<T, 3>& q) {
-    using std::cos;
-    using std::sin;
-    Mat<T, 1, 3> W;
-    W << -sin(q(2)), cos(q(2)), T(-p.b);
-    return W;
+    return WheelConstraint(q, p.b);  // P = C - b X_b
   }
   template <class T>
   static Mat<T, 3, 2> KinematicMap(const Params& p, const Vec<T, 3>& q) {
-    using std::cos;
-    using std::sin;
-    const T c = cos(q(2)), s = sin(q(2));
-    Mat<T, 3, 2> S;
-    S << c, -p.b * s,  //
-        s, p.b * c,    //
-        T(0.0), T(1.0);
-    return S;
+    return WheelKinematicMap(q, p.b);
   }
   template <class T>
   static T Rayleigh(const Params&, const Vec<T, 3>&, const Vec<T, 3>&) {

@@ -134,29 +134,17 @@ struct ElasticRotorSystem {
   }
   template <class T>
   static Mat<T, 1, 4> Constraint(const Params& p, const Vec<T, 4>& q) {
-    using std::cos;
-    using std::sin;
-    Mat<T, 1, 4> W;
-    W << -sin(q(2)), cos(q(2)), T(-p.b), T(0.0);
-    return W;
+    return WheelConstraint(q, p.b);  // P = C - b X_b
   }
   template <class T>
   static Mat<T, 4, 3> KinematicMap(const Params& p, const Vec<T, 4>& q) {
-    using std::cos;
-    using std::sin;
-    const T c = cos(q(2)), s = sin(q(2));
-    Mat<T, 4, 3> S;
-    S << c, -p.b * s, T(0.0),    //
-        s, p.b * c, T(0.0),      //
-        T(0.0), T(1.0), T(0.0),  //
-        T(0.0), T(0.0), T(1.0);
+    Mat<T, 4, 3> S = WheelKinematicMap(q, p.b);
+    S(3, 2) = T(1.0);  // delta_dot = omega2
     return S;
   }
   template <class T>
   static T Rayleigh(const Params& p, const Vec<T, 4>& q, const Vec<T, 4>& q_dot) {
-    using std::cos;
-    using std::sin;
-    const T u = q_dot(0) * cos(q(2)) + q_dot(1) * sin(q(2));
+    const T u = ForwardSpeed(q, q_dot);
     return 0.5 * p.c_u * u * u + 0.5 * p.c_omega * q_dot(2) * q_dot(2) +
            0.5 * p.c_delta * q_dot(3) * q_dot(3);
   }

@@ -185,31 +185,17 @@ struct KreslingSystem {
   }
   template <class T>
   static Mat<T, 1, 4> Constraint(const Params& p, const Vec<T, 4>& q) {
-    using std::cos;
-    using std::sin;
-    Mat<T, 1, 4> W;
-    W << -sin(q(2)), cos(q(2)), T(-p.a), T(0.0);
-    return W;
+    return WheelConstraint(q, p.a);  // P = (x, y) - a X_b
   }
   template <class T>
   static Mat<T, 4, 3> KinematicMap(const Params& p, const Vec<T, 4>& q) {
-    using std::cos;
-    using std::sin;
-    const T c = cos(q(2)), s = sin(q(2));
-    Mat<T, 4, 3> S = Mat<T, 4, 3>::Zero();
-    S(0, 0) = c;
-    S(0, 1) = -p.a * s;
-    S(1, 0) = s;
-    S(1, 1) = p.a * c;
-    S(2, 1) = T(1.0);
-    S(3, 2) = T(1.0);
+    Mat<T, 4, 3> S = WheelKinematicMap(q, p.a);
+    S(3, 2) = T(1.0);  // alpha_dot = omega2
     return S;
   }
   template <class T>
   static T Rayleigh(const Params& p, const Vec<T, 4>& q, const Vec<T, 4>& q_dot) {
-    using std::cos;
-    using std::sin;
-    const T u = q_dot(0) * cos(q(2)) + q_dot(1) * sin(q(2));
+    const T u = ForwardSpeed(q, q_dot);
     const T l_dot = kresling::LengthSlope(p, kresling::MakeGeometry(p), q(3)) * q_dot(3);
     return 0.5 * p.c_u * u * u + 0.5 * p.c_k * l_dot * l_dot;
   }

@@ -64,27 +64,15 @@ struct OneLinkSystem {
   }
   template <class T>
   static Mat<T, 1, 3> Constraint(const Params&, const Vec<T, 3>& q) {
-    using std::cos;
-    using std::sin;
-    Mat<T, 1, 3> W;
-    W << -sin(q(2)), cos(q(2)), T(0.0);
-    return W;
+    return WheelConstraint(q, 0.0);  // (x, y) = P
   }
   template <class T>
   static Mat<T, 3, 2> KinematicMap(const Params&, const Vec<T, 3>& q) {
-    using std::cos;
-    using std::sin;
-    Mat<T, 3, 2> S = Mat<T, 3, 2>::Zero();
-    S(0, 0) = cos(q(2));
-    S(1, 0) = sin(q(2));
-    S(2, 1) = T(1.0);
-    return S;
+    return WheelKinematicMap(q, 0.0);
   }
   template <class T>
   static T Rayleigh(const Params& p, const Vec<T, 3>& q, const Vec<T, 3>& q_dot) {
-    using std::cos;
-    using std::sin;
-    const T u = q_dot(0) * cos(q(2)) + q_dot(1) * sin(q(2));
+    const T u = ForwardSpeed(q, q_dot);
     return 0.5 * p.c_u * u * u + 0.5 * p.c_omega * q_dot(2) * q_dot(2);
   }
   static Vec<double, 3> InputMap(const Params&, const Vec<double, 3>&) {
