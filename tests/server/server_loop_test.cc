@@ -146,10 +146,15 @@ TEST(ServerLoop, PlanningDoesNotHoldUpTheFleet) {
   EXPECT_TRUE(transport.LastReply().ok()) << transport.LastReply().message;
   // The test means something only if the plan took several ticks.
   ASSERT_GT(planning, 0.1);
-  // Ticks went on at 100 Hz while it was planned: none missed (a loaded 2-core machine may miss
-  // one or two real deadlines; the plan alone would be about 100 * planning).
-  EXPECT_LE(after.missed_ticks - before.missed_ticks, 2u);
-  EXPECT_GE(static_cast<double>(after.tick - before.tick), 0.8 * 100.0 * planning) << planning << " s";
+  // Ticks went on while it was planned. Had the plan run on the simulation thread, no tick could
+  // have run during it (the scheduler skips the deadlines it missed: one tick after the plan,
+  // and 100 * planning missed). The bounds are about that difference, not about this machine's
+  // lateness: a 2-core machine that other builds load misses real deadlines too (18 of 70 seen at
+  // load 8), so at least half the ticks of the planning time must have run, and at most half of
+  // them missed.
+  const double expected = 100.0 * planning;
+  EXPECT_GE(static_cast<double>(after.tick - before.tick), 0.5 * expected) << planning << " s";
+  EXPECT_LE(static_cast<double>(after.missed_ticks - before.missed_ticks), 0.5 * expected) << planning << " s";
   EXPECT_EQ(loop.world().fleet().Find("planned")->mode(), ControlMode::kSpeedHeading);
 }
 
