@@ -123,9 +123,17 @@ sleigh_add_dds_test(dds_transport_test
   LABELS dds)
 
 sleigh_add_dds_test(client_test
-  SOURCES client/client_test.cc client/placement_test.cc
+  SOURCES client/client_test.cc
   LIBS sleigh::client sleigh_server_dds
   LABELS dds)
+
+# The client library's rules of several servers (placement, routing), pure: no DDS. The routing
+# header is private to the library.
+sleigh_add_test(client_rules_test
+  SOURCES client/placement_test.cc client/routing_test.cc
+  LIBS sleigh::client
+  LABELS unit)
+target_include_directories(client_rules_test PRIVATE ${PROJECT_SOURCE_DIR}/client/lib)
 
 # End to end: sleighd, sleighctl and the example controller as separate processes on real DDS
 # over loopback. One binary, one ctest test (and DDS domain) per suite, each bounded in time.
