@@ -20,7 +20,7 @@ add_executable(sleigh-analyze
 target_link_libraries(sleigh-analyze PRIVATE sleigh::cli nlohmann_json::nlohmann_json sleigh::warnings)
 
 # libsleigh_client: the C++ API to sleighd (hides DDS and the generated types).
-add_library(sleigh_client STATIC lib/client.cc lib/routing.cc lib/placement.cc)
+add_library(sleigh_client STATIC lib/client.cc lib/session.cc lib/routing.cc lib/streams.cc lib/placement.cc)
 add_library(sleigh::client ALIAS sleigh_client)
 target_include_directories(sleigh_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
 target_link_libraries(sleigh_client PUBLIC sleigh::models sleigh::protocol Threads::Threads
