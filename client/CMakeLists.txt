@@ -9,6 +9,13 @@ add_library(sleigh::cli ALIAS sleigh_cli)
 target_include_directories(sleigh_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)
 target_link_libraries(sleigh_cli PUBLIC sleigh::models PRIVATE nlohmann_json::nlohmann_json sleigh::warnings)
 
+# The protocol types as JSON, field by field (no DDS): the printer of sleighctl and sleigh-web.
+add_library(sleigh_json STATIC json/fields_json.cc)
+add_library(sleigh::json ALIAS sleigh_json)
+target_include_directories(sleigh_json PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/json/include)
+target_link_libraries(sleigh_json PUBLIC sleigh::models sleigh::protocol nlohmann_json::nlohmann_json
+                      PRIVATE sleigh::warnings)
+
 # sleigh-analyze: offline analysis, no DDS.
 add_executable(sleigh-analyze
   analyze/main.cc
@@ -30,7 +37,7 @@ target_link_libraries(sleigh_client PUBLIC sleigh::models sleigh::protocol Threa
 # tests.
 add_library(sleigh_ctl_output STATIC ctl/output.cc)
 target_include_directories(sleigh_ctl_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ctl/include)
-target_link_libraries(sleigh_ctl_output PUBLIC sleigh::client PRIVATE nlohmann_json::nlohmann_json sleigh::warnings)
+target_link_libraries(sleigh_ctl_output PUBLIC sleigh::client PRIVATE sleigh::json sleigh::warnings)
 add_executable(sleighctl ctl/main.cc ctl/fleet_commands.cc ctl/stream_commands.cc)
 target_link_libraries(sleighctl PRIVATE sleigh_ctl_output sleigh::client sleigh::cli nlohmann_json::nlohmann_json
                       sleigh::warnings)

@@ -1,66 +1,22 @@
 #include "sleigh/ctl/output.h"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
+#include "sleigh/json/fields_json.h"
 #include "sleigh/models/model.h"
 
 namespace sleigh::ctl {
 namespace {
 
-using nlohmann::ordered_json;
-
-// %.10g; non-finite values are null in JSON and nan in CSV.
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-// Rounded to 10 significant digits, printed by nlohmann as the shortest text for that value.
-ordered_json JsonNum(double v) { return std::isfinite(v) ? ordered_json(std::strtod(Num(v).c_str(), nullptr)) : ordered_json(nullptr); }
-
-// One line of JSON. Text from the wire (event texts, messages, names) may hold invalid UTF-8 (a
-// server of another version, a foreign writer): replaced by U+FFFD instead of throwing.
-std::string Dump(const ordered_json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
-
-// A field of a protocol type as JSON: numbers as JsonNum, codes by name, lists and name-value
-// lists as arrays and objects.
-ordered_json FieldJson(const std::string& v) { return v; }
-ordered_json FieldJson(bool v) { return v; }
-ordered_json FieldJson(double v) { return JsonNum(v); }
-ordered_json FieldJson(uint32_t v) { return v; }
-ordered_json FieldJson(uint64_t v) { return v; }
-template <class Code, class = decltype(protocol::ToString(Code{}))>
-ordered_json FieldJson(Code code) {
-  return protocol::ToString(code);
-}
-ordered_json FieldJson(const std::vector<std::string>& v) { return v; }
-ordered_json FieldJson(const std::vector<double>& v) {
-  ordered_json out = ordered_json::array();
-  for (double x : v) out.push_back(JsonNum(x));
-  return out;
-}
-ordered_json FieldJson(const models::ParamMap& values) {
-  ordered_json out = ordered_json::object();
-  for (const auto& [name, value] : values) out[name] = JsonNum(value);
-  return out;
-}
-ordered_json FieldJson(const std::vector<std::pair<std::string, double>>& values) {
-  ordered_json out = ordered_json::object();
-  for (const auto& [name, value] : values) out[name] = JsonNum(value);
-  return out;
-}
-
-// Every field of a protocol type (its VisitFields), in wire order.
-template <class T>
-ordered_json FieldsJson(const T& value) {
-  ordered_json j;
-  T::VisitFields(value, [&](const char* name, const auto& field) { j[name] = FieldJson(field); });
-  return j;
-}
+// The protocol types' printer, shared with sleigh-web (sleigh/json/fields_json.h).
+using json::Dump;
+using json::FieldJson;
+using json::FieldsJson;
+using json::JsonNum;
+using json::Num;
+using json::ordered_json;
 
 // Which state entries are periodic angles, from the model catalogue.
 std::vector<bool> Periodic(const client::InstanceInfo& info) {
