@@ -286,6 +286,7 @@ protocol::InstanceInfo Instance::Snapshot() const {
   s.torque_limit = torque_limit_;
   s.command_timeout = command_timeout_;
   s.spawned_at = spawned_at_;
+  s.goal = goal_;
   return s;
 }
 

@@ -28,7 +28,26 @@ struct Filler {
   void operator()(const char*, std::vector<double>& v) { v = {++n + 0.5, -1.0, 2.0, 3.0, 4.0}; }
   void operator()(const char*, models::ParamMap& v) { v = {{"k" + std::to_string(++n), 1.5}, {"z", -2.0}}; }
   void operator()(const char*, std::vector<std::pair<std::string, double>>& v) { v = {{"p" + std::to_string(++n), 0.5}}; }
+  void operator()(const char*, control::Goal& v) {
+    control::PathGoal goal;
+    goal.path = control::WaypointPath{{{++n + 0.5, -1.0}, {3.0, 4.0}}};
+    goal.speed = 0.3;
+    v = goal;
+  }
 };
+
+// A goal as text: its kind, and a waypoint path's points and speed (goal_wire_test.cc checks
+// every kind's fields; here the catalogue's goal must survive the trip at all).
+std::string GoalText(const control::Goal& goal) {
+  std::ostringstream out;
+  out << control::GoalKind(goal);
+  if (const auto* p = std::get_if<control::PathGoal>(&goal)) {
+    out << " v=" << p->speed;
+    if (const auto* w = std::get_if<control::WaypointPath>(&p->path))
+      for (const auto& point : w->points) out << " " << point[0] << "," << point[1];
+  }
+  return out.str();
+}
 
 // Every field as text, in order.
 struct Printer {
@@ -37,6 +56,7 @@ struct Printer {
   void operator()(const char* name, const V& v) {
     out << name << "=";
     if constexpr (std::is_enum_v<V>) out << static_cast<int>(v);
+    else if constexpr (std::is_same_v<V, control::Goal>) out << GoalText(v);
     else if constexpr (std::is_same_v<V, models::ParamMap> || std::is_same_v<V, std::vector<std::pair<std::string, double>>>)
       for (const auto& [k, x] : v) out << k << ":" << x << ",";
     else if constexpr (std::is_same_v<V, std::vector<std::string>> || std::is_same_v<V, std::vector<double>>)

@@ -1,4 +1,6 @@
 // sleigh/state and sleigh/instances.
+#include <stdexcept>
+
 #include "sequences.h"
 
 namespace sleigh::wire {
@@ -68,6 +70,8 @@ void ToWire(const protocol::InstanceInfo& in, WireBuffer<protocol::InstanceInfo>
   i.torque_limit = in.torque_limit;
   i.command_timeout = in.command_timeout;
   i.spawned_at = in.spawned_at;
+  ToWire(in.goal, &out->goal);  // the server validated it: within the IDL's bounds
+  i.goal = out->goal.spec;      // its waypoint sequence points into out->goal.points
 }
 
 protocol::InstanceInfo FromWire(const sleigh_InstanceInfo& i) {
@@ -85,6 +89,13 @@ protocol::InstanceInfo FromWire(const sleigh_InstanceInfo& i) {
   out.torque_limit = i.torque_limit;
   out.command_timeout = i.command_timeout;
   out.spawned_at = i.spawned_at;
+  // A goal kind this version does not know (a newer server) is shown as none: the entry itself
+  // (and `mode`, which names the kind) still arrives.
+  try {
+    out.goal = FromWire(i.goal);
+  } catch (const std::invalid_argument&) {
+    out.goal = control::NoGoal{};
+  }
   return out;
 }
 

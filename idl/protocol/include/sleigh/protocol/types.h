@@ -69,6 +69,7 @@ struct InstanceInfo {
   double torque_limit = 0.0;     // [N m]
   double command_timeout = 0.0;  // [s], 0 = off
   double spawned_at = 0.0;       // [s] simulated
+  control::Goal goal;            // the server-side goal (NoGoal: none); a viewer draws its path
 
   // x, y, theta, the shape names, the velocity names: the order of State::x, and the names
   // of `sleigh-analyze models`.
@@ -94,6 +95,7 @@ struct InstanceInfo {
     f("torque_limit", s.torque_limit);
     f("command_timeout", s.command_timeout);
     f("spawned_at", s.spawned_at);
+    f("goal", s.goal);
   }
 };
 

@@ -50,6 +50,7 @@ struct WireBuffer<protocol::InstanceInfo> {
   sleigh_InstanceInfo sample{};
   std::vector<sleigh_NamedValue> params;
   NameStorage shape_names, velocity_names;
+  WireGoal goal;
 };
 void ToWire(const protocol::InstanceInfo& in, WireBuffer<protocol::InstanceInfo>* out);
 protocol::InstanceInfo FromWire(const sleigh_InstanceInfo& in);
