@@ -45,3 +45,6 @@ target_link_libraries(sleighctl PRIVATE sleigh_ctl_output sleigh::client sleigh:
 # Examples: an external speed + heading controller in its own process.
 add_executable(sleigh-speed-controller examples/speed_heading_controller.cc)
 target_link_libraries(sleigh-speed-controller PRIVATE sleigh::client sleigh::cli sleigh::warnings)
+
+# sleigh-web: the fleet live in a browser (client/web/README.md).
+add_subdirectory(web)

@@ -99,6 +99,12 @@ sleigh_add_test(ctl_output_test
   LIBS sleigh_ctl_output nlohmann_json::nlohmann_json
   LABELS unit)
 
+# sleigh-web's pure parts: the decimator, the JSON the browser reads, the commands' parsing.
+sleigh_add_test(web_test
+  SOURCES web/decimator_test.cc web/web_json_test.cc web/commands_test.cc
+  LIBS sleigh_web_core sleigh::json nlohmann_json::nlohmann_json
+  LABELS unit)
+
 # The DDS adapter's translation, on plain samples (no DDS entities, no domain).
 sleigh_add_test(translate_test
   SOURCES server/translate_test.cc
