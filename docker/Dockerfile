@@ -6,4 +6,5 @@ COPY docker/debian-packages.txt docker/setup.sh /opt/sleigh-setup/
 RUN bash /opt/sleigh-setup/setup.sh && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . /src
+RUN bash tests/web/setup.sh
 CMD ["bash", "tests/run.sh"]

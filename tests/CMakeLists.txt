@@ -168,4 +168,14 @@ foreach(suite_timeout Fleet:60 Commands:60 Goals:210 FailSafe:60 Harness:30 Mult
                        ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain}")
 endforeach()
 
+# sleigh-web in a real browser: a real sleighd (its default fleet) and sleigh-web on loopback,
+# Debian's headless chromium driven by playwright-core (npm, pinned in web/package-lock.json;
+# docker/setup.sh installs chromium and nodejs, tests/web/setup.sh playwright-core). The
+# screenshot lands in build/tests/web/ (the README's is a copy of it).
+find_program(NODE node)
+sleigh_take_domain(domain)
+add_test(NAME web.browser COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.mjs)
+set_tests_properties(web.browser PROPERTIES LABELS web TIMEOUT 240
+  ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain};SLEIGH_SLEIGHD=$<TARGET_FILE:sleighd>;SLEIGH_WEB=$<TARGET_FILE:sleigh-web>;SLEIGH_ARTIFACTS=${CMAKE_BINARY_DIR}/tests/web")
+
 add_subdirectory(bench)
