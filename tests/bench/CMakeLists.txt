@@ -23,3 +23,15 @@ foreach(b fleet latency memory lockstep)
   set_target_properties(sleigh-${b}-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   add_dependencies(sleigh-${b}-bench sleighd sleigh-speed-controller)
 endforeach()
+
+# sleigh-web's streaming channel: server-sent events (cpp-httplib) against WebSocket
+# (websocketpp on standalone asio, both Debian packages), the same frames to headless Chromium
+# (run_web_channel.sh). Built only where websocketpp is installed (docker/debian-packages.txt).
+find_path(WEBSOCKETPP_INCLUDE websocketpp/server.hpp)
+find_path(ASIO_INCLUDE asio.hpp)
+if(WEBSOCKETPP_INCLUDE AND ASIO_INCLUDE)
+  add_executable(sleigh-web-channel-bench web_channel_bench.cc)
+  target_link_libraries(sleigh-web-channel-bench PRIVATE sleigh_web_core PkgConfig::HTTPLIB Threads::Threads
+                        sleigh::warnings)
+  set_target_properties(sleigh-web-channel-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endif()
