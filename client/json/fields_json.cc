@@ -1,5 +1,6 @@
 #include "sleigh/json/fields_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -85,6 +86,43 @@ ordered_json GoalJson(const control::Goal& goal) {
              },
              goal);
   return j;
+}
+
+void AppendJson(std::string* out, double v) {
+  if (!std::isfinite(v)) {
+    *out += "null";
+    return;
+  }
+  char buf[32];
+  const int n = std::snprintf(buf, sizeof buf, "%.10g", v);  // a JSON number: -?d[.d][e[+-]d]
+  out->append(buf, static_cast<size_t>(n));
+}
+
+void AppendJson(std::string* out, const std::string& v) {
+  const bool plain = std::all_of(v.begin(), v.end(), [](char c) {
+    return c >= 0x20 && c < 0x7f && c != '"' && c != '\\';
+  });
+  if (!plain) {  // escapes, non-ASCII, invalid UTF-8: as Dump does it
+    *out += Dump(ordered_json(v));
+    return;
+  }
+  *out += '"';
+  *out += v;
+  *out += '"';
+}
+
+void AppendJson(std::string* out, bool v) { *out += v ? "true" : "false"; }
+
+void AppendJson(std::string* out, uint64_t v) { *out += std::to_string(v); }
+
+void AppendJson(std::string* out, const std::vector<double>& v) {
+  char sep = '[';
+  for (double x : v) {
+    *out += sep;
+    sep = ',';
+    AppendJson(out, x);
+  }
+  *out += sep == '[' ? "[]" : "]";
 }
 
 ordered_json FieldJson(const std::vector<double>& v) {

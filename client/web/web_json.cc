@@ -17,7 +17,7 @@ void AppendArray(std::string* out, const char* name, const std::vector<T>& items
   *out += "\":[";
   for (size_t i = 0; i < items.size(); ++i) {
     if (i > 0) *out += ',';
-    *out += json::Dump(FieldsJson(items[i]));
+    json::AppendFieldsJson(out, items[i]);
   }
   *out += ']';
 }
@@ -25,9 +25,12 @@ void AppendArray(std::string* out, const char* name, const std::vector<T>& items
 }  // namespace
 
 std::string CatalogueJson(const std::vector<protocol::InstanceInfo>& catalogue) {
-  ordered_json j = ordered_json::array();
-  for (const auto& info : catalogue) j.push_back(FieldsJson(info));
-  return json::Dump(j);
+  std::string out = "[";
+  for (size_t i = 0; i < catalogue.size(); ++i) {
+    if (i > 0) out += ',';
+    json::AppendFieldsJson(&out, catalogue[i]);
+  }
+  return out + "]";
 }
 
 std::string EventJson(const protocol::Event& e) { return json::Dump(FieldsJson(e)); }

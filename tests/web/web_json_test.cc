@@ -80,6 +80,51 @@ TEST(WebJson, AFrameHoldsStatesClocksAndServersWithNonFiniteAsNull) {
   EXPECT_EQ(f["servers"][0]["name"], "lab");
 }
 
+// The frames' text printer (AppendFieldsJson) against the tree (FieldsJson): the same fields in
+// the same order with the same values, strings escaped as Dump escapes them.
+template <class T>
+void ExpectSameJson(const T& value) {
+  using nlohmann::ordered_json;
+  std::string text;
+  sleigh::json::AppendFieldsJson(&text, value);
+  EXPECT_EQ(ordered_json::parse(text), ordered_json::parse(sleigh::json::Dump(sleigh::json::FieldsJson(value)))) << text;
+}
+
+TEST(WebJson, TheTextPrinterParsesAsTheTree) {
+  protocol::State s;
+  s.id = "v1";
+  s.seq = 1234567890123ull;
+  s.t = 1.0 / 3.0;
+  s.x = {1e-7, -2.5e21, 0.25, std::nan(""), -0.0, 12345.678901234};
+  s.tau = INFINITY;
+  s.mode = protocol::ControlMode::kPath;
+  ExpectSameJson(s);
+  ExpectSameJson(protocol::State{});  // empty lists and strings
+
+  protocol::InstanceInfo info;
+  info.id = "circler";
+  info.params = {{"c", 1.0}, {"m", 0.1}};
+  info.velocity_names = {"u", "omega"};
+  control::PathGoal g;
+  g.path = control::WaypointPath{{{0.0, 0.5}, {4.0, -1.5}}};
+  info.goal = g;
+  ExpectSameJson(info);
+
+  protocol::Event e;
+  e.text = "quote \" backslash \\ tab \t bell \a é and a lone byte \xff";
+  e.kind = protocol::EventKind::kCommandRejected;
+  ExpectSameJson(e);
+
+  protocol::Clock c;
+  c.server = "lab";
+  c.missed_ticks = 3;
+  c.paused = true;
+  ExpectSameJson(c);
+  protocol::ServerInfo server;
+  server.models = {"viscous", "chaplygin"};
+  ExpectSameJson(server);
+}
+
 TEST(WebJson, FocusAndErrors) {
   PlotSample p;
   p.t = 2.0;

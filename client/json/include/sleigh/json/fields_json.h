@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -57,6 +58,41 @@ ordered_json FieldsJson(const T& value) {
   ordered_json j = ordered_json::object();
   T::VisitFields(value, [&](const char* name, const auto& field) { j[name] = FieldJson(field); });
   return j;
+}
+
+// The same JSON appended as text, without building the tree: for sleigh-web's frames (1000
+// states, 200 kB, 20 times a second), where the tree and its number round trip cost two thirds
+// of the program's CPU. Parses to the same values as FieldsJson (numbers as %.10g: the same
+// 10 significant digits, not always the same shortest text); tests/web/web_json_test.cc.
+void AppendJson(std::string* out, double v);
+void AppendJson(std::string* out, const std::string& v);  // escaped as Dump escapes it
+void AppendJson(std::string* out, bool v);
+void AppendJson(std::string* out, uint64_t v);
+inline void AppendJson(std::string* out, uint32_t v) { AppendJson(out, static_cast<uint64_t>(v)); }
+template <class Code, class = decltype(protocol::ToString(Code{}))>
+void AppendJson(std::string* out, Code code) {
+  *out += '"';
+  *out += protocol::ToString(code);  // names of [a-z_A-Z]: nothing to escape
+  *out += '"';
+}
+template <class V, std::enable_if_t<!std::is_enum_v<V>, int> = 0>
+void AppendJson(std::string* out, const V& v) {  // the rest (lists, goals): through the tree
+  *out += Dump(FieldJson(v));
+}
+void AppendJson(std::string* out, const std::vector<double>& v);
+
+template <class T>
+void AppendFieldsJson(std::string* out, const T& value) {
+  char sep = '{';
+  T::VisitFields(value, [&](const char* name, const auto& field) {
+    *out += sep;
+    sep = ',';
+    *out += '"';
+    *out += name;  // C++ identifiers: nothing to escape
+    *out += "\":";
+    AppendJson(out, field);
+  });
+  *out += sep == '{' ? "{}" : "}";
 }
 
 }  // namespace sleigh::json
