@@ -105,6 +105,12 @@ sleigh_add_test(translate_test
   LIBS sleigh_server_dds
   LABELS unit)
 
+# Which instances lose their torque writer, on plain handles (no DDS).
+sleigh_add_test(torque_writers_test
+  SOURCES server/torque_writers_test.cc
+  LIBS sleigh_server_dds
+  LABELS unit)
+
 sleigh_add_test(goal_wire_test
   SOURCES wire/goal_wire_test.cc wire/translate_test.cc
   LIBS sleigh::wire
