@@ -19,10 +19,10 @@ using wire::Topic;
 constexpr int kBatch = 64;  // samples taken per call
 
 dds_entity_t MakeReader(dds_entity_t participant, dds_entity_t subscriber, Topic t,
-                        const dds_topic_descriptor_t* desc) {
+                        const dds_topic_descriptor_t* desc, const dds_listener_t* listener = nullptr) {
   const dds_entity_t topic = wire::MakeTopic(participant, t, desc);
   auto qos = wire::MakeQos(t, Endpoint::kReader);
-  const dds_entity_t reader = dds_create_reader(subscriber, topic, qos.get(), nullptr);
+  const dds_entity_t reader = dds_create_reader(subscriber, topic, qos.get(), listener);
   if (reader < 0)
     throw std::runtime_error(std::string("cannot create reader for ") + wire::TopicName(t) + ": " +
                              wire::DdsError(reader));
@@ -52,18 +52,22 @@ DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post pos
   subscriber_ = dds_create_subscriber(participant, nullptr, nullptr);
   if (subscriber_ < 0) throw std::runtime_error("cannot create subscriber: " + wire::DdsError(subscriber_));
   request_ = MakeReader(participant, subscriber_, Topic::kRequest, &sleigh_Request_desc);
-  torque_ = MakeReader(participant, subscriber_, Topic::kTorque, &sleigh_TorqueCommand_desc);
-  // Two ways to learn that a torque writer is gone: the instance turning NOT_ALIVE (an invalid
-  // sample, taken below) and the reader's liveliness-changed status, which names the writer
-  // (last_publication_handle). The second was added when killed writers seemed to lapse without
-  // any NOT_ALIVE sample (most likely another process on the domain writing the same instances);
-  // it is cheap and does not depend on sample bookkeeping. Both post TorqueWriterLost; the core
-  // takes the second as a no-op.
+  // Two ways to learn that a torque writer is gone (see the header): the instance turning
+  // NOT_ALIVE (a sample, taken below) and the liveliness-changed status, which names the writer
+  // and is the only sign of a writer that never wrote. The listener comes with the reader, so
+  // no writer is discovered before it listens. Both post TorqueWriterLost; the core takes a
+  // second one as a no-op.
   dds_listener_t* listener = dds_create_listener(this);
   dds_lset_liveliness_changed(listener, &DdsInputs::OnLivelinessChanged);
-  const dds_return_t set = dds_set_listener(torque_, listener);
+  writer_change_ = dds_create_guardcondition(participant);
+  if (writer_change_ < 0) throw std::runtime_error("cannot create the input waitset");
+  try {
+    torque_ = MakeReader(participant, subscriber_, Topic::kTorque, &sleigh_TorqueCommand_desc, listener);
+  } catch (...) {
+    dds_delete_listener(listener);
+    throw;
+  }
   dds_delete_listener(listener);
-  if (set < 0) throw std::runtime_error("cannot listen to torque writer liveliness: " + wire::DdsError(set));
   goal_ = MakeReader(participant, subscriber_, Topic::kGoal, &sleigh_Goal_desc);
   catalogue_ = MakeReader(participant, subscriber_, Topic::kInstances, &sleigh_InstanceInfo_desc);
   waitset_ = dds_create_waitset(participant);
@@ -75,7 +79,8 @@ DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post pos
     if (cond < 0 || dds_waitset_attach(waitset_, cond, reader) < 0)
       throw std::runtime_error("cannot attach a read condition");
   }
-  if (dds_waitset_attach(waitset_, guard_, guard_) < 0) throw std::runtime_error("cannot attach the guard");
+  if (dds_waitset_attach(waitset_, guard_, guard_) < 0 || dds_waitset_attach(waitset_, writer_change_, writer_change_) < 0)
+    throw std::runtime_error("cannot attach the guard");
 }
 
 DdsInputs::~DdsInputs() {
@@ -83,6 +88,7 @@ DdsInputs::~DdsInputs() {
   dds_set_listener(torque_, nullptr);  // no callback into a half-destroyed object
   dds_delete(waitset_);
   dds_delete(guard_);
+  dds_delete(writer_change_);
   dds_delete(subscriber_);
 }
 
@@ -96,8 +102,8 @@ void DdsInputs::Stop() {
 
 void DdsInputs::Run() {
   for (;;) {
-    dds_attach_t triggered[5];
-    const dds_return_t n = dds_waitset_wait(waitset_, triggered, 5, DDS_INFINITY);
+    dds_attach_t triggered[6];
+    const dds_return_t n = dds_waitset_wait(waitset_, triggered, 6, DDS_INFINITY);
     if (n < 0) {
       const std::string reason = "input waitset failed: " + wire::DdsError(n);
       spdlog::error("{}; no more requests, torques or goals can be read", reason);
@@ -113,6 +119,8 @@ void DdsInputs::Run() {
       else if (which == torque_) TakeTorque();
       else if (which == goal_) TakeGoals();
     }
+    // After the samples: a writer's samples taken in this round are its own before its loss.
+    TakeWriterChanges();
     if (stop) return;
   }
 }
@@ -148,17 +156,19 @@ void DdsInputs::TakeRequests() {
     if (!info.valid_data) return;
     if (r.server[0] != '\0' && server_ != r.server) return;  // addressed to another server
     spdlog::debug("request seq {} op {}", r.seq, static_cast<int>(r.body._d));
-    PostGuarded("request", OriginOf(r), [&] { return FromWire(r); });
+    PostGuarded("request", OriginOf(r), [&] {
+      Envelope e = FromWire(r);
+      NoteRegistration(e, info.publication_handle);
+      return e;
+    });
   });
 }
 
 void DdsInputs::TakeTorque() {
   TakeAll<sleigh_TorqueCommand>(torque_, [&](const sleigh_TorqueCommand& t, const dds_sample_info_t& info) {
     if (info.valid_data) {
-      {  // before the post: a loss reported in between must find the writer
-        std::lock_guard<std::mutex> lock(writers_mu_);
-        writer_ids_[info.publication_handle].insert(t.id);
-      }
+      const dds_instance_handle_t w = info.publication_handle;
+      writers_.Wrote(w, writers_.Knows(w) ? 0 : ParticipantOf(torque_, w), t.id);
       PostGuarded("torque command", std::nullopt, [&] { return FromWire(t); });
     }
     // A writer that lapses while its last sample is still unread marks that sample, not a new
@@ -172,9 +182,19 @@ void DdsInputs::TakeTorque() {
 }
 
 void DdsInputs::OnLivelinessChanged(dds_entity_t, const dds_liveliness_changed_status_t status, void* self) {
+  // One change per call (see the header): which one, from its change fields.
+  Liveliness change;
+  if (status.alive_count_change > 0) change = Liveliness::kAlive;  // discovered, or alive again
+  else if (status.not_alive_count_change > 0) change = Liveliness::kNotAlive;  // lapsed
+  else if (status.alive_count_change < 0 || status.not_alive_count_change < 0) change = Liveliness::kGone;
+  else return;  // a twitch: alive again before the reader was told it lapsed
   try {  // a C callback on Cyclone's thread: nothing may escape it
-    if (status.not_alive_count_change > 0 || status.alive_count_change < 0)
-      static_cast<DdsInputs*>(self)->WriterNotAlive(status.last_publication_handle);
+    auto* inputs = static_cast<DdsInputs*>(self);
+    {
+      std::lock_guard<std::mutex> lock(inputs->changes_mu_);
+      inputs->changes_.emplace_back(change, status.last_publication_handle);
+    }
+    dds_set_guardcondition(inputs->writer_change_, true);
   } catch (const std::exception& e) {
     spdlog::error("torque writer liveliness change could not be handled: {}", e.what());
   } catch (...) {
@@ -182,22 +202,51 @@ void DdsInputs::OnLivelinessChanged(dds_entity_t, const dds_liveliness_changed_s
   }
 }
 
-void DdsInputs::WriterNotAlive(dds_instance_handle_t writer) {
-  std::set<std::string> ids;
+void DdsInputs::TakeWriterChanges() {
+  bool triggered = false;
+  dds_take_guardcondition(writer_change_, &triggered);
+  std::vector<std::pair<Liveliness, dds_instance_handle_t>> changes;
   {
-    std::lock_guard<std::mutex> lock(writers_mu_);
-    const auto it = writer_ids_.find(writer);
-    if (it == writer_ids_.end()) return;
-    ids = std::move(it->second);
-    writer_ids_.erase(it);  // if it comes back and writes again, it is tracked again
-    // An instance another live writer still drives has not lost its torque writer.
-    for (const auto& [other, written] : writer_ids_)
-      for (const std::string& id : written) ids.erase(id);
+    std::lock_guard<std::mutex> lock(changes_mu_);
+    changes.swap(changes_);
   }
+  for (const auto& [change, writer] : changes) {
+    switch (change) {
+      case Liveliness::kAlive:
+        writers_.Alive(writer, ParticipantOf(torque_, writer));
+        break;
+      case Liveliness::kNotAlive:
+        PostLost(writers_.NotAlive(writer), "liveliness lapsed");
+        break;
+      case Liveliness::kGone:
+        PostLost(writers_.Gone(writer), "gone");
+        break;
+    }
+  }
+}
+
+void DdsInputs::PostLost(const std::vector<std::string>& ids, const char* why) {
   for (const std::string& id : ids) {
-    spdlog::debug("torque writer of '{}' not alive (liveliness status)", id);
+    spdlog::debug("torque writer of '{}' {} (liveliness status)", id, why);
     PostGuarded("torque writer loss", std::nullopt, [&] { return Envelope{TorqueWriterLost{id}, std::nullopt}; });
   }
+}
+
+void DdsInputs::NoteRegistration(const Envelope& envelope, dds_instance_handle_t request_writer) {
+  const auto* fleet = std::get_if<FleetCommand>(&envelope.command);
+  if (fleet == nullptr) return;
+  if (const auto* r = std::get_if<RegisterControllerCommand>(fleet))
+    writers_.Registered(ParticipantOf(request_, request_writer), r->id);
+  else if (const auto* u = std::get_if<UnregisterControllerCommand>(fleet))
+    writers_.Unregistered(ParticipantOf(request_, request_writer), u->id);
+}
+
+TorqueWriters::Participant DdsInputs::ParticipantOf(dds_entity_t reader, dds_instance_handle_t writer) {
+  dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, writer);
+  if (endpoint == nullptr) return 0;
+  const TorqueWriters::Participant p = endpoint->participant_instance_handle;
+  dds_builtintopic_free_endpoint(endpoint);
+  return p;
 }
 
 void DdsInputs::TakeGoals() {

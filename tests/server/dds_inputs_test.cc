@@ -1,11 +1,13 @@
 // sleighd's DDS input thread on real DDS (loopback, one process): a sample whose handling throws
-// turns into a typed error and the thread reads on; a waitset that fails is reported, not
-// left as a deaf server.
+// turns into a typed error and the thread reads on; a registered controller's torque writer that
+// lapses before writing anything loses that instance its writer; a waitset that fails is
+// reported, not left as a deaf server.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -37,6 +39,14 @@ dds_entity_t RequestWriter(dds_entity_t pp) {
   auto tq = wire::MakeQos(wire::Topic::kRequest, wire::Endpoint::kTopic);
   const dds_entity_t topic = dds_create_topic(pp, &sleigh_Request_desc, wire::TopicName(wire::Topic::kRequest), tq.get(), nullptr);
   auto wq = wire::MakeQos(wire::Topic::kRequest, wire::Endpoint::kWriter);
+  return dds_create_writer(pp, topic, wq.get(), nullptr);
+}
+
+// A torque writer as the client library makes one (MANUAL_BY_TOPIC, `lease` seconds).
+dds_entity_t TorqueWriter(dds_entity_t pp, double lease) {
+  auto tq = wire::MakeQos(wire::Topic::kTorque, wire::Endpoint::kTopic);
+  const dds_entity_t topic = dds_create_topic(pp, &sleigh_TorqueCommand_desc, wire::TopicName(wire::Topic::kTorque), tq.get(), nullptr);
+  auto wq = wire::MakeQos(wire::Topic::kTorque, wire::Endpoint::kWriter, lease);
   return dds_create_writer(pp, topic, wq.get(), nullptr);
 }
 
@@ -83,6 +93,47 @@ TEST(DdsInputs, AnExceptionForOneSampleBecomesATypedErrorAndReadingGoesOn) {
   ASSERT_NE(fleet, nullptr);
   EXPECT_TRUE(std::holds_alternative<ListCommand>(*fleet));
   EXPECT_EQ(posted.envelopes[1].origin->seq, 2u);
+}
+
+// A lockstep controller registers and never answers (killed before its first answer): its
+// torque writer wrote nothing, so no instance ties it to "b"; its participant, which sent the
+// registration, does. When the writer's lease lapses, b loses its torque writer. Before, the
+// lapse named a writer nobody knew and nothing was posted.
+TEST(DdsInputs, ARegisteredInstanceWhoseWriterNeverWroteLosesItAtTheLease) {
+  wire::Participant server(sleigh::testing::TestDomain());
+  Posted posted;
+  DdsInputs inputs(server.handle(), "sleighd", [&](Envelope e) {
+    std::lock_guard<std::mutex> lock(posted.mu);
+    posted.envelopes.push_back(std::move(e));
+    posted.cv.notify_all();
+  });
+  inputs.Start();
+  const dds_entity_t controller = dds_create_participant(static_cast<dds_domainid_t>(sleigh::testing::TestDomain()), nullptr, nullptr);
+  ASSERT_GT(controller, 0);
+  const dds_entity_t requests = RequestWriter(controller);
+  const dds_entity_t torque = TorqueWriter(controller, 0.3);
+  ASSERT_GT(requests, 0);
+  ASSERT_GT(torque, 0);
+  const auto end = std::chrono::steady_clock::now() + 5s;
+  while (!(Matched(requests) && Matched(torque)) && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+  sleigh_Request r{};
+  r.seq = 1;
+  r.body._d = sleigh_OP_REGISTER_CONTROLLER;
+  std::strcpy(r.body._u.register_controller, "b");
+  ASSERT_EQ(dds_write(requests, &r), DDS_RETCODE_OK);
+  ASSERT_TRUE(posted.WaitFor(2, 5s));  // the registration, then the loss
+  {
+    std::lock_guard<std::mutex> lock(posted.mu);
+    const auto* first = std::get_if<FleetCommand>(&posted.envelopes[0].command);
+    ASSERT_NE(first, nullptr);
+    EXPECT_TRUE(std::holds_alternative<RegisterControllerCommand>(*first));
+    const auto* second = std::get_if<FleetCommand>(&posted.envelopes[1].command);
+    ASSERT_NE(second, nullptr);
+    const auto* lost = std::get_if<TorqueWriterLost>(second);
+    ASSERT_NE(lost, nullptr);
+    EXPECT_EQ(lost->id, "b");
+  }
+  dds_delete(controller);
 }
 
 // The waitset goes away under the input thread (here: its participant is deleted): the thread
