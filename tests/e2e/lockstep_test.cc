@@ -1,13 +1,15 @@
 // Lockstep across processes: sleighd in synchronous mode with two external controller processes
 // (the example controller, --lockstep). Two runs of one scripted scenario give byte-identical
 // state sequences; the torque over every tick is exactly the controller's answer to the state
-// before it; a controller killed with SIGKILL is dropped after its lease and the fleet steps on;
-// a lockstep world ticks only on step requests.
+// before it; a controller killed with SIGKILL is dropped after its lease and the fleet steps on,
+// also one gone before its first answer; a lockstep world ticks only on step requests.
 #include <gtest/gtest.h>
 
 #include <signal.h>
 
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -102,17 +104,30 @@ TEST(Lockstep, AKilledControllerIsDroppedAfterItsLeaseAndTheFleetStepsOn) {
              "--report", "0", "--lease", "3"});
   Process b({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()), "--id", "b", "--lockstep",
              "--report", "0", "--lease", "0.5"});
-  ASSERT_TRUE(WaitEvents(*events, client::EventKind::kControllerRegistered, 2, 10s)) << a.err() << b.err();
+  // b is killed in mid-run: after 1 s of ticks that each waited for its answer. (Counting a's
+  // states is not enough: the controller that registers first drives the world alone until the
+  // other joins, hundreds of ticks on a loaded machine, and b was then often killed before its
+  // first answer; that case is the next test.)
+  std::map<std::string, double> joined;  // id -> simulated time of its registration [s]
+  while (joined.size() < 2 && NextWhere<client::Event>(*events, [&](const client::Event& e) {
+    if (e.kind == client::EventKind::kControllerRegistered) joined[e.id] = e.sim_time;
+    return e.kind == client::EventKind::kControllerRegistered;
+  }, 10s)) {
+  }
+  ASSERT_EQ(joined.size(), 2u) << a.err() << b.err();
   uint64_t seq_at_kill = 0;
   ASSERT_TRUE(NextWhere<client::State>(*states, [&](const client::State& s) {
     seq_at_kill = s.seq;
-    return s.seq >= 100;
-  }, 20s));
+    return s.t >= joined.at("b") + 1.0;
+  }, 20s)) << b.err();
 
   b.Signal(SIGKILL);
   const auto killed = std::chrono::steady_clock::now();
   ASSERT_EQ(b.Wait(5s), 128 + SIGKILL);
-  while (auto s = states->Next(50ms)) seq_at_kill = s->seq;  // what ran before b's last answer
+  // What ran before b's last answer: the states still on their way. The world then waits a lease
+  // (0.5 s) for b, so a pause of 0.2 s ends the pre-kill states (50 ms was too short on a
+  // loaded machine: states delayed by more arrived after it and looked like a world running on).
+  while (auto s = states->Next(200ms)) seq_at_kill = s->seq;
   const auto dropped = NextWhere<client::Event>(*events, [](const client::Event& e) {
     return e.kind == client::EventKind::kControllerDropped;
   }, 5s);
@@ -139,6 +154,51 @@ TEST(Lockstep, AKilledControllerIsDroppedAfterItsLeaseAndTheFleetStepsOn) {
   ASSERT_TRUE(info);
   EXPECT_EQ(info->time_mode, client::TimeMode::kSynchronous);
   EXPECT_EQ(info->controllers, 1u);
+}
+
+// A controller gone between its registration and its first answer. Its torque writer wrote
+// nothing, so no instance names it; it lapses one lease after the server discovered it, and the
+// server ties it to the registration by their participant. Here the test itself is that
+// controller: to the server, a writer that neither writes nor asserts looks exactly like one
+// whose process was killed in that window (in the failing runs of the test above, 1 ms after
+// registering), and here its lapse comes at a time the test knows. Before, nothing named the
+// lapsed writer's instance and the barrier waited for b until lockstep_timeout (30 s).
+TEST(Lockstep, AControllerGoneBeforeItsFirstAnswerIsDroppedAfterItsLease) {
+  constexpr double kLease = 2.0;  // [s] the silent writer's: its registration arrives well before
+  Sleighd server(R"({"name": "e2e", "time_mode": "synchronous", "lockstep_timeout": 30,
+    "fleet": [{"id": "a", "model": "viscous"}, {"id": "b", "model": "viscous"}]})");
+  client::Client client(TestClientOptions());
+  auto events = client.SubscribeEvents();
+  auto states = client.SubscribeState("a");
+  Process a({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()), "--id", "a", "--lockstep",
+             "--report", "0", "--lease", "3"});
+  ASSERT_TRUE(WaitEvents(*events, client::EventKind::kControllerRegistered, 1, 10s)) << a.err();
+  ASSERT_TRUE(NextWhere<client::State>(*states, [](const client::State& s) { return s.seq >= 10; }, 10s)) << a.err();
+
+  const auto created = std::chrono::steady_clock::now();  // the server discovers the writer later
+  auto silent = client.MakeTorqueWriter("b", kLease);
+  client.RegisterController("b");
+  const auto registered = std::chrono::steady_clock::now();
+  std::optional<client::Event> joined, dropped;
+  NextWhere<client::Event>(*events, [&](const client::Event& e) {
+    if (e.kind == client::EventKind::kControllerRegistered && e.id == "b") joined = e;
+    if (e.kind == client::EventKind::kControllerDropped) dropped = e;
+    return dropped.has_value();
+  }, 10s);
+  const auto now = std::chrono::steady_clock::now();
+  ASSERT_TRUE(joined);
+  ASSERT_TRUE(dropped);
+  EXPECT_EQ(dropped->id, "b");
+  EXPECT_NE(dropped->text.find("liveliness lapsed"), std::string::npos) << dropped->text;
+  EXPECT_GE(std::chrono::duration<double>(now - created).count(), kLease) << dropped->text;
+  EXPECT_LT(std::chrono::duration<double>(now - registered).count(), kLease + 1.0) << dropped->text;
+  // The world held for b from its registration to its drop (not one tick between: events carry
+  // the simulated time), then steps on without it.
+  EXPECT_EQ(dropped->sim_time, joined->sim_time);
+  EXPECT_TRUE(NextWhere<client::State>(*states, [&](const client::State& s) {
+    return s.t >= dropped->sim_time + 2.0;
+  }, 20s)) << a.err();
+  EXPECT_TRUE(a.running()) << a.err();
 }
 
 TEST(Lockstep, ALockstepWorldTicksOnlyOnStepRequests) {
