@@ -187,7 +187,7 @@ void DdsInputs::OnLivelinessChanged(dds_entity_t, const dds_liveliness_changed_s
   if (status.alive_count_change > 0) change = Liveliness::kAlive;  // discovered, or alive again
   else if (status.not_alive_count_change > 0) change = Liveliness::kNotAlive;  // lapsed
   else if (status.alive_count_change < 0 || status.not_alive_count_change < 0) change = Liveliness::kGone;
-  else return;  // a twitch: alive again before the reader was told it lapsed
+  else return;  // no change
   try {  // a C callback on Cyclone's thread: nothing may escape it
     auto* inputs = static_cast<DdsInputs*>(self);
     {

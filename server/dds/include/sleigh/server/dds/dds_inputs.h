@@ -14,8 +14,9 @@
 // guard condition), and TorqueWriters (torque_writers.h) decides which instances lost their
 // last writer, from the samples taken and the lockstep registrations seen in the requests.
 //
-// Cyclone DDS 0.10.2 facts this rests on [verified, two processes on loopback: a plain Cyclone
-// MANUAL_BY_TOPIC writer with a 0.5 s lease and an independent reader]:
+// Cyclone DDS 0.10.2 facts this rests on (the first two [verified] with two plain Cyclone
+// processes on loopback, a MANUAL_BY_TOPIC writer with a 0.5 s lease and a reader; the others
+// read in the 0.10.2 source: dds_reader.c, ddsi_endpoint.c, q_lease.c, q_receive.c):
 // * The reader ties a writer to an instance only through the writer's samples. A writer that
 //   never writes lapses one lease after the reader discovered it (liveliness-changed alive -1 /
 //   not_alive +1 with its publication handle), and no instance changes state: it registered
@@ -29,9 +30,10 @@
 //   alive +1). The proxy writer's lease is renewed by an assert only while it has not expired.
 // * The listener is called once per change, serialized, with the change fields of that change
 //   only (reset on invoke): ADD_ALIVE alive +1, ALIVE_TO_NOT_ALIVE alive -1 / not_alive +1,
-//   NOT_ALIVE_TO_ALIVE the opposite, REMOVE_ALIVE alive -1, REMOVE_NOT_ALIVE not_alive -1,
-//   and a "twitch" (alive, lapsed and alive again before the reader was told) changes nothing
-//   (the instances stay alive too; it is not a loss here either). It runs on Cyclone's threads.
+//   NOT_ALIVE_TO_ALIVE the opposite, REMOVE_ALIVE alive -1, REMOVE_NOT_ALIVE not_alive -1. A
+//   "twitch" (lapsed and alive again before the reader was told) comes as two calls, a lapse and
+//   alive again, while the instances do not change state: here it is a loss like any lapse.
+//   It runs on Cyclone's threads (the lease check, the receive thread).
 // * A MANUAL_BY_TOPIC lease starts at discovery, so a writer created long before its first
 //   write (a registration request in between, on a loaded machine) can lapse before it wrote.
 //
