@@ -38,3 +38,6 @@ target_link_libraries(sleighctl PRIVATE sleigh_ctl_output sleigh::client sleigh:
 # Examples: an external speed + heading controller in its own process.
 add_executable(sleigh-speed-controller examples/speed_heading_controller.cc)
 target_link_libraries(sleigh-speed-controller PRIVATE sleigh::client sleigh::cli sleigh::warnings)
+
+# sleigh-record, sleigh-replay and the MCAP libraries (client/record/README.md).
+add_subdirectory(record)

@@ -162,4 +162,5 @@ foreach(suite_timeout Fleet:60 Commands:60 Goals:210 FailSafe:60 Harness:30 Mult
                        ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain}")
 endforeach()
 
+add_subdirectory(record)
 add_subdirectory(bench)
