@@ -16,8 +16,12 @@ add_executable(sleigh-analyze
   analyze/hb_command.cc
   analyze/track_command.cc
   analyze/trajectory.cc
+  analyze/export_command.cc
 )
 target_link_libraries(sleigh-analyze PRIVATE sleigh::cli nlohmann_json::nlohmann_json sleigh::warnings)
+# export reads sleigh-record's MCAP files (client/record/): their CDR decoded by Cyclone's
+# serializer, without DDS entities.
+target_link_libraries(sleigh-analyze PRIVATE sleigh::recording)
 
 # libsleigh_client: the C++ API to sleighd (hides DDS and the generated types).
 add_library(sleigh_client STATIC lib/client.cc lib/session.cc lib/routing.cc lib/streams.cc lib/placement.cc)

@@ -13,5 +13,6 @@ std::string SimulateCommand(cli::ArgScanner& args);
 std::string HbCommand(cli::ArgScanner& args);
 std::string TrackCommand(cli::ArgScanner& args);
 std::string FitCommand(cli::ArgScanner& args);
+std::string ExportCommand(cli::ArgScanner& args);  // export_command.cc: a sleigh-record recording's states
 
 }  // namespace sleigh::analyze

@@ -41,6 +41,9 @@ commands:
       --param, --init, --t-end T (200), --dt DT (0.1), --update U (0.01), --format csv|jsonl|table
   fit --A A --Omega W --harmonics u_c=..,A_u=..,B_u=..,A_w=..,B_w=.. [--wave sin|cos]
                               surrogate sleigh (m b, m, c, alpha) by non-negative least squares (3.13)
+  export FILE.mcap [--id ID] [--format csv|jsonl|table]
+                              the states of a sleigh-record recording: with --id the columns of simulate,
+                              else id,server,seq,t,x,y,theta,tau,lambda,energy,mode,status
 
 exit status: 0 success, 2 bad arguments, 1 computation failed; errors are one line on stderr.
 )";
@@ -62,6 +65,7 @@ int main(int argc, char** argv) {
     else if (command == "hb") out = analyze::HbCommand(args);
     else if (command == "track") out = analyze::TrackCommand(args);
     else if (command == "fit") out = analyze::FitCommand(args);
+    else if (command == "export") out = analyze::ExportCommand(args);
     else throw cli::UsageError("unknown command '" + command + "' (try --help)");
     std::fwrite(out.data(), 1, out.size(), stdout);
     return 0;
