@@ -206,7 +206,8 @@ void Recorder::Run(const std::atomic<bool>& stop, double duration, double progre
       totals_.per_topic[r.topic->name] = r.received;
       totals_.received += r.received;
     }
-    totals_.received += totals_.per_topic[kInstancesDisposed] + totals_.per_topic[kInstancesNoWriters];
+    for (const char* leaving : {kInstancesDisposed, kInstancesNoWriters})  // only with the catalogue
+      if (const auto it = totals_.per_topic.find(leaving); it != totals_.per_topic.end()) totals_.received += it->second;
     totals_.written = writer_.stats();
     totals_.lost = Lost();
   };
