@@ -23,3 +23,10 @@ foreach(b fleet latency memory lockstep)
   set_target_properties(sleigh-${b}-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   add_dependencies(sleigh-${b}-bench sleighd sleigh-speed-controller)
 endforeach()
+
+# The recorder: a real sleighd and a real sleigh-record, states per second written with no loss
+# beside the fleet's rate (tests/bench/run_record.sh).
+add_executable(sleigh-record-bench record_bench.cc)
+target_link_libraries(sleigh-record-bench PRIVATE sleigh_bench_dds sleigh::client sleigh::recording sleigh::warnings)
+set_target_properties(sleigh-record-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_dependencies(sleigh-record-bench sleighd sleigh-record)
