@@ -184,4 +184,5 @@ add_test(NAME web.browser COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web
 set_tests_properties(web.browser PROPERTIES LABELS web TIMEOUT 240
   ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain};SLEIGH_SLEIGHD=$<TARGET_FILE:sleighd>;SLEIGH_WEB=$<TARGET_FILE:sleigh-web>;SLEIGH_ARTIFACTS=${CMAKE_BINARY_DIR}/tests/web")
 
+add_subdirectory(record)
 add_subdirectory(bench)

@@ -35,3 +35,9 @@ if(WEBSOCKETPP_INCLUDE AND ASIO_INCLUDE)
                         sleigh::warnings)
   set_target_properties(sleigh-web-channel-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endif()
+# The recorder: a real sleighd and a real sleigh-record, states per second written with no loss
+# beside the fleet's rate (tests/bench/run_record.sh).
+add_executable(sleigh-record-bench record_bench.cc)
+target_link_libraries(sleigh-record-bench PRIVATE sleigh_bench_dds sleigh::client sleigh::recording sleigh::warnings)
+set_target_properties(sleigh-record-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_dependencies(sleigh-record-bench sleighd sleigh-record)
