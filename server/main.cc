@@ -13,11 +13,14 @@
 #include <cstring>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "sleigh/server/config_json.h"
+#include "sleigh/server/state_dir.h"
 #include "sleigh/server/server_loop.h"
 #include "sleigh/server/dds/dds_inputs.h"
 #include "sleigh/server/dds/dds_transport.h"
@@ -39,6 +42,10 @@ options:
   --time-mode MODE    realtime | lockstep | synchronous (default: the config's time_mode,
                       else realtime); lockstep ticks on step requests, synchronous as soon as
                       every registered controller answered (README, "Lockstep")
+  --state-dir DIR     crash recovery: checkpoint the fleet into DIR every second (the
+                      config's checkpoint_period) and, when DIR holds a checkpoint, start
+                      from it instead of the config's fleet (default: the config's
+                      state_dir, else none); see server/README.md, "Crash recovery"
   --log-level LEVEL   trace | debug | info | warn | error | off (default info)
   --print-config      print the effective fleet and settings, then exit
   -h, --help
@@ -46,7 +53,8 @@ options:
 DDS configuration: the config's dds.config, else CYCLONEDDS_URI, else a built-in
 loopback-only configuration (no traffic leaves localhost).
 SIGINT / SIGTERM: clean shutdown (the fleet disappears from sleigh/instances).
-exit status: 0 after a clean shutdown, 2 bad arguments or configuration, 1 failure
+exit status: 0 after a clean shutdown, 2 bad arguments or configuration (or a state
+directory in use, or a checkpoint that cannot be read or restored), 1 failure
 (DDS could not start, the input thread failed, an unexpected error).
 )";
 
@@ -55,6 +63,7 @@ struct Options {
   int domain = -1;
   std::string name;
   std::string time_mode;  // empty: the config's
+  std::string state_dir;  // empty: the config's
   std::string log_level = "info";
   bool print_config = false;
 };
@@ -80,6 +89,7 @@ Options ParseArgs(int argc, char** argv) {
       o.domain = static_cast<int>(d);
     } else if (a == "--name") o.name = value();
     else if (a == "--time-mode") o.time_mode = value();
+    else if (a == "--state-dir") o.state_dir = value();
     else if (a == "--log-level") o.log_level = value();
     else if (a == "--print-config") o.print_config = true;
     else throw UsageError("unknown option '" + a + "' (try --help)");
@@ -102,10 +112,24 @@ std::string DefaultServerName() {
   return "sleighd-" + std::string(host).substr(0, room) + "-" + pid;
 }
 
+// A restored world keeps its pace (a `sleighctl rate` before the crash was acknowledged too): it
+// wins over the config's and the command line's.
+void ApplyPace(const sleigh::server::FleetCheckpoint& c, sleigh::server::ServerConfig* config) {
+  using sleigh::protocol::TimeMode;
+  config->rate_hz = c.rate_hz;
+  config->rtf = c.rtf;
+  config->start_paused = c.paused;
+  config->as_fast_as_possible = c.time_mode == TimeMode::kAsFastAsPossible;
+  config->time_mode = config->as_fast_as_possible ? TimeMode::kRealtime : c.time_mode;
+}
+
 void PrintConfig(const sleigh::server::ServerConfig& c) {
   std::printf("name %s, domain %d, %g Hz, rtf %g, %s%s, state every %d ticks\n", c.name.c_str(), c.domain, c.rate_hz,
               c.rtf, c.as_fast_as_possible ? "as fast as possible" : sleigh::protocol::ToString(c.time_mode),
               c.start_paused ? ", paused" : "", c.state_decimation);
+  if (!c.state_dir.empty())
+    std::printf("state dir %s, checkpoint every %g s (a checkpoint there replaces this fleet)\n", c.state_dir.c_str(),
+                c.checkpoint_period);
   for (const auto& s : c.fleet)
     std::printf("  %-12s %-14s goal %s\n", s.id.c_str(), s.model.c_str(), sleigh::control::GoalKind(s.goal).c_str());
 }
@@ -170,6 +194,7 @@ int Serve(int argc, char** argv) {
     if (options.domain >= 0) config.domain = options.domain;
     if (!options.name.empty()) config.name = options.name;
     if (!options.time_mode.empty()) config.time_mode = server::TimeModeOf(options.time_mode, "--time-mode");
+    if (!options.state_dir.empty()) config.state_dir = options.state_dir;
     if (config.name.empty()) config.name = DefaultServerName();
     server::Validate(config);
   } catch (const UsageError& e) {
@@ -186,6 +211,27 @@ int Serve(int argc, char** argv) {
     PrintConfig(config);
     return 0;
   }
+  // Crash recovery: the state directory is locked for this process, and a checkpoint there is
+  // read whole before anything starts; one that cannot be read is refused, never half used.
+  std::unique_ptr<server::StateDir> state;
+  std::optional<server::FleetCheckpoint> restored;
+  if (!config.state_dir.empty()) {
+    try {
+      state = std::make_unique<server::StateDir>(config.state_dir);
+      restored = state->Load();
+      if (restored) {
+        ApplyPace(*restored, &config);
+        try {
+          server::Validate(config);
+        } catch (const models::ParameterError& e) {
+          throw server::CheckpointError(state->checkpoint_path() + ": pace." + e.name() + ": " + server::Reason(e));
+        }
+      }
+    } catch (const server::CheckpointError& e) {
+      std::fprintf(stderr, "sleighd: error: %s\n", e.what());
+      return 2;
+    }
+  }
 
   try {
     wire::Participant participant(config.domain, config.dds_config);
@@ -193,10 +239,28 @@ int Serve(int argc, char** argv) {
     server::dds::DdsTransport transport(participant.handle());
     server::ServerLoop loop(config, transport);
     try {
-      loop.world().SpawnFleet(loop.Now());
+      if (restored) {
+        loop.world().Restore(*restored, loop.Now());
+        spdlog::info("restored {} instances from {} at t = {} s, tick {} (written by '{}')",
+                     restored->instances.size(), state->checkpoint_path(), models::FormatValue(restored->sim_time),
+                     restored->tick, restored->server);
+      } else {
+        loop.world().SpawnFleet(loop.Now());
+      }
     } catch (const server::CommandError& e) {
       std::fprintf(stderr, "sleighd: error: %s\n", e.what());
       return 2;
+    } catch (const server::CheckpointError& e) {
+      std::fprintf(stderr, "sleighd: error: %s: %s\n", state->checkpoint_path().c_str(), e.what());
+      return 2;
+    }
+    // Checkpoints: captured on the simulation thread, encoded and written on the writer's.
+    std::unique_ptr<server::CheckpointWriter> writer;
+    if (state) {
+      writer = std::make_unique<server::CheckpointWriter>(*state, [](const std::string& m) { spdlog::error("{}", m); });
+      loop.SetCheckpointSink(config.checkpoint_period,
+                             [w = writer.get()](server::FleetCheckpoint c) { w->Offer(std::move(c)); });
+      spdlog::info("checkpoints every {} s into {}", config.checkpoint_period, state->checkpoint_path());
     }
     // A failed input thread stops the loop: a server that cannot read commands must not go on.
     std::mutex failure_mu;
@@ -219,6 +283,12 @@ int Serve(int argc, char** argv) {
                  config.rtf);
     loop.Run();
     inputs.Stop();
+    if (writer) {
+      writer->Stop();  // writes the last checkpoint, taken as the loop stopped
+      const auto s = writer->stats();
+      spdlog::info("checkpoints: {} written ({} replaced before written, {} failed), longest write {:.1f} ms, {} bytes",
+                   s.written, s.dropped, s.failed, 1e3 * s.max_seconds, s.last_bytes);
+    }
     if (transport.write_failures() > 0) spdlog::warn("{} DDS writes failed during the run", transport.write_failures());
     std::lock_guard<std::mutex> lock(failure_mu);
     if (!input_failure.empty()) {

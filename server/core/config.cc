@@ -16,6 +16,9 @@ void Validate(const ServerConfig& c) {
   if (c.rate_hz > 10000.0) throw ParameterError("rate_hz", "must be <= 10000");
   models::RequirePositive("rtf", c.rtf);
   models::RequireNonNegative("lockstep_timeout", c.lockstep_timeout);
+  if (!(c.checkpoint_period >= 0.01 && c.checkpoint_period <= 1.0))
+    throw ParameterError("checkpoint_period", "must be in [0.01, 1] s, got " +
+                                                   models::FormatValue(c.checkpoint_period));
   if (c.time_mode == protocol::TimeMode::kKeep || c.time_mode == protocol::TimeMode::kAsFastAsPossible)
     throw ParameterError("time_mode", "must be realtime, lockstep or synchronous (as_fast_as_possible is its own flag)");
   if (c.as_fast_as_possible && c.time_mode != protocol::TimeMode::kRealtime)

@@ -91,6 +91,8 @@ void Instance::InstallController(Plan plan) {
   controller_.reset();
   controller_model_ = std::move(plan.model);
   controller_ = std::move(plan.controller);
+  plan_t0_ = plan.t0;
+  restarted_at_.reset();
   saturated_ = false;
   saturation_reported_ = false;
 }
@@ -162,6 +164,7 @@ void Instance::Reset(const models::ParamMap& init, double t) {
   }
   integrator_->Reset(t, x0);
   controller_ = std::move(restarted);
+  if (controller_ != nullptr) restarted_at_ = t;
   saturated_ = false;
   saturation_reported_ = false;
   held_torque_ = 0.0;

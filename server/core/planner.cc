@@ -14,6 +14,7 @@ double PeakTorque(const control::PeriodicTorque& p) { return std::abs(p.tau0) + 
 
 Plan MakePlan(const PlanRequest& r) {
   Plan plan;
+  plan.t0 = r.t0;
   try {
     plan.model = models::MakeModel(r.model, r.params);
   } catch (const ParameterError& e) {

@@ -40,6 +40,20 @@ double ServerLoop::Now() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+void ServerLoop::SetCheckpointSink(double period, std::function<void(FleetCheckpoint)> sink) {
+  checkpoint_period_ = period;
+  checkpoint_sink_ = std::move(sink);
+}
+
+FleetCheckpoint ServerLoop::Capture() const {
+  FleetCheckpoint c = world_.Capture();
+  c.rate_hz = scheduler_.rate_hz();
+  c.rtf = scheduler_.rtf();
+  c.time_mode = scheduler_.mode();
+  c.paused = scheduler_.paused();
+  return c;
+}
+
 void ServerLoop::Post(Envelope envelope) {
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -79,6 +93,8 @@ void ServerLoop::Run() {
   double next_info = 0.0;
   double next_republish = Now() + kRepublishPeriod;
   double next_refresh = kCatalogueRefreshPeriod;
+  // The first checkpoint at once: the fleet as it starts (spawned or restored) is on disk.
+  double next_checkpoint = checkpoint_sink_ ? Now() : kNever;
   std::deque<Envelope> batch;
   for (;;) {
     {
@@ -86,7 +102,7 @@ void ServerLoop::Run() {
       for (;;) {
         if (stop_ || !queue_.empty()) break;
         const double waiting = scheduler_.gated() && !world_.BarrierComplete() ? next_republish : kNever;
-        const double due = std::min({TickDueAt(), next_info, waiting, next_refresh});
+        const double due = std::min({TickDueAt(), next_info, waiting, next_refresh, next_checkpoint});
         const double now = Now();
         if (due <= now) break;
         wake_.wait_until(lock, start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -132,7 +148,12 @@ void ServerLoop::Run() {
       world_.transport().Flush();
       next_refresh = now + kCatalogueRefreshPeriod;
     }
+    if (now >= next_checkpoint) {
+      checkpoint_sink_(Capture());
+      next_checkpoint = now + checkpoint_period_;
+    }
   }
+  if (checkpoint_sink_) checkpoint_sink_(Capture());
   world_.Emit(Severity::kInfo, EventKind::kServerStopping, ErrorCode::kOk, "", world_.config().name + " stopping",
               Now());
   world_.transport().Flush();

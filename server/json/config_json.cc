@@ -125,7 +125,7 @@ ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
     throw ConfigError(std::string("not valid JSON: ") + e.what());
   }
   RequireObject(j, "", {"name", "rate_hz", "rtf", "as_fast_as_possible", "time_mode", "lockstep_timeout", "paused",
-                        "state_decimation", "status_decimation", "capacity", "defaults", "dds", "fleet"});
+                        "state_decimation", "status_decimation", "capacity", "defaults", "dds", "fleet", "state_dir", "checkpoint_period"});
   ServerConfig c;
   If(j, "", "name", [&](const json& v, const std::string& f) { c.name = String(v, f); });
   If(j, "", "rate_hz", [&](const json& v, const std::string& f) { c.rate_hz = Number(v, f); });
@@ -155,6 +155,11 @@ ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
         c.dds_config = base_dir + "/" + c.dds_config;
     });
   });
+  If(j, "", "state_dir", [&](const json& v, const std::string& f) {
+    c.state_dir = String(v, f);
+    if (!c.state_dir.empty() && c.state_dir[0] != '/') c.state_dir = base_dir + "/" + c.state_dir;
+  });
+  If(j, "", "checkpoint_period", [&](const json& v, const std::string& f) { c.checkpoint_period = Number(v, f); });
   If(j, "", "fleet", [&](const json& v, const std::string& f) {
     if (!v.is_array()) Fail(f, "must be an array");
     for (size_t i = 0; i < v.size(); ++i) c.fleet.push_back(ParseInstance(v[i], f + "[" + std::to_string(i) + "]"));

@@ -44,4 +44,21 @@ env -u CYCLONEDDS_URI "$sleighd" --config "$dir/named.json" --print-config 2>/de
   { echo "FAIL config name"; fail=1; }
 expect_error long-name "'name': must be at most 31 characters" --name "$(printf 'x%.0s' $(seq 1 32))"
 "$sleighd" --help | grep -q "SIGTERM" || { echo "FAIL help"; fail=1; }
+# Crash recovery: a checkpoint that cannot be read whole, or a state directory another process
+# holds, is refused before anything starts (exit 2, one line with the file and the field).
+echo '{"checkpoint_period": 5}' > "$dir/period.json"
+expect_error bad-period "checkpoint_period: must be in [0.01, 1] s" --config "$dir/period.json"
+mkdir -p "$dir/torn" "$dir/newer" "$dir/busy" "$dir/empty"
+printf '{"format": "sleigh-checkpoint", "version": 1, "server": "a", "tick": 3, "sim_t' > "$dir/torn/fleet.json"
+expect_error torn-checkpoint "$dir/torn/fleet.json: checkpoint: not valid JSON" --state-dir "$dir/torn"
+echo '{"format": "sleigh-checkpoint", "version": 2, "whatever": []}' > "$dir/newer/fleet.json"
+expect_error newer-checkpoint "$dir/newer/fleet.json: version: 2 is newer than this sleighd reads (1)" --state-dir "$dir/newer"
+if command -v flock > /dev/null; then  # this shell holds the lock, as another sleighd would
+  exec 9> "$dir/busy/lock"
+  flock -n 9
+  expect_error busy-state-dir "state_dir $dir/busy: is in use by another sleighd" --state-dir "$dir/busy"
+  exec 9>&-
+fi
+env -u CYCLONEDDS_URI "$sleighd" --state-dir "$dir/empty" --print-config 2>/dev/null | grep -q "^state dir $dir/empty," ||
+  { echo "FAIL --state-dir in --print-config"; fail=1; }
 exit $fail

@@ -46,7 +46,12 @@ struct ServerConfig {
   int status_decimation = 10;    // publish controller status every N ticks
   int capacity = 10000;          // most instances one server hosts
   InstanceDefaults defaults;
-  std::vector<InstanceSpec> fleet;  // spawned at start, in this order
+  std::vector<InstanceSpec> fleet;  // spawned at start, in this order (unless restored)
+  // Crash recovery (checkpoint.h): the directory of the fleet's checkpoint, written every
+  // checkpoint_period [s wall] (0 < period <= 1) and restored at start in place of `fleet`.
+  // Empty: no checkpoints (sleighd --state-dir sets it too).
+  std::string state_dir;
+  double checkpoint_period = 1.0;
   // DDS (used by main, not by the core).
   int domain = 0;
   std::string dds_config;        // Cyclone config URI or path; empty: CYCLONEDDS_URI or built-in loopback

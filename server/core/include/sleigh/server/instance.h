@@ -25,9 +25,11 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "sleigh/server/checkpoint.h"
 #include "sleigh/server/commands.h"
 #include "sleigh/server/config.h"
 #include "sleigh/server/planner.h"
@@ -113,6 +115,13 @@ class Instance {
   // The catalogue entry; `server` is left empty (the world fills it in).
   protocol::InstanceInfo Snapshot() const;
 
+  // Crash recovery (checkpoint.h; instance_record.cc). Record: everything Restore needs, as
+  // plain data. Restore: the instance as recorded, its goal planned again in place from the
+  // record's plan inputs; the watchdog counts from wall_now. Throws CommandError as the
+  // constructor and MakePlan do, INVALID_STATE for a state of the wrong size or not finite.
+  InstanceRecord Record() const;
+  static std::unique_ptr<Instance> Restore(const InstanceRecord& record, double wall_now);
+
  private:
   double TorqueAt(double t, const double* x) const;
   void RequireNotFaulted() const;
@@ -140,6 +149,8 @@ class Instance {
   bool expired_ = false;            // the watchdog already fired for the last command
   bool writer_lost_ = false;        // the fail-safe already fired for the last topic command
   double spawned_at_ = 0.0;
+  double plan_t0_ = 0.0;                // [s] the t0 of the controller's plan
+  std::optional<double> restarted_at_;  // [s] the last Reset that restarted the controller
   std::vector<double> x0_;          // the initial state of the spawn
   std::vector<double> xdot_;        // scratch for lambda
   // Set inside the right-hand side when the controller's torque was clipped (a flag, no

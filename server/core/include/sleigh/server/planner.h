@@ -37,6 +37,7 @@ struct Plan {
   // Declared in dependency order: the controller may refer to the model it was built on.
   std::unique_ptr<models::Model> model;
   std::unique_ptr<control::Controller> controller;
+  double t0 = 0.0;  // [s] the request's t0 (a checkpoint plans the same request again)
 };
 
 // Builds the controller for `request`. Throws CommandError: INVALID_PARAMETER (the parameters),

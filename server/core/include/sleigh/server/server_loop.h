@@ -10,12 +10,14 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "sleigh/server/checkpoint.h"
 #include "sleigh/server/commands.h"
 #include "sleigh/server/config.h"
 #include "sleigh/server/planner.h"
@@ -40,6 +42,13 @@ class ServerLoop {
   // Seconds on the loop's steady clock (0 at construction).
   double Now() const;
 
+  // Crash recovery (checkpoint.h). Before Run: from Run's start on, every `period` [s wall], and
+  // once more when Run stops, `sink` gets a Capture() taken on this thread between ticks. The
+  // sink must not block (sleighd hands it to the checkpoint writer's thread).
+  void SetCheckpointSink(double period, std::function<void(FleetCheckpoint)> sink);
+  // The world (World::Capture) and the scheduler's pace.
+  FleetCheckpoint Capture() const;
+
  private:
   // Hands each kind of command to its owner: fleet commands and notices to the world, world
   // control to Control.
@@ -61,6 +70,8 @@ class ServerLoop {
   World world_;
   Scheduler scheduler_;
   std::vector<std::pair<uint64_t, RequestOrigin>> step_replies_;  // (target tick, who asked)
+  double checkpoint_period_ = 1.0;  // [s] wall
+  std::function<void(FleetCheckpoint)> checkpoint_sink_;  // empty: no checkpoints
 
   std::mutex mu_;
   std::condition_variable wake_;

@@ -34,6 +34,7 @@
 #include <string>
 
 #include "sleigh/server/barrier.h"
+#include "sleigh/server/checkpoint.h"
 #include "sleigh/server/commands.h"
 #include "sleigh/server/config.h"
 #include "sleigh/server/fleet.h"
@@ -55,6 +56,16 @@ class World {
   // "fleet[i].<field>: ..." on the first entry that cannot be spawned (nothing of it is left in
   // the fleet).
   void SpawnFleet(double wall_now);
+
+  // Crash recovery (checkpoint.h; world_checkpoint.cc). Capture: the fleet, the tick and the
+  // simulated time as plain data (the pace is the loop's to fill in); a copy, cheap enough for
+  // the simulation thread once a second. Restore: in place of SpawnFleet, before the loop runs,
+  // into an empty world: every recorded instance back (goals planned in place), the tick and
+  // the simulated time as recorded, an EV_SPAWNED event "restored ..." per instance. Throws
+  // CheckpointError "instances[i].<field>: ..." on the first record that cannot be restored,
+  // and leaves the fleet empty then (never half a fleet).
+  FleetCheckpoint Capture() const;
+  void Restore(const FleetCheckpoint& checkpoint, double wall_now);
 
   // A fleet command; `origin`: where the reply goes (a request), or none (a topic sample).
   void Handle(const FleetCommand& command, const std::optional<RequestOrigin>& origin, double wall_now);
