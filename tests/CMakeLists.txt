@@ -143,7 +143,8 @@ target_include_directories(client_rules_test PRIVATE ${PROJECT_SOURCE_DIR}/clien
 # over loopback. One binary, one ctest test (and DDS domain) per suite, each bounded in time.
 add_executable(e2e_test
   e2e/process.cc e2e/e2e_support.cc e2e/fleet_test.cc e2e/commands_test.cc e2e/goals_test.cc
-  e2e/failsafe_test.cc e2e/harness_test.cc e2e/lockstep_test.cc e2e/multi_server_test.cc support/dds_test_main.cc)
+  e2e/failsafe_test.cc e2e/harness_test.cc e2e/lockstep_test.cc e2e/multi_server_test.cc e2e/crash_recovery_test.cc
+  support/dds_test_main.cc)
 target_include_directories(e2e_test PRIVATE support e2e)
 target_link_libraries(e2e_test PRIVATE sleigh::client nlohmann_json::nlohmann_json GTest::gtest sleigh::warnings)
 target_compile_definitions(e2e_test PRIVATE SLEIGH_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
@@ -152,7 +153,9 @@ add_dependencies(e2e_test sleighd sleighctl sleigh-speed-controller)
 # MultiServer (13 s when all goes well): the sum of its own limits, every wait at its worst
 # (3 server starts of 10 s per test, 5 s per client request, 20 s per sleighctl run, the lease
 # and rate windows), is about 400 s.
-foreach(suite_timeout Fleet:60 Commands:60 Goals:210 FailSafe:60 Harness:30 MultiServer:420 Lockstep:150)
+# CrashRecovery: two kill -9 cycles of at most 4 s of churn, 10 s of restart and 10 s of recovery each.
+foreach(suite_timeout Fleet:60 Commands:60 Goals:210 FailSafe:60 Harness:30 MultiServer:420 Lockstep:150
+        CrashRecovery:120)
   string(REPLACE ":" ";" parts ${suite_timeout})
   list(GET parts 0 suite)
   list(GET parts 1 seconds)

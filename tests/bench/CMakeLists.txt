@@ -23,3 +23,9 @@ foreach(b fleet latency memory lockstep)
   set_target_properties(sleigh-${b}-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   add_dependencies(sleigh-${b}-bench sleighd sleigh-speed-controller)
 endforeach()
+
+# Crash recovery's costs: capture, encode, atomic write, load and restore of a checkpoint.
+add_executable(sleigh-checkpoint-bench checkpoint_bench.cc)
+target_link_libraries(sleigh-checkpoint-bench PRIVATE sleigh_server_state sleigh_server_json
+  nlohmann_json::nlohmann_json sleigh::warnings)
+set_target_properties(sleigh-checkpoint-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
