@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sleigh/control/controller.h"
+#include "sleigh/models/limits.h"
 #include "sleigh/models/model.h"
 #include "sleigh/server/types.h"
 
@@ -12,9 +13,10 @@ using models::ParameterError;
 
 void Validate(const ServerConfig& c) {
   if (c.name.size() > 31) throw ParameterError("name", "must be at most 31 characters (empty: sleighd picks one)");
-  models::RequirePositive("rate_hz", c.rate_hz);
-  if (c.rate_hz > 10000.0) throw ParameterError("rate_hz", "must be <= 10000");
-  models::RequirePositive("rtf", c.rtf);
+  if (const std::string error = models::RateError(c.rate_hz, c.rtf); !error.empty()) {
+    const size_t colon = error.find(": ");
+    throw ParameterError(error.substr(0, colon), error.substr(colon + 2));
+  }
   models::RequireNonNegative("lockstep_timeout", c.lockstep_timeout);
   if (c.time_mode == protocol::TimeMode::kKeep || c.time_mode == protocol::TimeMode::kAsFastAsPossible)
     throw ParameterError("time_mode", "must be realtime, lockstep or synchronous (as_fast_as_possible is its own flag)");

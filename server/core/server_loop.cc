@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sleigh/models/limits.h"
 #include "sleigh/protocol/overloaded.h"
 #include "sleigh/protocol/version.h"
 
@@ -196,13 +197,12 @@ std::optional<std::string> ServerLoop::Step(const StepCommand& c, const std::opt
 
 std::optional<std::string> ServerLoop::SetRate(const SetRateCommand& c, const std::optional<RequestOrigin>& origin,
                                                double now) {
-  const bool bad_rate = !(std::isfinite(c.rate_hz) && c.rate_hz >= 0.0 && c.rate_hz <= 10000.0);
-  const bool bad_rtf = !(std::isfinite(c.rtf) && c.rtf >= 0.0);
-  if (bad_rate || bad_rtf) {
-    world_.Reject(origin, "",
-                  {ErrorCode::kInvalidParameter,
-                   bad_rate ? "rate_hz: must be in (0, 10000]" : "rtf: must be finite and > 0"},
-                  now);
+  // 0 keeps the current value (the wire's kKeep); the pair that results must be steppable.
+  const double rate_hz = c.rate_hz == 0.0 ? scheduler_.rate_hz() : c.rate_hz;
+  const double rtf = c.rtf == 0.0 ? scheduler_.rtf() : c.rtf;
+  const std::string error = models::RateError(rate_hz, rtf);
+  if (!error.empty()) {
+    world_.Reject(origin, "", {ErrorCode::kInvalidParameter, error}, now);
     return std::nullopt;
   }
   if (c.rate_hz > 0.0) scheduler_.SetRate(c.rate_hz, now);

@@ -52,7 +52,7 @@ TEST(ConfigJson, ErrorsNameTheField) {
             "fleet[1].params.m: must be > 0, got -1");
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "parms": {}}]})").rfind("fleet[0].parms: unknown key", 0), 0u);
   EXPECT_EQ(ErrorOf(R"({"rate_hz": "fast"})"), "rate_hz: must be a number");
-  EXPECT_EQ(ErrorOf(R"({"rate_hz": 0})"), "rate_hz: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf(R"({"rate_hz": 0})"), "rate_hz: must be in [1, 10000] Hz, got 0");
   EXPECT_EQ(ErrorOf(R"({"defaults": {"rtol": 3}})"), "defaults.rtol: must be in (0, 1)");
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a"}]})"), "fleet[0].model: is required");
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "hovercraft"}]})").rfind("fleet[0].model: unknown model 'hovercraft'", 0), 0u);
@@ -94,6 +94,14 @@ TEST(ConfigJson, IntegersOutOfRangeNameTheField) {
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "max_steps": 1.5}]})"), "fleet[0].max_steps: must be an integer");
   // In range for the type, out of range for the field: Validate's message.
   EXPECT_EQ(ErrorOf(R"({"state_decimation": 0})"), "state_decimation: must be >= 1");
+}
+
+// Issue 11, defects 1 and 2: the config's rate and rtf take the same bounds as `rate`.
+TEST(ConfigJson, RateAndRtfMakeTicksOfAtMostOneSecond) {
+  EXPECT_EQ(ErrorOf(R"({"rate_hz": 0.001})"), "rate_hz: must be in [1, 10000] Hz, got 0.001");
+  EXPECT_EQ(ErrorOf(R"({"rtf": 1e6})").rfind("rtf: 1e+06 at 100 Hz makes a tick of 10000 s", 0), 0u);
+  EXPECT_EQ(ErrorOf(R"({"rtf": 1e-300})"), "rtf: must be in [0.001, 10000], got 1e-300");
+  EXPECT_EQ(ErrorOf(R"({"rate_hz": 10, "rtf": 10})"), "no error");
 }
 
 }  // namespace

@@ -113,6 +113,77 @@ TEST(ServerLoop, PauseStepResumeAndStop) {
   EXPECT_LT(std::chrono::steady_clock::now() - stop_asked, 500ms);
 }
 
+// Issue 11, defect 1: `rate --hz 1e-300` used to make one tick 1e300 s long (every moving
+// instance faulted, simulated time stuck at 1e300 for good), `--hz 0.001` one tick of 1000 s.
+// A rate outside [1, 10000] Hz, or one that makes a tick longer than 1 s, is refused with
+// INVALID_PARAMETER and changes nothing: the world keeps ticking 10 ms per tick.
+TEST(ServerLoop, RefusesARateThatMakesATickTooLong) {
+  ServerConfig config;
+  config.fleet.resize(1);
+  config.fleet[0].id = "a";
+  config.fleet[0].model = "viscous";
+  config.fleet[0].goal = control::PeriodicGoal{{2.0, 1.0}};
+  LockedTransport transport;
+  ServerLoop loop(config, transport);
+  loop.world().SpawnFleet(0.0);
+  std::thread sim([&] { loop.Run(); });
+  ASSERT_TRUE(WaitFor([&] { return transport.Clock().tick >= 3; }));
+  size_t replies = 0;
+  for (const double hz : {1e-300, 0.001, 0.5, 1e5, -1.0}) {
+    loop.Post({SetRateCommand{hz, 0.0, TimeMode::kKeep}, RequestOrigin{}});
+    ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == replies + 1; }));
+    ++replies;
+    EXPECT_EQ(transport.LastReply().code, ErrorCode::kInvalidParameter) << hz;
+    EXPECT_EQ(transport.LastReply().message.rfind("rate_hz: must be in [1, 10000] Hz", 0), 0u)
+        << transport.LastReply().message;
+  }
+  // In range: accepted, and the ticks are 5 ms from then on.
+  loop.Post({SetRateCommand{200.0, 0.0, TimeMode::kKeep}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == replies + 1; }));
+  ++replies;
+  EXPECT_TRUE(transport.LastReply().ok()) << transport.LastReply().message;
+  const protocol::Clock before = transport.Clock();
+  ASSERT_TRUE(WaitFor([&] { return transport.Clock().tick >= before.tick + 5; }));
+  const protocol::Clock after = transport.Clock();
+  EXPECT_EQ(after.rate_hz, 200.0);
+  EXPECT_NEAR(after.sim_time - before.sim_time, 0.005 * static_cast<double>(after.tick - before.tick), 1e-9);
+  loop.Stop();
+  sim.join();
+  EXPECT_TRUE(transport.EventsOf(EventKind::kFault).empty());
+}
+
+// Issue 11, defect 2: `rate --rtf 1e6` was accepted (135 missed ticks, 6 of 16 instances in
+// FAULT). A real-time factor that makes a tick longer than 1 s is refused with INVALID_PARAMETER
+// and a message that points to as-fast-as-possible; rtf 100 at 100 Hz (1 s ticks) is stepped.
+TEST(ServerLoop, RefusesARealTimeFactorItCannotStep) {
+  ServerConfig config;
+  config.fleet.resize(1);
+  config.fleet[0].id = "a";
+  config.fleet[0].model = "viscous";
+  config.fleet[0].goal = control::PeriodicGoal{{2.0, 1.0}};
+  LockedTransport transport;
+  ServerLoop loop(config, transport);
+  loop.world().SpawnFleet(0.0);
+  std::thread sim([&] { loop.Run(); });
+  ASSERT_TRUE(WaitFor([&] { return transport.Clock().tick >= 3; }));
+  loop.Post({SetRateCommand{0.0, 1e6, TimeMode::kKeep}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 1; }));
+  EXPECT_EQ(transport.LastReply().code, ErrorCode::kInvalidParameter);
+  EXPECT_NE(transport.LastReply().message.find("--afap"), std::string::npos) << transport.LastReply().message;
+  // As fast as possible does not lift the bound: its ticks have the same dt.
+  loop.Post({SetRateCommand{0.0, 101.0, TimeMode::kAsFastAsPossible}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 2; }));
+  EXPECT_EQ(transport.LastReply().code, ErrorCode::kInvalidParameter);
+  EXPECT_EQ(transport.Clock().rtf, 1.0);
+  EXPECT_FALSE(transport.Clock().as_fast_as_possible);
+  loop.Post({SetRateCommand{0.0, 100.0, TimeMode::kKeep}, RequestOrigin{}});
+  ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 3; }));
+  EXPECT_TRUE(transport.LastReply().ok()) << transport.LastReply().message;
+  ASSERT_TRUE(WaitFor([&] { return transport.Clock().rtf == 100.0; }));
+  loop.Stop();
+  sim.join();
+}
+
 // A goal whose plan takes a third of a second (a shooting speed plan on the compliant sleigh)
 // is planned off the simulation thread: the other instance steps on time meanwhile, and the
 // reply comes when the plan is applied. Planned on the simulation thread (before the planner
