@@ -1,6 +1,7 @@
 #include <cmath>
 
 #include "factories.h"
+#include "sleigh/models/limits.h"
 #include "sleigh/models/chaplygin.h"
 #include "sleigh/models/elastic_rotor.h"
 #include "sleigh/models/one_link.h"
@@ -45,6 +46,8 @@ const std::vector<ModelInfo>& Catalogue() {
 
 std::unique_ptr<Model> MakeModel(const std::string& id, const ParamMap& params, EvalPath path,
                                  bool allow_fallback) {
+  // The catalogue's envelope first (limits.h): m = 1e300 passed every model's sign rule.
+  for (const auto& [name, value] : params) RequireMagnitude(name, value);
   std::string known;
   for (const auto& e : internal::Entries()) {
     const ModelInfo& info = e.info();
@@ -91,6 +94,7 @@ std::vector<double> InitialState(const Model& model, const ParamMap& overrides) 
                                      "'; its states are " + known);
     }
     if (!std::isfinite(value)) throw ParameterError(name, "initial value must be finite");
+    RequireMagnitude(name, value);  // limits.h: u = 1e300 faulted at once with CV_ILL_INPUT
     x0[i] = value;
   }
   return x0;

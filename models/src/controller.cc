@@ -6,6 +6,7 @@
 #include "sleigh/control/path_follower.h"
 #include "sleigh/control/shooting.h"
 #include "sleigh/control/well_switch.h"
+#include "sleigh/models/limits.h"
 #include "sleigh/control/speed_heading.h"
 #include "sleigh/models/viscous.h"
 
@@ -16,22 +17,35 @@ using models::ParameterError;
 using models::RequireFinite;
 using models::RequirePositive;
 
+using models::RequireMagnitude;
+using models::RequireWithin;
+
+// A periodic torque within the catalogue's ranges (models/limits.h): Omega = 1e300 asked CVODE
+// for more steps than any tick can take.
+void ValidateRanges(const PeriodicTorque& p, const std::string& prefix) {
+  RequireWithin(prefix + "Omega", models::kGoalOmega, p.Omega);
+  RequireWithin(prefix + "A", models::kGoalTorque, p.A);
+  RequireWithin(prefix + "tau0", models::kGoalTorque, p.tau0);
+  RequireMagnitude(prefix + "phi", p.phi);
+}
+
 void ValidatePath(const Path& path) {
   if (const auto* line = std::get_if<LinePath>(&path)) {
-    RequireFinite("path.x0", line->x0);
-    RequireFinite("path.y0", line->y0);
-    RequireFinite("path.direction", line->direction);
+    RequireMagnitude("path.x0", line->x0);
+    RequireMagnitude("path.y0", line->y0);
+    RequireMagnitude("path.direction", line->direction);
   } else if (const auto* circle = std::get_if<CirclePath>(&path)) {
-    RequireFinite("path.cx", circle->cx);
-    RequireFinite("path.cy", circle->cy);
+    RequireMagnitude("path.cx", circle->cx);
+    RequireMagnitude("path.cy", circle->cy);
     RequirePositive("path.radius", circle->radius);
+    RequireMagnitude("path.radius", circle->radius);
   } else {
     const auto& points = std::get<WaypointPath>(path).points;
     if (points.size() < 2) throw ParameterError("path.points", "a waypoint path needs at least 2 points");
     for (size_t i = 0; i < points.size(); ++i) {
       const std::string name = "path.points[" + std::to_string(i) + "]";
-      RequireFinite(name.c_str(), points[i][0]);
-      RequireFinite(name.c_str(), points[i][1]);
+      RequireMagnitude(name, points[i][0]);
+      RequireMagnitude(name, points[i][1]);
       if (i > 0 && points[i] == points[i - 1])
         throw ParameterError(name, "repeats the previous point (zero-length segment)");
     }
@@ -82,27 +96,37 @@ std::string BistableModels() {
 
 }  // namespace
 
+// Each field's sign rule, then its range in the catalogue (models/limits.h).
 void Validate(const Goal& goal) {
   if (const auto* g = std::get_if<PeriodicGoal>(&goal)) {
     control::Validate(g->torque);
+    ValidateRanges(g->torque, "");
   } else if (const auto* g = std::get_if<SpeedHeadingGoal>(&goal)) {
     RequirePositive("speed", g->speed);
-    if (IsSet(g->heading)) RequireFinite("heading", g->heading);
+    RequireWithin("speed", models::kGoalSpeed, g->speed);
+    if (IsSet(g->heading)) RequireMagnitude("heading", g->heading);
     RequirePositive("Omega", g->Omega);
-    if (IsSet(g->gain)) RequireFinite("gain", g->gain);
+    RequireWithin("Omega", models::kGoalOmega, g->Omega);
+    if (IsSet(g->gain)) RequireMagnitude("gain", g->gain);
   } else if (const auto* g = std::get_if<PathGoal>(&goal)) {
     ValidatePath(g->path);
     RequirePositive("speed", g->speed);
+    RequireWithin("speed", models::kGoalSpeed, g->speed);
     RequirePositive("lookahead", g->lookahead);
+    RequireMagnitude("lookahead", g->lookahead);
     RequirePositive("Omega", g->Omega);
-    RequireFinite("gain", g->gain);
+    RequireWithin("Omega", models::kGoalOmega, g->Omega);
+    RequireMagnitude("gain", g->gain);
   } else if (const auto* g = std::get_if<WellGoal>(&goal)) {
     if (g->well != 0 && g->well != 1) throw ParameterError("well", "must be 0 or 1");
-    if (IsSet(g->Kp)) RequirePositive("Kp", g->Kp);
-    if (IsSet(g->Kd)) models::RequireNonNegative("Kd", g->Kd);
+    if (IsSet(g->Kp)) RequirePositive("Kp", g->Kp), RequireMagnitude("Kp", g->Kp);
+    if (IsSet(g->Kd)) models::RequireNonNegative("Kd", g->Kd), RequireMagnitude("Kd", g->Kd);
     RequirePositive("tolerance", g->tolerance);
-    if (IsSet(g->rate_tolerance)) RequirePositive("rate_tolerance", g->rate_tolerance);
+    RequireMagnitude("tolerance", g->tolerance);
+    if (IsSet(g->rate_tolerance))
+      RequirePositive("rate_tolerance", g->rate_tolerance), RequireMagnitude("rate_tolerance", g->rate_tolerance);
     control::Validate(g->resume);
+    ValidateRanges(g->resume, "resume.");
   }
 }
 

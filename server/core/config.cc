@@ -27,8 +27,12 @@ void Validate(const ServerConfig& c) {
   if (c.capacity < 1) throw ParameterError("capacity", "must be >= 1");
   if (static_cast<int>(c.fleet.size()) > c.capacity)
     throw ParameterError("fleet", "has more instances than capacity");
-  models::RequirePositive("defaults.torque_limit", c.defaults.torque_limit);
-  models::RequireNonNegative("defaults.command_timeout", c.defaults.command_timeout);
+  models::RequireWithin("defaults.torque_limit", models::kTorqueLimit, c.defaults.torque_limit);
+  models::RequireWithin("defaults.command_timeout", models::kCommandTimeout, c.defaults.command_timeout);
+  models::RequireWithin("defaults.rtol", models::kRtol, c.defaults.integrator.rtol);
+  models::RequireWithin("defaults.atol", models::kAtol, c.defaults.integrator.atol);
+  models::RequireWithin("defaults.max_steps", models::kMaxSteps,
+                        static_cast<double>(c.defaults.integrator.max_steps_per_call));
   try {
     sim::Validate(c.defaults.integrator);
   } catch (const ParameterError& e) {

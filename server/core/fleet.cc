@@ -2,16 +2,13 @@
 
 #include <algorithm>
 
+#include "sleigh/models/limits.h"
+
 namespace sleigh::server {
 
 void ValidateId(const std::string& id) {
-  const bool ok = !id.empty() && id.size() <= 63 && std::all_of(id.begin(), id.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-           c == '.' || c == '-';
-  });
-  if (!ok)
-    throw CommandError(ErrorCode::kInvalidParameter,
-                       "id: '" + id + "' must be 1..63 characters of A-Z a-z 0-9 _ . -");
+  const std::string error = models::IdError(id);
+  if (!error.empty()) throw CommandError(ErrorCode::kInvalidParameter, "id: " + error);
 }
 
 Instance* Fleet::Find(const std::string& id) {

@@ -1,7 +1,10 @@
 #include "sleigh/server/instance.h"
 
 #include <cmath>
+#include <cstdio>
 #include <utility>
+
+#include "sleigh/models/limits.h"
 
 namespace sleigh::server {
 namespace {
@@ -57,8 +60,13 @@ Instance::Instance(std::string id, const InstanceSpec& spec, const InstanceDefau
   if (spec.atol) integrator_options_.atol = *spec.atol;
   if (spec.max_steps) integrator_options_.max_steps_per_call = *spec.max_steps;
   try {
-    models::RequirePositive("torque_limit", torque_limit_);
-    models::RequireNonNegative("command_timeout", command_timeout_);
+    // The catalogue's ranges (models/limits.h): torque_limit 1e308 was accepted, and a torque of
+    // 1e300 under it faulted the instance.
+    models::RequireWithin("torque_limit", models::kTorqueLimit, torque_limit_);
+    models::RequireWithin("command_timeout", models::kCommandTimeout, command_timeout_);
+    models::RequireWithin("rtol", models::kRtol, integrator_options_.rtol);
+    models::RequireWithin("atol", models::kAtol, integrator_options_.atol);
+    models::RequireWithin("max_steps", models::kMaxSteps, static_cast<double>(integrator_options_.max_steps_per_call));
     sim::Validate(integrator_options_);
   } catch (const ParameterError& e) {
     throw FieldError(ErrorCode::kInvalidParameter, "", e);
@@ -121,7 +129,6 @@ bool Instance::CommandTorque(double tau, TorqueSource source, double wall_now) {
 PlanRequest Instance::RequestFor(const control::Goal& goal, double t) const { return RequestFor(goal, t, *model_); }
 
 PlanRequest Instance::RequestFor(const control::Goal& goal, double t, const models::Model& model) const {
-  RequireNotFaulted();
   PlanRequest r;
   r.model = model_id_;
   r.params = model.Params();
@@ -132,7 +139,6 @@ PlanRequest Instance::RequestFor(const control::Goal& goal, double t, const mode
 }
 
 void Instance::ApplyGoal(const control::Goal& goal, Plan plan) {
-  RequireNotFaulted();
   InstallController(std::move(plan));
   goal_ = goal;
   mode_ = protocol::ModeOf(goal);

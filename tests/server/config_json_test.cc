@@ -53,7 +53,7 @@ TEST(ConfigJson, ErrorsNameTheField) {
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "parms": {}}]})").rfind("fleet[0].parms: unknown key", 0), 0u);
   EXPECT_EQ(ErrorOf(R"({"rate_hz": "fast"})"), "rate_hz: must be a number");
   EXPECT_EQ(ErrorOf(R"({"rate_hz": 0})"), "rate_hz: must be in [1, 10000] Hz, got 0");
-  EXPECT_EQ(ErrorOf(R"({"defaults": {"rtol": 3}})"), "defaults.rtol: must be in (0, 1)");
+  EXPECT_EQ(ErrorOf(R"({"defaults": {"rtol": 3}})"), "defaults.rtol: must be in [1e-12, 0.1], got 3");
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a"}]})"), "fleet[0].model: is required");
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "hovercraft"}]})").rfind("fleet[0].model: unknown model 'hovercraft'", 0), 0u);
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "init": {"q": 1}}]})").rfind("fleet[0].init.q:", 0), 0u);

@@ -325,10 +325,135 @@ TEST_F(WorldTest, AFaultStopsOnlyThatInstance) {
   for (int i = 0; i < ref->model().nx(); ++i) EXPECT_EQ(StateOf("good")[i], ref->state()[i]) << i;
 
   EXPECT_EQ(Request(TorqueCommand{"bad", 0.1, TorqueSource::kRequest}).code, ErrorCode::kFaulted);
-  EXPECT_EQ(Request(GoalCommand{"bad", control::NoGoal{}}).code, ErrorCode::kFaulted);
   ASSERT_TRUE(Request(ResetCommand{"bad", {}}).ok());
   EXPECT_EQ(Get("bad").status(), InstanceStatus::kRunning);
   EXPECT_EQ(transport_.catalogue["bad"].status, InstanceStatus::kRunning);
+}
+
+// Issue 11, defect 3: `goal v1 periodic:A=1,Omega=1e300` was accepted (then 18-174 missed ticks
+// and FAULT). A goal field outside what the integrator resolves is refused with INVALID_GOAL and
+// changes nothing; the documented range is the catalogue's (models/limits.h).
+TEST_F(WorldTest, AGoalTheIntegratorCannotResolveIsRefused) {
+  InstanceSpec v = Spec("v1", "viscous");
+  v.goal = control::PeriodicGoal{{1.0, 1.0}};
+  ASSERT_TRUE(Request(SpawnCommand{v}).ok());
+  const size_t changes = transport_.instance_publishes;
+  control::PeriodicGoal fast{{1.0, 1e300}};
+  protocol::Reply r = Request(GoalCommand{"v1", fast});
+  EXPECT_EQ(r.code, ErrorCode::kInvalidGoal) << r.message;
+  EXPECT_EQ(r.message, "goal.Omega: must be in (0, 1000], got 1e+300");
+  control::SpeedHeadingGoal speed;
+  speed.speed = 1e300;
+  EXPECT_EQ(Request(GoalCommand{"v1", speed}).code, ErrorCode::kInvalidGoal);
+  speed.speed = 0.3;
+  speed.Omega = 1e5;
+  EXPECT_EQ(Request(GoalCommand{"v1", speed}).code, ErrorCode::kInvalidGoal);
+  InstanceSpec spawn_fast = Spec("v2", "viscous");
+  spawn_fast.goal = fast;
+  EXPECT_EQ(Request(SpawnCommand{spawn_fast}).code, ErrorCode::kInvalidGoal);
+  EXPECT_EQ(transport_.instance_publishes, changes);
+  EXPECT_EQ(Get("v1").mode(), ControlMode::kPeriodic);
+  EXPECT_EQ(std::get<control::PeriodicGoal>(Get("v1").goal()).torque.Omega, 1.0);
+}
+
+// Issue 11, defect 3: a faulted instance could only be killed (`goal none` and torque were
+// refused with FAULTED, and `reset` kept the goal that faulted it). It accepts `goal none` or a
+// new goal while in FAULT; the goal takes effect with its reset.
+TEST_F(WorldTest, AFaultedInstanceTakesANewGoalWithItsReset) {
+  InstanceSpec bad = Spec("bad", "viscous");
+  bad.goal = control::PeriodicGoal{{2.0, 1.0}};
+  bad.max_steps = 1;  // CV_TOO_MUCH_WORK in the first tick
+  ASSERT_TRUE(Request(SpawnCommand{bad}).ok());
+  Ticks(1);
+  ASSERT_EQ(Get("bad").status(), InstanceStatus::kFault);
+  protocol::Reply r = Request(GoalCommand{"bad", control::NoGoal{}});
+  EXPECT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(Get("bad").mode(), ControlMode::kNone);
+  EXPECT_EQ(Get("bad").status(), InstanceStatus::kFault);  // until the reset
+  ASSERT_TRUE(Request(ResetCommand{"bad", {}}).ok());
+  EXPECT_EQ(Get("bad").status(), InstanceStatus::kRunning);
+  EXPECT_EQ(Get("bad").mode(), ControlMode::kNone);
+  // And a new goal, in FAULT: planned, taken, run after the reset.
+  InstanceSpec again = Spec("again", "viscous");
+  again.goal = control::PeriodicGoal{{2.0, 1.0}};
+  again.max_steps = 1;
+  ASSERT_TRUE(Request(SpawnCommand{again}).ok());
+  Ticks(1);
+  ASSERT_EQ(Get("again").status(), InstanceStatus::kFault);
+  r = Request(GoalCommand{"again", control::PeriodicGoal{{1.0, 2.0}}});
+  EXPECT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(std::get<control::PeriodicGoal>(Get("again").goal()).torque.Omega, 2.0);
+  ASSERT_TRUE(Request(ResetCommand{"again", {}}).ok());
+  EXPECT_EQ(Get("again").mode(), ControlMode::kPeriodic);
+  EXPECT_EQ(transport_.catalogue["again"].status, InstanceStatus::kRunning);
+}
+
+// Issue 11, defect 3: one instance's integration has a work budget per tick (max_steps, 5000
+// CVODE steps by default, models/limits.h) and goes to FAULT beyond it instead of costing the
+// others their ticks. A stiff instance (friction/mass rate c/m = 1e12 1/s, in range) takes as
+// many steps under the default as under an explicit budget of 5000: exactly the same state.
+TEST_F(WorldTest, OneInstanceHasAWorkBudgetPerTick) {
+  InstanceSpec stiff = Spec("stiff", "viscous");
+  stiff.params = {{"m", 1e-6}, {"c", 1e6}};
+  stiff.init = {{"u", 1.0}};
+  InstanceSpec budget = stiff;
+  budget.id = "budget";
+  budget.max_steps = 5000;
+  InstanceSpec good = Spec("good", "viscous");
+  good.goal = control::PeriodicGoal{{2.0, 1.0}};
+  ASSERT_TRUE(Request(SpawnCommand{stiff}).ok());
+  ASSERT_TRUE(Request(SpawnCommand{budget}).ok());
+  ASSERT_TRUE(Request(SpawnCommand{good}).ok());
+  Ticks(1);
+  ASSERT_EQ(Get("stiff").status(), InstanceStatus::kFault);
+  EXPECT_NE(Get("stiff").fault_reason().find("CV_TOO_MUCH_WORK"), std::string::npos) << Get("stiff").fault_reason();
+  EXPECT_EQ(Get("stiff").time(), Get("budget").time());
+  EXPECT_EQ(StateOf("stiff"), StateOf("budget"));
+  EXPECT_EQ(Get("good").status(), InstanceStatus::kRunning);
+  EXPECT_DOUBLE_EQ(Get("good").time(), kDt);
+}
+
+// Issue 11, defect 7: values that are numbers but not sane (torque_limit 1e308, init u=1e300,
+// c=1e300, m=1e300, atol 1e300, ids '-x' and '..') were accepted and faulted later, some with a
+// misleading CVODE reason. Each is refused at once with a typed error naming the field and the
+// catalogue's range, and changes nothing.
+TEST_F(WorldTest, ValuesOutsideTheCatalogueRangesAreRefused) {
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).ok());
+  const size_t changes = transport_.instance_publishes;
+  auto expect = [&](InstanceSpec spec, ErrorCode code, const std::string& message) {
+    const protocol::Reply r = Request(SpawnCommand{std::move(spec)});
+    EXPECT_EQ(r.code, code) << r.message;
+    EXPECT_EQ(r.message.rfind(message, 0), 0u) << r.message;
+  };
+  InstanceSpec s = Spec("b", "viscous");
+  s.torque_limit = 1e308;
+  expect(s, ErrorCode::kInvalidParameter, "torque_limit: must be in (0, 1e+06], got 1e+308");
+  s = Spec("b", "viscous");
+  s.init["u"] = 1e300;
+  expect(s, ErrorCode::kInvalidState, "init.u: must be in [-1e+06, 1e+06], got 1e+300");
+  s = Spec("b", "viscous");
+  s.params["c"] = 1e300;
+  expect(s, ErrorCode::kInvalidParameter, "params.c: must be in [-1e+06, 1e+06], got 1e+300");
+  s = Spec("b", "viscous");
+  s.params["m"] = 1e300;
+  expect(s, ErrorCode::kInvalidParameter, "params.m: must be in [-1e+06, 1e+06], got 1e+300");
+  s = Spec("b", "viscous");
+  s.atol = 1e300;
+  expect(s, ErrorCode::kInvalidParameter, "atol: must be in [1e-15, 1], got 1e+300");
+  s = Spec("b", "viscous");
+  s.rtol = 1e-300;
+  expect(s, ErrorCode::kInvalidParameter, "rtol: must be in [1e-12, 0.1], got 1e-300");
+  s = Spec("b", "viscous");
+  s.command_timeout = 1e300;
+  expect(s, ErrorCode::kInvalidParameter, "command_timeout: must be in [0, 86400], got 1e+300");
+  s = Spec("b", "viscous");
+  s.max_steps = 100000000;
+  expect(s, ErrorCode::kInvalidParameter, "max_steps: must be in [1, 100000], got 1e+08");
+  for (const char* id : {"-x", "..", ".", ".hidden"}) expect(Spec(id, "viscous"), ErrorCode::kInvalidParameter, "id:");
+  EXPECT_EQ(Request(ResetCommand{"a", {{"u", 1e300}}}).code, ErrorCode::kInvalidState);
+  EXPECT_EQ(Request(SetParamsCommand{"a", {{"c", 1e300}}}).code, ErrorCode::kInvalidParameter);
+  EXPECT_EQ(world_.fleet().Ids(), std::vector<std::string>{"a"});
+  EXPECT_EQ(transport_.instance_publishes, changes);
 }
 
 TEST_F(WorldTest, CommandTimeoutZeroesTheTorqueOnceWithAnEvent) {

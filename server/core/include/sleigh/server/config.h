@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sleigh/control/goal.h"
+#include "sleigh/models/limits.h"
 #include "sleigh/models/params.h"
 #include "sleigh/protocol/codes.h"
 #include "sleigh/protocol/requests.h"
@@ -20,11 +21,20 @@ struct InstanceSpec : protocol::SpawnSpec {
   std::optional<long> max_steps;  // CVODE internal steps allowed per tick
 };
 
+// The integrator's options of an instance by default: CVODE's, with the work budget of
+// models/limits.h (kDefaultMaxSteps steps per tick; the integrator's own default of 100000 let
+// one instance hold up the fleet for seconds).
+inline sim::IntegratorOptions DefaultInstanceIntegrator() {
+  sim::IntegratorOptions o;
+  o.max_steps_per_call = models::kDefaultMaxSteps;
+  return o;
+}
+
 // What an instance gets when its spec leaves a field unset.
 struct InstanceDefaults {
   double torque_limit = 100.0;    // [N m]
   double command_timeout = 0.0;   // [s] 0 = off
-  sim::IntegratorOptions integrator;
+  sim::IntegratorOptions integrator = DefaultInstanceIntegrator();
 };
 
 struct ServerConfig {

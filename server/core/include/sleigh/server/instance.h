@@ -16,7 +16,11 @@
 //     wall time while the world runs (0 = off; paused time does not count);
 //   * torque writer lost: the sleigh/torque writer that fed this instance went away.
 // Rejected commands (CommandError) change nothing. An integration failure puts the instance in
-// FAULT with CVODE's reason; it is no longer stepped until Reset.
+// FAULT with CVODE's reason; it is no longer stepped until Reset. In FAULT it refuses torque
+// and parameter changes (FAULTED) but takes a goal (none or a new one), which its reset starts.
+// Work budget: one Advance takes at most max_steps CVODE steps (default
+// models::kDefaultMaxSteps); an instance that needs more faults with CV_TOO_MUCH_WORK, so that
+// its integration never costs the other instances their ticks.
 //
 // Controllers are planned by MakePlan (planner.h), which may run on another thread: a goal or a
 // parameter change with a goal is split into RequestFor/PrepareParams (on the simulation thread,
@@ -67,11 +71,13 @@ class Instance {
   bool CommandTorque(double tau, TorqueSource source, double wall_now);
 
   // What planning `goal` (not NoGoal) for this instance takes, at simulated time t; with
-  // `model` (from PrepareParams): for those parameters. Throws FAULTED.
+  // `model` (from PrepareParams): for those parameters.
   PlanRequest RequestFor(const control::Goal& goal, double t) const;
   PlanRequest RequestFor(const control::Goal& goal, double t, const models::Model& model) const;
   // Switches to `goal` with its finished plan (NoGoal: an empty plan): mode, controller, zero
-  // held torque. Throws FAULTED (the instance faulted while the plan was made).
+  // held torque. Also in FAULT: the instance stays there, and its reset starts the new goal (a
+  // goal that faulted it would otherwise fault it again after every reset; `goal none` and a
+  // new goal are the way out short of a kill).
   void ApplyGoal(const control::Goal& goal, Plan plan);
   // RequestFor + MakePlan + ApplyGoal here.
   void SetGoal(const control::Goal& goal, double t);

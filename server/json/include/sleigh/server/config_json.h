@@ -5,11 +5,11 @@
 //     "name": "lab", "rate_hz": 100, "rtf": 1, "as_fast_as_possible": false, "paused": false,
 //     "time_mode": "realtime", "lockstep_timeout": 5,
 //     "state_decimation": 1, "status_decimation": 10, "capacity": 10000,
-//     "defaults": {"torque_limit": 100, "command_timeout": 0, "rtol": 1e-8, "atol": 1e-10, "max_steps": 100000},
+//     "defaults": {"torque_limit": 100, "command_timeout": 0, "rtol": 1e-8, "atol": 1e-10, "max_steps": 5000},
 //     "dds": {"domain": 0, "config": "cyclonedds-loopback.xml"},
 //     "fleet": [
 //       {"id": "v1", "model": "viscous", "params": {"c": 1}, "init": {"u": 0.1},
-//        "torque_limit": 5, "command_timeout": 0.5, "rtol": 1e-8, "atol": 1e-10, "max_steps": 100000,
+//        "torque_limit": 5, "command_timeout": 0.5, "rtol": 1e-8, "atol": 1e-10, "max_steps": 5000,
 //        "goal": "speed:v=0.3"}
 //     ]
 //   }
