@@ -8,17 +8,74 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "sleigh/control/goal_grammar.h"
+#include "sleigh/protocol/text.h"
 #include "sleigh/server/fleet.h"
 #include "sleigh/server/instance.h"
 
 namespace sleigh::server {
+
+ConfigError::ConfigError(const std::string& message)
+    : std::runtime_error(message.size() > kMaxMessage
+                             ? message.substr(0, protocol::Utf8PrefixLength(message, kMaxMessage - 3)) + "..."
+                             : message) {}
+
 namespace {
 
 using nlohmann::json;
 
 [[noreturn]] void Fail(const std::string& field, const std::string& why) { throw ConfigError(field + ": " + why); }
+
+constexpr size_t kMaxConfigBytes = 1 << 20;  // a config is a small object; /dev/zero has no end
+
+// Where the parser is, as a field path ("fleet[1].params.m"), and the keys seen in each open
+// object: the parser's callback keeps it, so that a duplicate key and a number that overflows a
+// double (nlohmann throws out_of_range.406 from its lexer) are reported with their field.
+class PathTracker {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: frames_.push_back({false, 0, "", {}}); break;
+      case json::parse_event_t::array_start: frames_.push_back({true, 0, "", {}}); break;
+      case json::parse_event_t::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second) Fail(Path(), "duplicate key");
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames_.pop_back();
+        Next();
+        break;
+      case json::parse_event_t::value: Next(); break;
+    }
+    return true;
+  }
+  // The field being read, e.g. "fleet[0].params.c"; "config" at the top.
+  std::string Path() const {
+    std::string path;
+    for (const Frame& f : frames_) {
+      if (f.array) path += "[" + std::to_string(f.index) + "]";
+      else if (!f.key.empty()) path += (path.empty() ? "" : ".") + f.key;
+    }
+    return path.empty() ? "config" : path;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    size_t index;      // arrays: the element being read
+    std::string key;   // objects: the key being read
+    std::set<std::string> keys;
+  };
+  void Next() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::vector<Frame> frames_;
+};
 
 void RequireObject(const json& j, const std::string& field, std::initializer_list<const char*> known) {
   if (!j.is_object()) Fail(field.empty() ? "config" : field, "must be an object");
@@ -119,10 +176,15 @@ protocol::TimeMode TimeModeOf(const std::string& text, const std::string& field)
 
 ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
   json j;
+  PathTracker tracker;
   try {
-    j = json::parse(text);
+    j = json::parse(text, [&tracker](int depth, json::parse_event_t event, json& parsed) {
+      return tracker(depth, event, parsed);
+    });
   } catch (const json::parse_error& e) {
     throw ConfigError(std::string("not valid JSON: ") + e.what());
+  } catch (const json::out_of_range&) {
+    Fail(tracker.Path(), "number out of range (beyond +-1.8e308)");
   }
   RequireObject(j, "", {"name", "rate_hz", "rtf", "as_fast_as_possible", "time_mode", "lockstep_timeout", "paused",
                         "state_decimation", "status_decimation", "capacity", "defaults", "dds", "fleet"});
@@ -169,14 +231,18 @@ ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
 }
 
 ServerConfig LoadConfig(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot be read");
-  std::stringstream text;
-  text << in.rdbuf();
+  // At most one byte past the bound: enough to know the file is too large.
+  std::string text(kMaxConfigBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError(path + ": larger than 1 MiB; a config is a small JSON object");
   const size_t slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
   try {
-    return ParseConfig(text.str(), dir);
+    return ParseConfig(text, dir);
   } catch (const ConfigError& e) {
     throw ConfigError(path + ": " + e.what());
   }

@@ -104,5 +104,37 @@ TEST(ConfigJson, RateAndRtfMakeTicksOfAtMostOneSecond) {
   EXPECT_EQ(ErrorOf(R"({"rate_hz": 10, "rtf": 10})"), "no error");
 }
 
+// Issue 11, defect 6: `{"rate_hz": 1e400}` escaped as json.exception.out_of_range.406 (exit 1);
+// duplicate keys were accepted (the last one won); an error echoed a 10 MB string in full.
+TEST(ConfigJson, OverflowDuplicatesAndHugeValuesAreCleanErrors) {
+  std::string error;
+  EXPECT_NO_THROW(error = ErrorOf(R"({"rate_hz": 1e400})"));
+  EXPECT_EQ(error, "rate_hz: number out of range (beyond +-1.8e308)");
+  EXPECT_NO_THROW(error = ErrorOf(R"({"fleet": [{"model": "viscous", "params": {"c": -1e400}}]})"));
+  EXPECT_EQ(error, "fleet[0].params.c: number out of range (beyond +-1.8e308)");
+  EXPECT_EQ(ErrorOf(R"({"rtf": 1, "rtf": 2})"), "rtf: duplicate key");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "model": "chaplygin"}]})"), "fleet[0].model: duplicate key");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "params": {"c": 1, "c": 2}}]})"),
+            "fleet[0].params.c: duplicate key");
+  // The same key in two objects is not a duplicate.
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a", "model": "viscous"}, {"id": "b", "model": "viscous"}]})"), "no error");
+  const std::string huge(10 * 1024 * 1024, 'x');
+  error = ErrorOf(R"({"fleet": [{"model": ")" + huge + R"("}]})");
+  EXPECT_LT(error.size(), 400u) << error.size();
+  EXPECT_EQ(error.rfind("fleet[0].model: unknown model 'xxx", 0), 0u) << error.substr(0, 100);
+  error = ErrorOf(R"({"time_mode": ")" + huge + R"("})");
+  EXPECT_LT(error.size(), 400u) << error.size();
+}
+
+// Issue 11, defect 6: `--config /dev/zero` read until memory ran out. A config is at most 1 MiB.
+TEST(ConfigJson, AConfigFileIsBoundedInSize) {
+  try {
+    LoadConfig("/dev/zero");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/zero: larger than 1 MiB; a config is a small JSON object");
+  }
+}
+
 }  // namespace
 }  // namespace sleigh::server

@@ -13,7 +13,10 @@
 //        "goal": "speed:v=0.3"}
 //     ]
 //   }
-// Every key is optional; unknown keys are errors (they are usually typos). "goal" uses the goal
+// Every key is optional; unknown keys are errors (they are usually typos), and so is a key given
+// twice in one object (which one would win?). A file is at most 1 MiB; a number beyond a double
+// (1e400) is an error naming its field; every value's range is the catalogue's
+// (sleigh/models/limits.h, `sleighctl models`). "goal" uses the goal
 // grammar of `sleighctl goal` (sleigh/control/goal_grammar.h). A relative "dds.config" path is
 // relative to the config file. "name" must be unique among the servers of a DDS domain (it
 // routes requests and owns catalogue entries); left out (or ""), sleighd uses
@@ -30,7 +33,10 @@ namespace sleigh::server {
 // A bad config: what() is one line naming the field, e.g. "fleet[1].params.m: must be > 0".
 class ConfigError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  // The message is cut to kMaxMessage bytes (on a character boundary): an error about a 10 MB
+  // value must not echo it in full.
+  explicit ConfigError(const std::string& message);
+  static constexpr size_t kMaxMessage = 300;
 };
 
 ServerConfig LoadConfig(const std::string& path);
