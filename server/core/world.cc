@@ -1,5 +1,6 @@
 #include "sleigh/server/world.h"
 
+#include <cmath>
 #include <utility>
 
 #include "sleigh/protocol/overloaded.h"
@@ -9,6 +10,8 @@ namespace sleigh::server {
 namespace {
 
 using protocol::Overloaded;
+
+constexpr double kClientTimeout = 3.0;  // [s] the client library's default request timeout
 
 std::string Describe(const models::ParamMap& values) {
   std::string s;
@@ -193,6 +196,7 @@ World::Answer World::Spawn(const InstanceSpec& spec, const Origin& origin, doubl
       p.kind = Pending::Kind::kSpawn;
       p.id = id;
       p.origin = origin;
+      p.requested_wall = wall_now;
       p.goal = spec.goal;
       p.asked = spec.params;
       PlanRequest request = instance->RequestFor(spec.goal, sim_time_);
@@ -245,6 +249,7 @@ World::Answer World::SetParams(const SetParamsCommand& c, const Origin& origin, 
   p.kind = Pending::Kind::kParams;
   p.id = instance.id();
   p.origin = origin;
+  p.requested_wall = wall_now;
   p.goal = goal;
   p.asked = c.params;
   PlanRequest request = instance.RequestFor(goal, sim_time_, *model);
@@ -288,6 +293,7 @@ World::Answer World::SetGoal(const GoalCommand& c, const Origin& origin, double 
     p.kind = Pending::Kind::kGoal;
     p.id = instance.id();
     p.origin = origin;
+    p.requested_wall = wall_now;
     p.goal = c.goal;
     PlanRequest request = instance.RequestFor(c.goal, sim_time_);
     Submit(std::move(request), std::move(p));
@@ -335,6 +341,7 @@ World::Answer World::UnregisterController(const std::string& id, double wall_now
 // ---- Plans and other servers (notices) -------------------------------------------------------
 
 void World::Submit(PlanRequest request, Pending pending) {
+  if (const std::string full = plans_.Admits(pending.origin); !full.empty()) throw CommandError(ErrorCode::kCapacity, full);
   const uint64_t ticket = plans_.Start(std::move(pending));
   planner_->Submit(ticket, std::move(request));
 }
@@ -368,6 +375,18 @@ void World::Finish(PlanOutcome& outcome, double wall_now) {
         break;
       }
     }
+    // A client gives up after its timeout (3 s by default) and may retry: that it was applied
+    // all the same must not go unsaid.
+    const double late = wall_now - p.requested_wall;
+    if (p.origin && late > kClientTimeout)
+      Emit(Severity::kWarning,
+           p.kind == Pending::Kind::kSpawn  ? EventKind::kSpawned
+           : p.kind == Pending::Kind::kGoal ? EventKind::kGoalSet
+                                            : EventKind::kParamsChanged,
+           ErrorCode::kOk, p.id,
+           "applied " + models::FormatValue(std::round(late)) + " s after the request (a client's default timeout is " +
+               models::FormatValue(kClientTimeout) + " s): a client that timed out meanwhile finds it done",
+           wall_now);
     if (p.origin) Reply(*p.origin, std::move(reply));
   } catch (const CommandError& e) {
     Reject(p.origin, p.id, Result{e.code(), e.what()}, wall_now);

@@ -643,6 +643,62 @@ TEST_F(WorldTest, AFloodBehindAPlanIsRefusedBeyondTheBound) {
   EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 1u);
 }
 
+// Issue 11, defect 8: 20 queued shooting plans of one client made every other client's spawn and
+// goal TIMEOUT. Plans in flight are bounded per client (2) and in all (8): the next is refused
+// at once with CAPACITY and changes nothing; a command that needs no plan is not held up.
+TEST_F(WorldTest, PlansInFlightAreBoundedPerClientAndInAll) {
+  ManualPlanner planner;
+  world_.SetPlanner(&planner);
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(Request(SpawnCommand{Spec("v" + std::to_string(i), "viscous")}).ok());
+  auto goal_from = [&](uint8_t client, const std::string& id) {
+    RequestOrigin origin;
+    origin.client[0] = client;
+    origin.seq = ++seq_;
+    world_.Handle(GoalCommand{id, control::PeriodicGoal{{2.0, 1.0}}}, origin, wall_);
+    return seq_;
+  };
+  const uint64_t a0 = goal_from(1, "v0");
+  const uint64_t a1 = goal_from(1, "v1");
+  const uint64_t a2 = goal_from(1, "v2");  // the client's third plan in flight
+  EXPECT_FALSE(ReplyTo(a0) || ReplyTo(a1));
+  ASSERT_TRUE(ReplyTo(a2));
+  EXPECT_EQ(ReplyTo(a2)->code, ErrorCode::kCapacity) << ReplyTo(a2)->message;
+  EXPECT_EQ(Get("v2").mode(), ControlMode::kNone);
+  for (uint8_t c = 2; c <= 4; ++c) {  // v3..v8, two each
+    goal_from(c, "v" + std::to_string(c + 1));
+    goal_from(c, "v" + std::to_string(c + 4));
+  }
+  EXPECT_EQ(world_.plans_pending(), 8u);
+  const uint64_t late = goal_from(9, "v9");  // a fresh client, but 8 plans are in flight
+  ASSERT_TRUE(ReplyTo(late));
+  EXPECT_EQ(ReplyTo(late)->code, ErrorCode::kCapacity);
+  EXPECT_EQ(planner.jobs.size(), 8u);
+  EXPECT_TRUE(Request(SpawnCommand{Spec("plain", "viscous")}).ok());  // no plan: at once
+  planner.FinishOne(world_, wall_);
+  ASSERT_TRUE(ReplyTo(a0));
+  EXPECT_TRUE(ReplyTo(a0)->ok());
+  const uint64_t again = goal_from(1, "v9");  // one of the client's two is back: planned
+  EXPECT_FALSE(ReplyTo(again));
+  EXPECT_EQ(world_.plans_pending(), 8u);
+}
+
+// Issue 11, defect 8: a plan that came back after the client had given up (its default timeout
+// is 3 s) was applied silently. It is applied, with an event that says how late.
+TEST_F(WorldTest, APlanAppliedAfterTheClientsTimeoutSaysSo) {
+  ManualPlanner planner;
+  world_.SetPlanner(&planner);
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).ok());
+  const uint64_t goal = Send(GoalCommand{"a", control::PeriodicGoal{{2.0, 1.0}}});
+  wall_ += 16.0;
+  planner.FinishOne(world_, wall_);
+  ASSERT_TRUE(ReplyTo(goal));
+  EXPECT_TRUE(ReplyTo(goal)->ok());
+  bool said = false;
+  for (const auto& e : transport_.events)
+    said = said || (e.id == "a" && e.severity == Severity::kWarning && e.text.find("16 s after") != std::string::npos);
+  EXPECT_TRUE(said);
+}
+
 // A spawn with a goal enters the fleet when its plan is back; its id is reserved meanwhile (a
 // second spawn of it waits and then is a duplicate; generated ids skip it).
 TEST_F(WorldTest, APlannedSpawnReservesItsId) {

@@ -17,6 +17,11 @@
 //     arrived. If one of them starts a new plan of the id, the rest waits behind that plan,
 //     still in order (NextReleased says none is left until that one is back).
 //   * An outcome whose ticket is not pending (not ours) is ignored: Finish returns nothing.
+//   * Plans run one at a time (0.2-0.9 s for a shooting plan), so in flight they are bounded:
+//     at most kMaxPlansPerClient of one client (by its request writer; topic samples count as
+//     one client) and kMaxPlans in all. Admits says whether one more may start; the World
+//     refuses the command otherwise with CAPACITY, at once (20 queued plans of one client used
+//     to make every other client's goal time out, and were applied 16 s later).
 #pragma once
 
 #include <cstddef>
@@ -26,6 +31,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 
 #include "sleigh/server/commands.h"
 #include "sleigh/server/instance.h"
@@ -43,6 +49,7 @@ class PlanQueue {
     std::unique_ptr<Instance> staged;      // spawn: validated, not in the fleet yet
     std::unique_ptr<models::Model> model;  // params: the model of the new parameters
     models::ParamMap asked;                // spawn, params: as given (for the event)
+    double requested_wall = 0.0;           // [s] wall time of the request (a late plan says so)
   };
   // A command that waits behind a plan.
   struct Waiting {
@@ -52,6 +59,12 @@ class PlanQueue {
 
   // Commands that may wait behind one plan, at most.
   static constexpr size_t kMaxWaiting = 1024;
+  // Plans in flight, at most: of one client, and in all (8 shooting plans: about 2-7 s).
+  static constexpr size_t kMaxPlansPerClient = 2;
+  static constexpr size_t kMaxPlans = 8;
+
+  // Why one more plan for `origin` (none: a topic sample) cannot start, or "".
+  std::string Admits(const std::optional<RequestOrigin>& origin) const;
 
   // Records `pending` (whose id is not held) and returns its ticket, for the Planner; holds its id.
   uint64_t Start(Pending pending);
