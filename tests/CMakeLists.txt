@@ -89,7 +89,7 @@ set_tests_properties(cli.sleighd PROPERTIES LABELS cli TIMEOUT 60)
 sleigh_add_test(server_core_test
   SOURCES server/world_test.cc server/world_servers_test.cc server/scheduler_test.cc server/server_loop_test.cc
           server/config_json_test.cc server/barrier_test.cc server/lockstep_test.cc
-          server/foreign_ids_test.cc server/plan_queue_test.cc
+          server/foreign_ids_test.cc server/plan_queue_test.cc server/log_limiter_test.cc
   LIBS sleigh::server_core sleigh_server_json
   LABELS server)
 target_include_directories(server_core_test PRIVATE server)

@@ -41,6 +41,19 @@ void RequirePhysicalNames(const models::ModelInfo& info, const models::ParamMap&
                              ") are accepted at spawn only; set takes the physical names " + physical);
 }
 
+// `value` with as few digits as tell it apart from `other` (6, up to 17): "|100| N m exceeds the
+// limit 100 N m" for 100.00000000000001 said nothing.
+std::string FormatApart(double value, double other) {
+  char a[40], b[40];
+  for (int digits = 6; digits < 17; ++digits) {
+    std::snprintf(a, sizeof a, "%.*g", digits, value);
+    std::snprintf(b, sizeof b, "%.*g", digits, other);
+    if (std::string(a) != b) return a;
+  }
+  std::snprintf(a, sizeof a, "%.17g", value);
+  return a;
+}
+
 }  // namespace
 
 Instance::Instance(std::string id, const InstanceSpec& spec, const InstanceDefaults& defaults,
@@ -109,9 +122,9 @@ bool Instance::CommandTorque(double tau, TorqueSource source, double wall_now) {
   if (!model_->actuated())
     throw CommandError(ErrorCode::kNotActuated, "tau: model '" + model_id_ + "' has no actuator");
   if (std::abs(tau) > torque_limit_)
-    throw CommandError(ErrorCode::kTorqueLimit, "tau: |" + models::FormatValue(tau) +
+    throw CommandError(ErrorCode::kTorqueLimit, "tau: |" + FormatApart(tau, torque_limit_) +
                                                     "| N m exceeds the instance's limit " +
-                                                    models::FormatValue(torque_limit_) + " N m");
+                                                    FormatApart(torque_limit_, tau) + " N m");
   RequireNotFaulted();
   const bool cancelled = controller_ != nullptr;
   InstallController(Plan{});

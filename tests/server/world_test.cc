@@ -330,6 +330,15 @@ TEST_F(WorldTest, AFaultStopsOnlyThatInstance) {
   EXPECT_EQ(transport_.catalogue["bad"].status, InstanceStatus::kRunning);
 }
 
+// Issue 11, cosmetic: a torque a hair above the limit said "|100| N m exceeds the instance's
+// limit 100 N m". The message shows the digits that tell the two apart.
+TEST_F(WorldTest, ATorqueJustAboveTheLimitSaysByHowMuch) {
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).ok());
+  const protocol::Reply r = Request(TorqueCommand{"a", 100.00000000000001, TorqueSource::kRequest});
+  EXPECT_EQ(r.code, ErrorCode::kTorqueLimit);
+  EXPECT_EQ(r.message, "tau: |100.00000000000001| N m exceeds the instance's limit 100 N m");
+}
+
 // Issue 11, defect 3: `goal v1 periodic:A=1,Omega=1e300` was accepted (then 18-174 missed ticks
 // and FAULT). A goal field outside what the integrator resolves is refused with INVALID_GOAL and
 // changes nothing; the documented range is the catalogue's (models/limits.h).
