@@ -99,9 +99,21 @@ sleigh_add_test(ctl_output_test
   LIBS sleigh_ctl_output nlohmann_json::nlohmann_json
   LABELS unit)
 
+# sleigh-web's pure parts: the decimator, the JSON the browser reads, the commands' parsing.
+sleigh_add_test(web_test
+  SOURCES web/decimator_test.cc web/web_json_test.cc web/commands_test.cc
+  LIBS sleigh_web_core sleigh::json nlohmann_json::nlohmann_json
+  LABELS unit)
+
 # The DDS adapter's translation, on plain samples (no DDS entities, no domain).
 sleigh_add_test(translate_test
   SOURCES server/translate_test.cc
+  LIBS sleigh_server_dds
+  LABELS unit)
+
+# Which instances lose their torque writer, on plain handles (no DDS).
+sleigh_add_test(torque_writers_test
+  SOURCES server/torque_writers_test.cc
   LIBS sleigh_server_dds
   LABELS unit)
 
@@ -162,4 +174,15 @@ foreach(suite_timeout Fleet:60 Commands:60 Goals:210 FailSafe:60 Harness:30 Mult
                        ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain}")
 endforeach()
 
+# sleigh-web in a real browser: a real sleighd (its default fleet) and sleigh-web on loopback,
+# Debian's headless chromium driven by playwright-core (npm, pinned in web/package-lock.json;
+# docker/setup.sh installs chromium and nodejs, tests/web/setup.sh playwright-core). The
+# screenshot lands in build/tests/web/ (the README's is a copy of it).
+find_program(NODE node)
+sleigh_take_domain(domain)
+add_test(NAME web.browser COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.mjs)
+set_tests_properties(web.browser PROPERTIES LABELS web TIMEOUT 240
+  ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain};SLEIGH_SLEIGHD=$<TARGET_FILE:sleighd>;SLEIGH_WEB=$<TARGET_FILE:sleigh-web>;SLEIGH_ARTIFACTS=${CMAKE_BINARY_DIR}/tests/web")
+
+add_subdirectory(record)
 add_subdirectory(bench)
