@@ -34,6 +34,7 @@ configure_file(wire/src/loopback_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/loopba
 add_library(sleigh_wire STATIC
   wire/src/topics.cc
   wire/src/participant.cc
+  wire/src/security.cc
   wire/src/goal_wire.cc
   wire/src/catalogue_wire.cc
   wire/src/status_wire.cc

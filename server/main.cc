@@ -39,6 +39,9 @@ options:
   --time-mode MODE    realtime | lockstep | synchronous (default: the config's time_mode,
                       else realtime); lockstep ticks on step requests, synchronous as soon as
                       every registered controller answered (README, "Lockstep")
+  --security DIR      DDS Security: authenticate, encrypt and enforce roles with the identity
+                      directory DIR (from security/sleigh-security.sh; default: the config's
+                      security.dir, else off); required for anything beyond one trusted host
   --log-level LEVEL   trace | debug | info | warn | error | off (default info)
   --print-config      print the effective fleet and settings, then exit
   -h, --help
@@ -55,6 +58,7 @@ struct Options {
   int domain = -1;
   std::string name;
   std::string time_mode;  // empty: the config's
+  std::string security_dir;  // empty: the config's
   std::string log_level = "info";
   bool print_config = false;
 };
@@ -80,6 +84,7 @@ Options ParseArgs(int argc, char** argv) {
       o.domain = static_cast<int>(d);
     } else if (a == "--name") o.name = value();
     else if (a == "--time-mode") o.time_mode = value();
+    else if (a == "--security") o.security_dir = value();
     else if (a == "--log-level") o.log_level = value();
     else if (a == "--print-config") o.print_config = true;
     else throw UsageError("unknown option '" + a + "' (try --help)");
@@ -170,6 +175,7 @@ int Serve(int argc, char** argv) {
     if (options.domain >= 0) config.domain = options.domain;
     if (!options.name.empty()) config.name = options.name;
     if (!options.time_mode.empty()) config.time_mode = server::TimeModeOf(options.time_mode, "--time-mode");
+    if (!options.security_dir.empty()) config.security_dir = options.security_dir;
     if (config.name.empty()) config.name = DefaultServerName();
     server::Validate(config);
   } catch (const UsageError& e) {
@@ -188,7 +194,7 @@ int Serve(int argc, char** argv) {
   }
 
   try {
-    wire::Participant participant(config.domain, config.dds_config);
+    wire::Participant participant(config.domain, config.dds_config, config.security_dir);
     spdlog::info("DDS domain {} ({})", config.domain, participant.config());
     server::dds::DdsTransport transport(participant.handle());
     server::ServerLoop loop(config, transport);

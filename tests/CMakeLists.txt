@@ -162,4 +162,17 @@ foreach(suite_timeout Fleet:60 Commands:60 Goals:210 FailSafe:60 Harness:30 Mult
                        ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain}")
 endforeach()
 
+# DDS Security: a secured sleighd and sleighctl identities of every role, made by the setup tool
+# (security/README.md). Handshakes take a few hundred ms each; about 60 s when all goes well.
+sleigh_take_domain(domain)
+add_test(NAME e2e.Security COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/security_test.sh $<TARGET_FILE:sleighd>
+         $<TARGET_FILE:sleighctl> ${PROJECT_SOURCE_DIR}/security/sleigh-security.sh)
+set_tests_properties(e2e.Security PROPERTIES LABELS e2e TIMEOUT 300 ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain}")
+# The payload encrypted: a tcpdump capture on lo with security on holds no state value in clear,
+# with security off (the control case) it does. Needs root (tcpdump).
+sleigh_take_domain(domain)
+add_test(NAME e2e.Capture COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/capture_test.sh $<TARGET_FILE:sleighd>
+         $<TARGET_FILE:sleighctl> ${PROJECT_SOURCE_DIR}/security/sleigh-security.sh)
+set_tests_properties(e2e.Capture PROPERTIES LABELS e2e TIMEOUT 180 ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain}")
+
 add_subdirectory(bench)

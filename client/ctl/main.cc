@@ -14,7 +14,10 @@
 
 namespace {
 
-const char* kUsage = R"(usage: sleighctl [--domain N] [--server NAME] [--timeout S] COMMAND [args]
+const char* kUsage = R"(usage: sleighctl [--domain N] [--server NAME] [--timeout S] [--security DIR] COMMAND [args]
+
+--security DIR joins with DDS Security, as the identity in DIR (security/sleigh-security.sh);
+what the commands may do is then its role's (observer, operator, admin).
 
 Every sleighd on the domain shares one fleet: requests for an instance go to the server that
 holds it, spawn to the least loaded server (or --on NAME), list/echo/watch show every server's
@@ -89,6 +92,8 @@ int main(int argc, char** argv) {
         context.options.domain = static_cast<int>(d);
       } else if (command == "--server") {
         context.options.server = args.Value(command);
+      } else if (command == "--security") {
+        context.options.security_dir = args.Value(command);
       } else if (command == "--timeout") {
         const double s = cli::ParseNumber(command, args.Value(command));
         if (!(s > 0.0 && s <= 3600.0)) throw cli::UsageError("--timeout must be in (0, 3600] s");

@@ -2,7 +2,7 @@
 // speed + heading law, computed here with the same library code the server uses
 // (control::MakeController), and commands the torque over sleigh/torque.
 //
-//   sleigh-speed-controller --id ID [--goal speed:v=0.2[,heading=0]] [--domain N] [--lease S]
+//   sleigh-speed-controller --id ID [--goal speed:v=0.2[,heading=0]] [--domain N] [--security DIR] [--lease S]
 //                           [--duration S] [--report S] [--lockstep] [--record FILE] [--until-seq N]
 //
 // Loop: every State sample of the instance (one per server tick) -> Update(t, x) at the tick
@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
       if (a == "--id") id = args.Value(a);
       else if (a == "--goal") goal_text = args.Value(a);
       else if (a == "--domain") options.domain = static_cast<int>(cli::ParseCount(a, args.Value(a)));
+      else if (a == "--security") options.security_dir = args.Value(a);
       else if (a == "--lease") lease = cli::ParseNumber(a, args.Value(a));
       else if (a == "--duration") duration_s = cli::ParseNumber(a, args.Value(a));
       else if (a == "--report") report = cli::ParseNumber(a, args.Value(a));

@@ -121,6 +121,30 @@ struct Client::Impl {
     return session.Call(request, target, deadline);
   }
 
+  // The catalogue for an identity that may not send LIST (the observer role): once every server
+  // on sleigh/servers has as many alive entries as its ServerInfo counts (or at the deadline),
+  // by server, then id.
+  std::vector<InstanceInfo> CatalogueReadOnly() {
+    const auto deadline = session.Deadline();
+    const routing::Servers servers = session.SettledServers(deadline);
+    routing::Catalogue now;
+    session.WaitUntil(
+        [&] {
+          now = session.CatalogueNow();
+          std::map<std::string, uint32_t> held;
+          for (const auto& [id, info] : now) ++held[info.server];
+          for (const auto& [name, info] : servers)
+            if (held[name] < info.instances) return false;
+          return true;
+        },
+        deadline, kSamplePoll);
+    std::vector<InstanceInfo> out;
+    for (auto& [id, info] : now) out.push_back(std::move(info));
+    std::stable_sort(out.begin(), out.end(),
+                     [](const InstanceInfo& a, const InstanceInfo& b) { return a.server < b.server; });
+    return out;
+  }
+
   struct Spawned {
     std::string server;  // the server that answered
     SteadyClock::time_point at;
@@ -189,6 +213,11 @@ void Client::UnregisterController(const std::string& id) {
 
 std::vector<std::string> Client::List() {
   Session& session = impl_->session;
+  if (!session.CanRequest()) {  // an observer: the catalogue instead of LIST
+    std::vector<std::string> ids;
+    for (const auto& info : impl_->CatalogueReadOnly()) ids.push_back(info.id);
+    return ids;
+  }
   if (!session.options().server.empty())
     return session.Call(protocol::ListRequest{}, session.options().server, session.Deadline()).ids;
   std::vector<std::string> ids;
@@ -207,8 +236,9 @@ uint64_t Client::Step(uint64_t ticks, const std::string& server) {
 void Client::SetRate(const RateOptions& rate, const std::string& server) { impl_->CallWorld(rate, server); }
 
 std::vector<InstanceInfo> Client::Catalogue() {
-  const std::vector<std::string> ids = List();
   Session& session = impl_->session;
+  if (!session.CanRequest()) return impl_->CatalogueReadOnly();
+  const std::vector<std::string> ids = List();
   routing::Catalogue now;
   std::vector<std::string> missing;
   const bool complete = session.WaitUntil(

@@ -43,27 +43,52 @@ uint32_t MatchedWriters(dds_entity_t reader) {
 std::string Seconds(milliseconds d) { return models::FormatValue(static_cast<double>(d.count()) / 1000.0) + " s"; }
 
 Session::Session(ClientOptions options)
-    : options_(std::move(options)), participant_(options_.domain, options_.dds_config), born_(SteadyClock::now()) {
+    : options_(std::move(options)), participant_(options_.domain, options_.dds_config, options_.security_dir),
+      born_(SteadyClock::now()) {
   const dds_entity_t pp = participant();
-  const dds_entity_t request_topic = Topic(wire::Topic::kRequest, &sleigh_Request_desc);
-  const dds_entity_t reply_topic = Topic(wire::Topic::kReply, &sleigh_Reply_desc);
-  Topic(wire::Topic::kTorque, &sleigh_TorqueCommand_desc);
-  Topic(wire::Topic::kGoal, &sleigh_Goal_desc);
-
-  auto wqos = wire::MakeQos(wire::Topic::kRequest, Endpoint::kWriter);
-  request_writer_ = dds_create_writer(pp, request_topic, wqos.get(), nullptr);
-  if (request_writer_ < 0) throw std::runtime_error("cannot create the request writer: " + wire::DdsError(request_writer_));
-  dds_guid_t g;
-  if (dds_get_guid(request_writer_, &g) != DDS_RETCODE_OK) throw std::runtime_error("cannot read the writer GUID");
-  std::copy(std::begin(g.v), std::end(g.v), guid_.begin());
-  reply_reader_ = MakeReader(pp, reply_topic, wire::Topic::kReply);
-  reply_waitset_ = dds_create_waitset(pp);
-  const dds_entity_t cond = dds_create_readcondition(reply_reader_, DDS_ANY_STATE);
-  if (reply_waitset_ < 0 || cond < 0 || dds_waitset_attach(reply_waitset_, cond, 0) < 0)
-    throw std::runtime_error("cannot create the reply waitset");
+  // With DDS Security, what this identity's role does not permit is refused here (the topic or
+  // the endpoint): an observer has no request writer and no reply reader, and its requests fail
+  // with the reason instead of the client failing to start.
+  try {
+    const dds_entity_t reply_topic = Topic(wire::Topic::kReply, &sleigh_Reply_desc);
+    reply_reader_ = MakeReader(pp, reply_topic, wire::Topic::kReply);
+  } catch (const std::runtime_error& e) {
+    if (!participant_.secure()) throw;
+    denied_[static_cast<int>(wire::Topic::kReply)] = e.what();
+  }
+  if (reply_reader_ != 0) {
+    request_writer_ = MakeRequestWriter(wire::Topic::kRequest);
+    admin_writer_ = MakeRequestWriter(wire::Topic::kAdmin);
+  }
+  const dds_entity_t any_writer = request_writer_ != 0 ? request_writer_ : admin_writer_;
+  if (any_writer != 0) {
+    dds_guid_t g;
+    if (dds_get_guid(any_writer, &g) != DDS_RETCODE_OK) throw std::runtime_error("cannot read the writer GUID");
+    std::copy(std::begin(g.v), std::end(g.v), guid_.begin());
+    reply_waitset_ = dds_create_waitset(pp);
+    const dds_entity_t cond = dds_create_readcondition(reply_reader_, DDS_ANY_STATE);
+    if (reply_waitset_ < 0 || cond < 0 || dds_waitset_attach(reply_waitset_, cond, 0) < 0)
+      throw std::runtime_error("cannot create the reply waitset");
+  }
   const dds_entity_t catalogue = Topic(wire::Topic::kInstances, &sleigh_InstanceInfo_desc);
   catalogue_reader_ = MakeReader(pp, catalogue, wire::Topic::kInstances);
   servers_reader_ = MakeReader(pp, Topic(wire::Topic::kServers, &sleigh_ServerInfo_desc), wire::Topic::kServers);
+}
+
+dds_entity_t Session::MakeRequestWriter(wire::Topic t) {
+  try {
+    const dds_entity_t topic = Topic(t, &sleigh_Request_desc);
+    auto wqos = wire::MakeQos(t, Endpoint::kWriter);
+    const dds_entity_t w = dds_create_writer(participant(), topic, wqos.get(), nullptr);
+    if (w < 0)
+      throw std::runtime_error(std::string("cannot create the writer of ") + wire::TopicName(t) + ": " +
+                               wire::DdsError(w));
+    return w;
+  } catch (const std::runtime_error& e) {
+    if (!participant_.secure()) throw;
+    denied_[static_cast<int>(t)] = e.what();
+    return 0;
+  }
 }
 
 dds_entity_t Session::Topic(wire::Topic topic, const dds_topic_descriptor_t* descriptor) {
@@ -81,15 +106,22 @@ protocol::Reply Session::Call(const protocol::Request& request, const std::strin
   } catch (const std::invalid_argument& e) {  // the client checks bounds before; this is the last guard
     throw RequestError(ErrorCode::kBadRequest, e.what());
   }
+  const wire::Topic topic = wire::RequestTopic(protocol::OpOf(request));
+  const dds_entity_t writer = WriterFor(topic);
+  if (writer == 0) {
+    const std::string& why = denied_[static_cast<int>(reply_reader_ == 0 ? wire::Topic::kReply : topic)];
+    throw RequestError(ErrorCode::kBadRequest, std::string(protocol::ToString(protocol::OpOf(request))) +
+                                                   " is not permitted to this identity by DDS Security (" + why + ")");
+  }
   std::lock_guard<std::mutex> lock(call_mu_);
-  if (connected_.count(target) == 0) Connect(target, deadline);
-  const uint64_t s = Send(body.body, target);
+  if (connected_.count({topic, target}) == 0) Connect(topic, target, deadline);
+  const uint64_t s = Send(writer, body.body, target);
   {
     std::lock_guard<std::mutex> last(last_mu_);
     last_server_ = target;
   }
   if (auto r = Await(s, target, deadline)) return *r;
-  connected_.erase(target);  // the server may have been replaced: handshake again next time
+  connected_.erase({topic, target});  // the server may have been replaced: handshake again next time
   throw RequestError(ErrorCode::kTimeout, "no reply from sleighd '" + target + "' within " + Seconds(options_.timeout) +
                                               " (DDS domain " + std::to_string(options_.domain) + ")");
 }
@@ -99,15 +131,15 @@ std::string Session::LastServer() const {
   return last_server_;
 }
 
-uint64_t Session::Send(const sleigh_RequestBody& body, const std::string& target) {
+uint64_t Session::Send(dds_entity_t writer, const sleigh_RequestBody& body, const std::string& target) {
   sleigh_Request r{};
   std::copy(guid_.begin(), guid_.end(), std::begin(r.client));
   r.seq = ++seq_;
   wire::CopyBounded(r.server, target);  // the other servers ignore it
   r.body = body;
-  const dds_return_t rc = dds_write(request_writer_, &r);
+  const dds_return_t rc = dds_write(writer, &r);
   if (rc != DDS_RETCODE_OK) throw RequestError(ErrorCode::kInternal, "request write failed: " + wire::DdsError(rc));
-  dds_write_flush(request_writer_);  // in case the process turned write batching on
+  dds_write_flush(writer);  // in case the process turned write batching on
   return r.seq;
 }
 
@@ -141,17 +173,19 @@ std::optional<protocol::Reply> Session::Await(uint64_t want, const std::string& 
   }
 }
 
-// Waits until some server's request reader and reply writer are matched, then until `target`
-// has answered one idempotent LIST: only then is our reply reader known to its reply writer (a
-// reply written before that would be lost, the topics are volatile).
-void Session::Connect(const std::string& target, SteadyClock::time_point deadline) {
+// Waits until some server's reader of `topic` and reply writer are matched, then until `target`
+// has answered one idempotent LIST sent on `topic`: only then is our reply reader known to its
+// reply writer and our writer to its reader (a sample written before that would be lost, the
+// topics are volatile).
+void Session::Connect(wire::Topic topic, const std::string& target, SteadyClock::time_point deadline) {
+  const dds_entity_t writer = WriterFor(topic);
   const bool matched = WaitUntil(
-      [&] { return MatchedReaders(request_writer_) > 0 && MatchedWriters(reply_reader_) > 0; }, deadline, kStatusPoll);
+      [&] { return MatchedReaders(writer) > 0 && MatchedWriters(reply_reader_) > 0; }, deadline, kStatusPoll);
   if (!matched) throw NoServerFound();
   wire::RequestBuffer ping;
   wire::ToWire(protocol::ListRequest{}, &ping);
   for (;;) {
-    const uint64_t s = Send(ping.body, target);
+    const uint64_t s = Send(writer, ping.body, target);
     const auto retry = std::min(deadline, SteadyClock::now() + milliseconds(200));
     if (Await(s, target, retry)) break;
     if (SteadyClock::now() >= deadline)
@@ -159,7 +193,7 @@ void Session::Connect(const std::string& target, SteadyClock::time_point deadlin
                                                   std::to_string(options_.domain) + " did not answer within " +
                                                   Seconds(options_.timeout));
   }
-  connected_.insert(target);
+  connected_.insert({topic, target});
 }
 
 routing::Catalogue Session::CatalogueNow() {

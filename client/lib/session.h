@@ -13,6 +13,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "routing.h"
 #include "sleigh/client/client.h"
@@ -64,6 +65,8 @@ class Session {
   // waits for its reply. One request at a time. Throws RequestError: the server's error reply,
   // kTimeout without one, kBadRequest for a request the wire cannot carry.
   protocol::Reply Call(const protocol::Request& request, const std::string& target, SteadyClock::time_point deadline);
+  // False for an identity DDS Security does not let send requests (the observer role).
+  bool CanRequest() const { return request_writer_ != 0; }
   // The server the latest Call went to; empty before the first.
   std::string LastServer() const;
 
@@ -90,9 +93,13 @@ class Session {
   RequestError NoServerFound() const;
 
  private:
-  uint64_t Send(const sleigh_RequestBody& body, const std::string& target);
+  // A request writer on `topic` (sleigh/request or sleigh/admin); 0 when DDS Security does not
+  // permit it (then denied_[topic] says why).
+  dds_entity_t MakeRequestWriter(wire::Topic topic);
+  dds_entity_t WriterFor(wire::Topic topic) const { return topic == wire::Topic::kAdmin ? admin_writer_ : request_writer_; }
+  uint64_t Send(dds_entity_t writer, const sleigh_RequestBody& body, const std::string& target);
   std::optional<protocol::Reply> Await(uint64_t want, const std::string& target, SteadyClock::time_point deadline);
-  void Connect(const std::string& target, SteadyClock::time_point deadline);
+  void Connect(wire::Topic topic, const std::string& target, SteadyClock::time_point deadline);
   uint32_t AliveServerWriters();
 
   const ClientOptions options_;
@@ -100,12 +107,15 @@ class Session {
   const SteadyClock::time_point born_;  // when this client joined the domain
   std::mutex topics_mu_;
   dds_entity_t topics_[wire::kTopicCount] = {};  // by wire::Topic, made on first use (topics_mu_)
-  dds_entity_t request_writer_ = 0, reply_reader_ = 0, reply_waitset_ = 0;
+  // Requests on instances and fleet/world control go on two topics (wire::RequestTopic), from one
+  // writer each; the `client` field of both carries guid_.
+  dds_entity_t request_writer_ = 0, admin_writer_ = 0, reply_reader_ = 0, reply_waitset_ = 0;
+  std::string denied_[wire::kTopicCount];  // why DDS Security refused that topic's writer/reader
   dds_entity_t catalogue_reader_ = 0, servers_reader_ = 0;
   std::array<uint8_t, 16> guid_{};  // of the request writer: how the servers address our replies
   std::mutex call_mu_;              // one request at a time: seq_, connected_
   uint64_t seq_ = 0;
-  std::set<std::string> connected_;  // servers that answered our handshake
+  std::set<std::pair<wire::Topic, std::string>> connected_;  // (topic, server) that answered our handshake
   mutable std::mutex last_mu_;       // not call_mu_: a request may hold that for seconds
   std::string last_server_;          // (last_mu_)
 };

@@ -52,6 +52,7 @@ DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post pos
   subscriber_ = dds_create_subscriber(participant, nullptr, nullptr);
   if (subscriber_ < 0) throw std::runtime_error("cannot create subscriber: " + wire::DdsError(subscriber_));
   request_ = MakeReader(participant, subscriber_, Topic::kRequest, &sleigh_Request_desc);
+  admin_ = MakeReader(participant, subscriber_, Topic::kAdmin, &sleigh_Request_desc);
   torque_ = MakeReader(participant, subscriber_, Topic::kTorque, &sleigh_TorqueCommand_desc);
   // Two ways to learn that a torque writer is gone: the instance turning NOT_ALIVE (an invalid
   // sample, taken below) and the reader's liveliness-changed status, which names the writer
@@ -70,7 +71,7 @@ DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post pos
   guard_ = dds_create_guardcondition(participant);
   if (waitset_ < 0 || guard_ < 0) throw std::runtime_error("cannot create the input waitset");
   // Wake on any sample, data or instance-state change (torque NOT_ALIVE_NO_WRITERS).
-  for (dds_entity_t reader : {request_, torque_, goal_, catalogue_}) {
+  for (dds_entity_t reader : {request_, admin_, torque_, goal_, catalogue_}) {
     const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
     if (cond < 0 || dds_waitset_attach(waitset_, cond, reader) < 0)
       throw std::runtime_error("cannot attach a read condition");
@@ -96,8 +97,8 @@ void DdsInputs::Stop() {
 
 void DdsInputs::Run() {
   for (;;) {
-    dds_attach_t triggered[5];
-    const dds_return_t n = dds_waitset_wait(waitset_, triggered, 5, DDS_INFINITY);
+    dds_attach_t triggered[6];
+    const dds_return_t n = dds_waitset_wait(waitset_, triggered, 6, DDS_INFINITY);
     if (n < 0) {
       const std::string reason = "input waitset failed: " + wire::DdsError(n);
       spdlog::error("{}; no more requests, torques or goals can be read", reason);
@@ -109,7 +110,8 @@ void DdsInputs::Run() {
     for (dds_return_t i = 0; i < n; ++i) {
       const auto which = static_cast<dds_entity_t>(triggered[i]);
       if (which == guard_) stop = true;
-      else if (which == request_) TakeRequests();
+      else if (which == request_) TakeRequests(request_, Topic::kRequest);
+      else if (which == admin_) TakeRequests(admin_, Topic::kAdmin);
       else if (which == torque_) TakeTorque();
       else if (which == goal_) TakeGoals();
     }
@@ -143,11 +145,21 @@ void DdsInputs::TakeCatalogue() {
   });
 }
 
-void DdsInputs::TakeRequests() {
-  TakeAll<sleigh_Request>(request_, [&](const sleigh_Request& r, const dds_sample_info_t& info) {
+void DdsInputs::TakeRequests(dds_entity_t reader, Topic topic) {
+  TakeAll<sleigh_Request>(reader, [&](const sleigh_Request& r, const dds_sample_info_t& info) {
     if (!info.valid_data) return;
     if (r.server[0] != '\0' && server_ != r.server) return;  // addressed to another server
-    spdlog::debug("request seq {} op {}", r.seq, static_cast<int>(r.body._d));
+    spdlog::debug("request seq {} op {} on {}", r.seq, static_cast<int>(r.body._d), wire::TopicName(topic));
+    const auto op = static_cast<protocol::Op>(r.body._d);
+    const bool known = r.body._d >= 0 && r.body._d < static_cast<int>(protocol::kOpCount);
+    if (known && op != protocol::Op::kList && wire::RequestTopic(op) != topic) {
+      // The topic is the role boundary (wire::RequestTopic): an op on the other topic is refused,
+      // or an operator could spawn through sleigh/request.
+      const std::string why = std::string(protocol::ToString(op)) + " is a request for " +
+                              wire::TopicName(wire::RequestTopic(op)) + ", not " + wire::TopicName(topic);
+      PostGuarded("request", OriginOf(r), [&] { return Envelope{InvalidCommand{ErrorCode::kBadRequest, why}, OriginOf(r)}; });
+      return;
+    }
     PostGuarded("request", OriginOf(r), [&] { return FromWire(r); });
   });
 }

@@ -125,7 +125,7 @@ ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
     throw ConfigError(std::string("not valid JSON: ") + e.what());
   }
   RequireObject(j, "", {"name", "rate_hz", "rtf", "as_fast_as_possible", "time_mode", "lockstep_timeout", "paused",
-                        "state_decimation", "status_decimation", "capacity", "defaults", "dds", "fleet"});
+                        "state_decimation", "status_decimation", "capacity", "defaults", "dds", "security", "fleet"});
   ServerConfig c;
   If(j, "", "name", [&](const json& v, const std::string& f) { c.name = String(v, f); });
   If(j, "", "rate_hz", [&](const json& v, const std::string& f) { c.rate_hz = Number(v, f); });
@@ -153,6 +153,13 @@ ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
       if (!c.dds_config.empty() && c.dds_config[0] != '/' && c.dds_config.rfind("file://", 0) != 0 &&
           c.dds_config[0] != '<')
         c.dds_config = base_dir + "/" + c.dds_config;
+    });
+  });
+  If(j, "", "security", [&](const json& d, const std::string& f) {
+    RequireObject(d, f, {"dir"});
+    If(d, f, "dir", [&](const json& v, const std::string& g) {
+      c.security_dir = String(v, g);
+      if (!c.security_dir.empty() && c.security_dir[0] != '/') c.security_dir = base_dir + "/" + c.security_dir;
     });
   });
   If(j, "", "fleet", [&](const json& v, const std::string& f) {

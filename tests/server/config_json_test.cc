@@ -22,6 +22,7 @@ TEST(ConfigJson, ReadsEveryField) {
     "state_decimation": 2, "status_decimation": 5, "capacity": 10,
     "defaults": {"torque_limit": 5, "command_timeout": 0.5, "rtol": 1e-7, "atol": 1e-9, "max_steps": 500},
     "dds": {"domain": 3, "config": "loop.xml"},
+    "security": {"dir": "identities/sim1"},
     "fleet": [
       {"id": "v1", "model": "viscous", "params": {"c": 1}, "init": {"u": 0.1}, "torque_limit": 2,
        "command_timeout": 0, "goal": "periodic:A=1,Omega=2"},
@@ -38,6 +39,7 @@ TEST(ConfigJson, ReadsEveryField) {
   EXPECT_EQ(c.defaults.integrator.max_steps_per_call, 500);
   EXPECT_EQ(c.domain, 3);
   EXPECT_EQ(c.dds_config, "/etc/sleigh/loop.xml");
+  EXPECT_EQ(c.security_dir, "/etc/sleigh/identities/sim1");  // relative to the file, like dds.config
   ASSERT_EQ(c.fleet.size(), 2u);
   EXPECT_EQ(c.fleet[0].params.at("c"), 1.0);
   EXPECT_EQ(c.fleet[0].init.at("u"), 0.1);

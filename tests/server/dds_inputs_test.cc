@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <condition_variable>
 #include <mutex>
 #include <stdexcept>
@@ -33,10 +34,10 @@ struct Posted {
   }
 };
 
-dds_entity_t RequestWriter(dds_entity_t pp) {
-  auto tq = wire::MakeQos(wire::Topic::kRequest, wire::Endpoint::kTopic);
-  const dds_entity_t topic = dds_create_topic(pp, &sleigh_Request_desc, wire::TopicName(wire::Topic::kRequest), tq.get(), nullptr);
-  auto wq = wire::MakeQos(wire::Topic::kRequest, wire::Endpoint::kWriter);
+dds_entity_t RequestWriter(dds_entity_t pp, wire::Topic t = wire::Topic::kRequest) {
+  auto tq = wire::MakeQos(t, wire::Endpoint::kTopic);
+  const dds_entity_t topic = dds_create_topic(pp, &sleigh_Request_desc, wire::TopicName(t), tq.get(), nullptr);
+  auto wq = wire::MakeQos(t, wire::Endpoint::kWriter);
   return dds_create_writer(pp, topic, wq.get(), nullptr);
 }
 
@@ -83,6 +84,55 @@ TEST(DdsInputs, AnExceptionForOneSampleBecomesATypedErrorAndReadingGoesOn) {
   ASSERT_NE(fleet, nullptr);
   EXPECT_TRUE(std::holds_alternative<ListCommand>(*fleet));
   EXPECT_EQ(posted.envelopes[1].origin->seq, 2u);
+}
+
+// The request topics are the role boundary (wire::RequestTopic): a spawn on sleigh/request is
+// refused with BAD_REQUEST (an operator, who may write there, cannot spawn), a spawn on
+// sleigh/admin and a LIST on either go through.
+TEST(DdsInputs, AnAdminRequestIsTakenOnlyFromTheAdminTopic) {
+  wire::Participant participant(sleigh::testing::TestDomain());
+  Posted posted;
+  DdsInputs inputs(participant.handle(), "sleighd", [&](Envelope e) {
+    std::lock_guard<std::mutex> lock(posted.mu);
+    posted.envelopes.push_back(std::move(e));
+    posted.cv.notify_all();
+  });
+  inputs.Start();
+  const dds_entity_t instance_writer = RequestWriter(participant.handle(), wire::Topic::kRequest);
+  const dds_entity_t admin_writer = RequestWriter(participant.handle(), wire::Topic::kAdmin);
+  ASSERT_GT(instance_writer, 0);
+  ASSERT_GT(admin_writer, 0);
+  const auto end = std::chrono::steady_clock::now() + 5s;
+  while (!(Matched(instance_writer) && Matched(admin_writer)) && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(5ms);
+  auto write = [](dds_entity_t w, uint64_t seq, sleigh_Op op) {
+    sleigh_Request r{};
+    r.seq = seq;
+    r.body._d = op;
+    if (op == sleigh_OP_SPAWN) std::strcpy(r.body._u.spawn.model, "viscous");
+    ASSERT_EQ(dds_write(w, &r), DDS_RETCODE_OK);
+  };
+  write(instance_writer, 1, sleigh_OP_SPAWN);
+  ASSERT_TRUE(posted.WaitFor(1, 5s));
+  write(admin_writer, 2, sleigh_OP_SPAWN);
+  ASSERT_TRUE(posted.WaitFor(2, 5s));
+  write(admin_writer, 3, sleigh_OP_LIST);
+  ASSERT_TRUE(posted.WaitFor(3, 5s));
+  std::lock_guard<std::mutex> lock(posted.mu);
+  ASSERT_EQ(posted.envelopes.size(), 3u);
+  const auto* notice = std::get_if<Notice>(&posted.envelopes[0].command);
+  ASSERT_NE(notice, nullptr);
+  const auto* error = std::get_if<InvalidCommand>(notice);
+  ASSERT_NE(error, nullptr);
+  EXPECT_EQ(error->code, ErrorCode::kBadRequest);
+  EXPECT_NE(error->message.find("sleigh/admin"), std::string::npos) << error->message;
+  EXPECT_EQ(posted.envelopes[0].origin->seq, 1u);
+  const auto* spawn = std::get_if<FleetCommand>(&posted.envelopes[1].command);
+  ASSERT_NE(spawn, nullptr);
+  EXPECT_TRUE(std::holds_alternative<SpawnCommand>(*spawn));
+  const auto* list = std::get_if<FleetCommand>(&posted.envelopes[2].command);
+  ASSERT_NE(list, nullptr);
+  EXPECT_TRUE(std::holds_alternative<ListCommand>(*list));
 }
 
 // The waitset goes away under the input thread (here: its participant is deleted): the thread

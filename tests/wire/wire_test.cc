@@ -2,7 +2,10 @@
 // QoS match, transient-local late joiners see the fleet as it is and the last kEventHistory
 // events (the durability-service trap of guide §3.1), and IDL bounds are enforced at the writer.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <cstdio>
+#include <stdexcept>
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -15,6 +18,7 @@
 #include "dds_test_env.h"
 #include "sleigh.h"
 #include "sleigh/wire/participant.h"
+#include "sleigh/wire/security.h"
 #include "sleigh/wire/topics.h"
 
 namespace sleigh::wire {
@@ -86,7 +90,8 @@ TEST_F(WireTest, EveryTopicsReaderMatchesItsWriter) {
       {Topic::kTorque, &sleigh_TorqueCommand_desc},  {Topic::kGoal, &sleigh_Goal_desc},
       {Topic::kRequest, &sleigh_Request_desc},       {Topic::kReply, &sleigh_Reply_desc},
       {Topic::kClock, &sleigh_Clock_desc},           {Topic::kController, &sleigh_ControllerStatus_desc},
-      {Topic::kEvents, &sleigh_Event_desc},          {Topic::kServers, &sleigh_ServerInfo_desc}};
+      {Topic::kEvents, &sleigh_Event_desc},          {Topic::kServers, &sleigh_ServerInfo_desc},
+      {Topic::kAdmin, &sleigh_Request_desc}};
   for (const auto& [t, desc] : topics) {
     const dds_entity_t topic = MakeTopic(t, desc);
     const dds_entity_t w = MakeWriter(t, topic);
@@ -214,6 +219,46 @@ TEST_F(WireTest, LateJoinerGetsTheLastEventHistory) {
   ASSERT_EQ(seqs.size(), static_cast<size_t>(kEventHistory));
   EXPECT_EQ(seqs.front(), static_cast<uint64_t>(written - kEventHistory + 1));
   EXPECT_EQ(seqs.back(), static_cast<uint64_t>(written));
+}
+
+// The Security element names every file of the identity directory as a file: URI (the CRL only
+// when there is one), and a directory without one of the required files is refused by name.
+TEST(SecurityConfig, NamesEveryFileAndRefusesAMissingOne) {
+  char tmpl[] = "/tmp/sleigh-security-XXXXXX";
+  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  const std::string dir = tmpl;
+  for (const char* f : {"ca.pem", "cert.pem", "key.pem", "governance.p7s", "permissions.p7s"})
+    std::ofstream(dir + "/" + f) << "x";
+  const std::string xml = SecurityConfigXml(SecurityFilesIn(dir));
+  EXPECT_NE(xml.find("<IdentityCA>file:" + dir + "/ca.pem</IdentityCA>"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<PermissionsCA>file:" + dir + "/ca.pem</PermissionsCA>"), std::string::npos);
+  EXPECT_NE(xml.find("<PrivateKey>file:" + dir + "/key.pem</PrivateKey>"), std::string::npos);
+  EXPECT_NE(xml.find("<Permissions>file:" + dir + "/permissions.p7s</Permissions>"), std::string::npos);
+  EXPECT_EQ(xml.find("<CRL>"), std::string::npos);
+  std::ofstream(dir + "/crl.pem") << "x";
+  EXPECT_NE(SecurityConfigXml(SecurityFilesIn(dir)).find("<CRL>file:" + dir + "/crl.pem</CRL>"), std::string::npos);
+  std::remove((dir + "/key.pem").c_str());
+  try {
+    SecurityFilesIn(dir);
+    ADD_FAILURE() << "no error without key.pem";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("key.pem"), std::string::npos) << e.what();
+  }
+  for (const char* f : {"ca.pem", "cert.pem", "governance.p7s", "permissions.p7s", "crl.pem"})
+    std::remove((dir + "/" + f).c_str());
+  rmdir(dir.c_str());
+}
+
+// Spawn, kill and world control on sleigh/admin, the rest on sleigh/request: the line between the
+// operator and the admin role (security/README.md).
+TEST(RequestTopic, FleetAndWorldControlGoOnTheAdminTopic) {
+  using protocol::Op;
+  for (int i = 0; i < protocol::kOpCount; ++i) {
+    const auto op = static_cast<Op>(i);
+    const bool admin = op == Op::kSpawn || op == Op::kKill || op == Op::kPause || op == Op::kResume ||
+                       op == Op::kStep || op == Op::kSetRate;
+    EXPECT_EQ(RequestTopic(op), admin ? Topic::kAdmin : Topic::kRequest) << protocol::ToString(op);
+  }
 }
 
 // A request with more parameters than the IDL bound never leaves the client.

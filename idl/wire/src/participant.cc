@@ -3,11 +3,13 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "sleigh/wire/security.h"
+
 namespace sleigh::wire {
 
 std::string DdsError(dds_return_t rc) { return dds_strretcode(rc); }
 
-Participant::Participant(int domain, const std::string& config_uri) {
+Participant::Participant(int domain, const std::string& config_uri, const std::string& security_dir) {
   if (domain < 0 || domain > 230) throw std::runtime_error("DDS domain must be in 0..230");
   const char* env = std::getenv("CYCLONEDDS_URI");
   std::string config;
@@ -17,9 +19,15 @@ Participant::Participant(int domain, const std::string& config_uri) {
     config_ = config;
   } else if (env != nullptr && env[0] != '\0') {
     config_ = std::string("CYCLONEDDS_URI=") + env;
+    if (!security_dir.empty()) config = env;  // the domain is then made here, with security added
   } else {
     config = BuiltInLoopbackConfig();
     config_ = "built-in loopback-only configuration";
+  }
+  if (!security_dir.empty()) {
+    config += "," + SecurityConfigXml(SecurityFilesIn(security_dir));
+    config_ += ", DDS Security from " + security_dir;
+    secure_ = true;
   }
   if (!config.empty()) {
     const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(domain), config.c_str());

@@ -16,6 +16,27 @@ static_assert(InTopicOrder(), "kTopics lists the topics in the order of Topic");
 
 }  // namespace
 
+Topic RequestTopic(protocol::Op op) {
+  switch (op) {
+    case protocol::Op::kSpawn:
+    case protocol::Op::kKill:
+    case protocol::Op::kPause:
+    case protocol::Op::kResume:
+    case protocol::Op::kStep:
+    case protocol::Op::kSetRate:
+      return Topic::kAdmin;
+    case protocol::Op::kReset:
+    case protocol::Op::kSetParams:
+    case protocol::Op::kList:
+    case protocol::Op::kTorque:
+    case protocol::Op::kSetGoal:
+    case protocol::Op::kRegisterController:
+    case protocol::Op::kUnregisterController:
+      return Topic::kRequest;
+  }
+  return Topic::kRequest;
+}
+
 dds_entity_t MakeTopic(dds_entity_t participant, Topic t, const dds_topic_descriptor_t* descriptor) {
   auto qos = MakeQos(t, Endpoint::kTopic);
   const dds_entity_t topic = dds_create_topic(participant, descriptor, TopicName(t), qos.get(), nullptr);

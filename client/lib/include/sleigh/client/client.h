@@ -67,6 +67,11 @@ struct ClientOptions {
   std::string server;
   std::chrono::milliseconds timeout{3000};   // per request (and for discovery of the server)
   std::string dds_config;                    // empty: CYCLONEDDS_URI, else built-in loopback-only
+  // DDS Security identity directory (security/README.md); empty: off. With it, the calls the
+  // identity's role does not permit throw RequestError(kBadRequest) naming the topic (a torque
+  // or goal writer: std::runtime_error); an observer's List and Catalogue read the catalogue
+  // (sleigh/instances) instead of asking the servers.
+  std::string security_dir;
 };
 
 template <class T>

@@ -126,5 +126,13 @@ enum class Op : int {
   kUnregisterController,
 };
 inline constexpr int kOpCount = static_cast<int>(Op::kUnregisterController) + 1;
+inline const char* ToString(Op op) {
+  static const char* const names[] = {"spawn", "kill",     "reset", "set_params", "pause", "resume", "step",
+                                      "rate",  "list",     "torque", "goal", "register_controller",
+                                      "unregister_controller"};
+  static_assert(sizeof(names) / sizeof(names[0]) == kOpCount, "one name per Op");
+  const int i = static_cast<int>(op);
+  return i >= 0 && i < kOpCount ? names[i] : "unknown";
+}
 
 }  // namespace sleigh::protocol

@@ -5,6 +5,9 @@
 //   2. the CYCLONEDDS_URI environment variable, when set and not empty;
 //   3. the built-in copy of server/config/cyclonedds-loopback.xml (loopback only, unicast
 //      discovery to 127.0.0.1), so no program of ours ever talks beyond localhost by default.
+// With a security directory (sleighd --security DIR, ClientOptions::security_dir), the Security
+// element generated from its files (security.h) is appended to that configuration: the interface
+// and discovery settings stay, DDS Security is switched on.
 #pragma once
 
 #include <dds/dds.h>
@@ -21,18 +24,20 @@ const char* BuiltInLoopbackConfig();
 class Participant {
  public:
   // Throws std::runtime_error with DDS's reason on failure.
-  explicit Participant(int domain, const std::string& config_uri = "");
+  explicit Participant(int domain, const std::string& config_uri = "", const std::string& security_dir = "");
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
   dds_entity_t handle() const { return handle_; }
   const std::string& config() const { return config_; }  // where the configuration came from
+  bool secure() const { return secure_; }
 
  private:
   dds_entity_t domain_ = 0;  // 0 when the domain came from CYCLONEDDS_URI
   dds_entity_t handle_ = 0;
   std::string config_;
+  bool secure_ = false;
 };
 
 // "DDS_RETCODE_..." text of a negative return code.

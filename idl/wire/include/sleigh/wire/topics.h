@@ -13,8 +13,9 @@
 //  sleigh/events      kLog          reliable     transient-local  keep-last 64  durability service depth 64 (guide §3.1)
 //  sleigh/torque      kTorque       reliable     volatile         keep-last 1   writers: MANUAL_BY_TOPIC lease, autodispose off
 //  sleigh/goal        kCommand      reliable     volatile         keep-last 1
-//  sleigh/request     kRequest      reliable     volatile         keep-all      keyed by client GUID (guide §5)
-//  sleigh/reply       kRequest      reliable     volatile         keep-all
+//  sleigh/request     kRequest      reliable     volatile         keep-all      keyed by client GUID (guide §5); requests on instances
+//  sleigh/admin       kRequest      reliable     volatile         keep-all      spawn, kill and world control (RequestTopic)
+//  sleigh/reply       kRequest      reliable     volatile         keep-all      the replies to both
 //
 // No DEADLINE QoS anywhere: Cyclone 0.10.2 loses track of a writer once a reader deadline is
 // missed (guide §3.4); the server tracks "last command" itself (command timeout).
@@ -29,7 +30,7 @@
 
 namespace sleigh::wire {
 
-enum class Topic { kState, kInstances, kTorque, kGoal, kRequest, kReply, kClock, kController, kEvents, kServers };
+enum class Topic { kState, kInstances, kTorque, kGoal, kRequest, kReply, kClock, kController, kEvents, kServers, kAdmin };
 enum class Endpoint { kTopic, kReader, kWriter };
 
 // The QoS shapes of the table above.
@@ -52,11 +53,21 @@ inline constexpr TopicSpec kTopics[] = {
     {Topic::kController, protocol::ControllerReport::kTopic, Profile::kStream},
     {Topic::kEvents, protocol::Event::kTopic, Profile::kLog},
     {Topic::kServers, protocol::ServerInfo::kTopic, Profile::kAnnouncement},
+    {Topic::kAdmin, "sleigh/admin", Profile::kRequest},
 };
 inline constexpr int kTopicCount = sizeof(kTopics) / sizeof(kTopics[0]);
 
 // "sleigh/state", ...
 inline const char* TopicName(Topic topic) { return kTopics[static_cast<int>(topic)].name; }
+
+// The topic a request goes on. Requests that change the fleet or the world's time (spawn, kill,
+// pause, resume, step, rate) go on sleigh/admin, all others (requests on one instance, list) on
+// sleigh/request, so that DDS Security's access control draws the line between the operator and
+// the admin role (security/README.md): an identity without publish permission on sleigh/admin
+// cannot even create the writer, and no server reader matches a writer its permissions lack. The
+// server answers an op on the wrong topic with BAD_REQUEST; LIST is taken on both (it is the
+// client's handshake with a server on each topic).
+Topic RequestTopic(protocol::Op op);
 
 // The topic of a published protocol type and its IDL type.
 template <class T>

@@ -50,6 +50,7 @@ struct ServerConfig {
   // DDS (used by main, not by the core).
   int domain = 0;
   std::string dds_config;        // Cyclone config URI or path; empty: CYCLONEDDS_URI or built-in loopback
+  std::string security_dir;      // DDS Security identity directory (security/README.md); empty: off
 };
 
 // Throws models::ParameterError naming the field (e.g. "rate_hz"). Fleet entries are checked by

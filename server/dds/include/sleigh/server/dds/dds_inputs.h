@@ -1,4 +1,5 @@
-// sleighd's DDS inputs: one thread waits on the request, torque and goal readers (a waitset
+// sleighd's DDS inputs: one thread waits on the request (sleigh/request and sleigh/admin, split
+// by role: wire::RequestTopic), torque and goal readers (a waitset
 // with read conditions and a guard condition for shutdown), translates every sample into a core
 // command and posts it to the simulation thread. It never touches the world itself.
 //
@@ -28,6 +29,7 @@
 #include <thread>
 
 #include "sleigh/server/commands.h"
+#include "sleigh/wire/topics.h"
 
 namespace sleigh::server::dds {
 
@@ -49,7 +51,7 @@ class DdsInputs {
  private:
   void Run();
   void TakeCatalogue();
-  void TakeRequests();
+  void TakeRequests(dds_entity_t reader, wire::Topic topic);
   void TakeTorque();
   void TakeGoals();
   // Posts what `make` returns; an exception becomes an INTERNAL InvalidCommand for `origin`.
@@ -63,7 +65,7 @@ class DdsInputs {
   Post post_;
   Fatal fatal_;
   dds_entity_t subscriber_ = 0;
-  dds_entity_t request_ = 0, torque_ = 0, goal_ = 0, catalogue_ = 0;
+  dds_entity_t request_ = 0, admin_ = 0, torque_ = 0, goal_ = 0, catalogue_ = 0;
   dds_entity_t waitset_ = 0, guard_ = 0;
   std::thread thread_;
   // Which instances each torque writer (publication handle) has written: when its liveliness
