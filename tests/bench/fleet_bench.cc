@@ -44,6 +44,9 @@ using Clock = std::chrono::steady_clock;
 struct Options {
   int domain = 0;
   std::string sleighd = Bin("sleighd");  // --sleighd: another build, for before/after runs
+  // --security PROJ: DDS Security on, with the identities PROJ/identities/srv (server role) for
+  // sleighd and PROJ/identities/bench (admin) for this process (security/sleigh-security.sh).
+  std::string security;
   int start = 50;
   int max = 6400;
   double window = 10.0;  // [s]
@@ -62,10 +65,14 @@ json RunFleet(int n, const Options& o) {
   for (int i = 0; i < n; ++i)
     fleet.push_back({{"id", "v" + std::to_string(i)}, {"model", "viscous"}, {"goal", "periodic:A=2,Omega=1"}});
   TempFile config(json{{"name", "bench"}, {"rate_hz", 100}, {"capacity", n}, {"fleet", fleet}}.dump());
-  Process server({o.sleighd, "--config", config.path(), "--domain", std::to_string(o.domain), "--log-level", "warn"});
+  std::vector<std::string> argv_server{o.sleighd, "--config", config.path(), "--domain", std::to_string(o.domain),
+                                       "--log-level", "warn"};
+  if (!o.security.empty()) argv_server.insert(argv_server.end(), {"--security", o.security + "/identities/srv"});
+  Process server(argv_server);
 
   sleigh::client::ClientOptions co;
   co.domain = o.domain;
+  co.security_dir = o.security.empty() ? "" : o.security + "/identities/bench";
   co.timeout = 30s;
   sleigh::client::Client client(co);
   client.List();
@@ -135,6 +142,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--domain") o.domain = std::stoi(v);
     else if (a == "--sleighd") o.sleighd = v;
+    else if (a == "--security") o.security = v;
     else if (a == "--start") o.start = std::stoi(v);
     else if (a == "--max") o.max = std::stoi(v);
     else if (a == "--window") o.window = std::stod(v);
@@ -174,6 +182,7 @@ int main(int argc, char** argv) {
     out["model"] = "viscous, periodic:A=2,Omega=1";
     out["cpus"] = get_nprocs();
     out["sleighd"] = o.sleighd;
+    out["security"] = !o.security.empty();
     out["window_s"] = o.window;
     out["warmup_s"] = o.warmup;
     out["loadavg_start"] = load_start;

@@ -52,6 +52,9 @@ enum class Mode { kRealtime };
 struct Options {
   int domain = 0;
   std::string sleighd = Bin("sleighd");  // --sleighd: another build, for before/after runs
+  // --security PROJ: DDS Security on, with the identities PROJ/identities/srv (server role) for
+  // sleighd and PROJ/identities/bench (admin) for this process (security/sleigh-security.sh).
+  std::string security;
   int commands = 2000;  // the p99 is the 20th worst: fewer makes it one noisy sample
   int background = 0;    // viscous instances stepped beside the measured one (server load)
   double warmup = 2.0;   // [s]
@@ -229,6 +232,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--domain") o.domain = std::stoi(v);
     else if (a == "--sleighd") o.sleighd = v;
+    else if (a == "--security") o.security = v;
     else if (a == "--commands") o.commands = std::stoi(v);
     else if (a == "--background") o.background = std::stoi(v);
     else if (a == "--warmup") o.warmup = std::stod(v);
@@ -249,9 +253,13 @@ int main(int argc, char** argv) {
     fleet.push_back({{"id", kId}, {"model", "viscous"}});
     TempFile config(
         json{{"name", "latency"}, {"rate_hz", kRateHz}, {"capacity", o.background + 1}, {"fleet", fleet}}.dump());
-    Process server({o.sleighd, "--config", config.path(), "--domain", std::to_string(o.domain), "--log-level", "warn"});
+    std::vector<std::string> argv_server{o.sleighd, "--config", config.path(), "--domain", std::to_string(o.domain),
+                                         "--log-level", "warn"};
+    if (!o.security.empty()) argv_server.insert(argv_server.end(), {"--security", o.security + "/identities/srv"});
+    Process server(argv_server);
     sleigh::client::ClientOptions co;
     co.domain = o.domain;
+    co.security_dir = o.security.empty() ? "" : o.security + "/identities/bench";
     co.timeout = 30s;
     sleigh::client::Client client(co);
     client.List();
@@ -260,6 +268,7 @@ int main(int argc, char** argv) {
     out["benchmark"] = "command_latency";
     out["cpus"] = get_nprocs();
     out["sleighd"] = o.sleighd;
+    out["security"] = !o.security.empty();
     out["rate_hz"] = kRateHz;
     out["background_instances"] = o.background;
     out["seed"] = o.seed;
