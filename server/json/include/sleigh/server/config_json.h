@@ -7,6 +7,7 @@
 //     "state_decimation": 1, "status_decimation": 10, "capacity": 10000,
 //     "defaults": {"torque_limit": 100, "command_timeout": 0, "rtol": 1e-8, "atol": 1e-10, "max_steps": 100000},
 //     "dds": {"domain": 0, "config": "cyclonedds-loopback.xml"},
+//     "security": {"dir": "identities/sim1"},
 //     "fleet": [
 //       {"id": "v1", "model": "viscous", "params": {"c": 1}, "init": {"u": 0.1},
 //        "torque_limit": 5, "command_timeout": 0.5, "rtol": 1e-8, "atol": 1e-10, "max_steps": 100000,
@@ -14,8 +15,9 @@
 //     ]
 //   }
 // Every key is optional; unknown keys are errors (they are usually typos). "goal" uses the goal
-// grammar of `sleighctl goal` (sleigh/control/goal_grammar.h). A relative "dds.config" path is
-// relative to the config file. "name" must be unique among the servers of a DDS domain (it
+// grammar of `sleighctl goal` (sleigh/control/goal_grammar.h). A relative "dds.config" or
+// "security.dir" path is relative to the config file ("security.dir": a DDS Security identity
+// directory, security/README.md; --security overrides it). "name" must be unique among the servers of a DDS domain (it
 // routes requests and owns catalogue entries); left out (or ""), sleighd uses
 // "sleighd-<host>-<pid>"; --name overrides it.
 #pragma once
