@@ -46,6 +46,9 @@ options:
                       config's checkpoint_period) and, when DIR holds a checkpoint, start
                       from it instead of the config's fleet (default: the config's
                       state_dir, else none); see server/README.md, "Crash recovery"
+  --security DIR      DDS Security: authenticate, encrypt and enforce roles with the identity
+                      directory DIR (from security/sleigh-security.sh; default: the config's
+                      security.dir, else off); required for anything beyond one trusted host
   --log-level LEVEL   trace | debug | info | warn | error | off (default info)
   --print-config      print the effective fleet and settings, then exit
   -h, --help
@@ -64,6 +67,7 @@ struct Options {
   std::string name;
   std::string time_mode;  // empty: the config's
   std::string state_dir;  // empty: the config's
+  std::string security_dir;  // empty: the config's
   std::string log_level = "info";
   bool print_config = false;
 };
@@ -90,6 +94,7 @@ Options ParseArgs(int argc, char** argv) {
     } else if (a == "--name") o.name = value();
     else if (a == "--time-mode") o.time_mode = value();
     else if (a == "--state-dir") o.state_dir = value();
+    else if (a == "--security") o.security_dir = value();
     else if (a == "--log-level") o.log_level = value();
     else if (a == "--print-config") o.print_config = true;
     else throw UsageError("unknown option '" + a + "' (try --help)");
@@ -195,6 +200,7 @@ int Serve(int argc, char** argv) {
     if (!options.name.empty()) config.name = options.name;
     if (!options.time_mode.empty()) config.time_mode = server::TimeModeOf(options.time_mode, "--time-mode");
     if (!options.state_dir.empty()) config.state_dir = options.state_dir;
+    if (!options.security_dir.empty()) config.security_dir = options.security_dir;
     if (config.name.empty()) config.name = DefaultServerName();
     server::Validate(config);
   } catch (const UsageError& e) {
@@ -234,7 +240,7 @@ int Serve(int argc, char** argv) {
   }
 
   try {
-    wire::Participant participant(config.domain, config.dds_config);
+    wire::Participant participant(config.domain, config.dds_config, config.security_dir);
     spdlog::info("DDS domain {} ({})", config.domain, participant.config());
     server::dds::DdsTransport transport(participant.handle());
     server::ServerLoop loop(config, transport);

@@ -16,6 +16,7 @@ const dds_topic_descriptor_t* DescriptorOf(wire::Topic t) {
     case wire::Topic::kGoal:
       return &sleigh_Goal_desc;
     case wire::Topic::kRequest:
+    case wire::Topic::kAdmin:
       return &sleigh_Request_desc;
     case wire::Topic::kReply:
       return &sleigh_Reply_desc;

@@ -51,10 +51,15 @@ Replayer::Replayer(const std::string& path, int domain, double rtf)
   events_ = MakeWriter(pp, Topic::kEvents, &sleigh_Event_desc);
   servers_ = MakeWriter(pp, Topic::kServers, &sleigh_ServerInfo_desc);
   reply_ = MakeWriter(pp, Topic::kReply, &sleigh_Reply_desc);
-  const dds_entity_t request_topic = wire::MakeTopic(pp, Topic::kRequest, &sleigh_Request_desc);
-  const wire::QosPtr rq = wire::MakeQos(Topic::kRequest, Endpoint::kReader);
-  request_ = dds_create_reader(pp, request_topic, rq.get(), nullptr);
-  if (request_ < 0) throw std::runtime_error("cannot create the request reader: " + wire::DdsError(request_));
+  // Both request topics (wire::RequestTopic): spawn, kill and world control come on sleigh/admin
+  // and are refused as read-only like every request but LIST.
+  for (Topic t : {Topic::kRequest, Topic::kAdmin}) {
+    const dds_entity_t request_topic = wire::MakeTopic(pp, t, &sleigh_Request_desc);
+    const wire::QosPtr rq = wire::MakeQos(t, Endpoint::kReader);
+    dds_entity_t& reader = t == Topic::kRequest ? request_ : admin_;
+    reader = dds_create_reader(pp, request_topic, rq.get(), nullptr);
+    if (reader < 0) throw std::runtime_error("cannot create the request reader: " + wire::DdsError(reader));
+  }
   wake_ = dds_create_guardcondition(pp);
   if (wake_ < 0) throw std::runtime_error("cannot create a guard condition: " + wire::DdsError(wake_));
   responder_ = std::thread([this] { Respond(); });
@@ -200,8 +205,7 @@ void Replayer::Run(const std::atomic<bool>& stop, bool loop) {
 void Replayer::Respond() {
   const dds_entity_t pp = participant_.handle();
   const dds_entity_t ws = dds_create_waitset(pp);
-  const dds_entity_t cond = dds_create_readcondition(request_, DDS_ANY_STATE);
-  dds_waitset_attach(ws, cond, 0);
+  for (dds_entity_t reader : {request_, admin_}) dds_waitset_attach(ws, dds_create_readcondition(reader, DDS_ANY_STATE), 0);
   dds_waitset_attach(ws, wake_, 0);
   const auto assert_period = std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(wire::kCatalogueAssertPeriod));
   auto next_assert = SteadyClock::now(), next_info = SteadyClock::now();
@@ -210,11 +214,12 @@ void Replayer::Respond() {
     void* buf[16] = {nullptr};
     dds_sample_info_t info[16];
     int n;
-    while ((n = dds_take(request_, buf, info, 16, 16)) > 0) {
-      for (int i = 0; i < n; ++i)
-        if (info[i].valid_data) Answer(buf[i]);
-      dds_return_loan(request_, buf, n);
-    }
+    for (dds_entity_t reader : {request_, admin_})
+      while ((n = dds_take(reader, buf, info, 16, 16)) > 0) {
+        for (int i = 0; i < n; ++i)
+          if (info[i].valid_data) Answer(buf[i]);
+        dds_return_loan(reader, buf, n);
+      }
     const auto now = SteadyClock::now();
     if (now >= next_assert) {
       dds_assert_liveliness(pp);  // the catalogue and ServerInfo writers' MANUAL_BY_PARTICIPANT lease

@@ -187,7 +187,7 @@ ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
     Fail(tracker.Path(), "number out of range (beyond +-1.8e308)");
   }
   RequireObject(j, "", {"name", "rate_hz", "rtf", "as_fast_as_possible", "time_mode", "lockstep_timeout", "paused",
-                        "state_decimation", "status_decimation", "capacity", "defaults", "dds", "fleet", "state_dir", "checkpoint_period"});
+                        "state_decimation", "status_decimation", "capacity", "defaults", "dds", "security", "fleet", "state_dir", "checkpoint_period"});
   ServerConfig c;
   If(j, "", "name", [&](const json& v, const std::string& f) { c.name = String(v, f); });
   If(j, "", "rate_hz", [&](const json& v, const std::string& f) { c.rate_hz = Number(v, f); });
@@ -222,6 +222,13 @@ ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
     if (!c.state_dir.empty() && c.state_dir[0] != '/') c.state_dir = base_dir + "/" + c.state_dir;
   });
   If(j, "", "checkpoint_period", [&](const json& v, const std::string& f) { c.checkpoint_period = Number(v, f); });
+  If(j, "", "security", [&](const json& d, const std::string& f) {
+    RequireObject(d, f, {"dir"});
+    If(d, f, "dir", [&](const json& v, const std::string& g) {
+      c.security_dir = String(v, g);
+      if (!c.security_dir.empty() && c.security_dir[0] != '/') c.security_dir = base_dir + "/" + c.security_dir;
+    });
+  });
   If(j, "", "fleet", [&](const json& v, const std::string& f) {
     if (!v.is_array()) Fail(f, "must be an array");
     for (size_t i = 0; i < v.size(); ++i) c.fleet.push_back(ParseInstance(v[i], f + "[" + std::to_string(i) + "]"));
