@@ -14,6 +14,7 @@
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <random>
 #include <string>
 #include <thread>
 
@@ -35,7 +36,8 @@ options:
                       validated at load, errors name the field
   --domain N          DDS domain id (default 0, or the config's dds.domain)
   --name NAME         server name on the wire, unique in the domain (default: the
-                      config's name, else sleighd-<host>-<pid>); at most 31 characters
+                      config's name, else sleighd-<host>-<pid>-<6 random hex digits>);
+                      at most 31 characters
   --time-mode MODE    realtime | lockstep | synchronous (default: the config's time_mode,
                       else realtime); lockstep ticks on step requests, synchronous as soon as
                       every registered controller answered (README, "Lockstep")
@@ -90,16 +92,22 @@ Options ParseArgs(int argc, char** argv) {
 }
 
 // A name no other sleighd on this domain has: several servers share one fleet and are told apart
-// by name (requests carry it, catalogue entries name their server). Host and process id make it
-// unique per host and process; the host part is cut so that the whole fits the wire's 31.
+// by name (requests carry it, catalogue entries name their server). Host and process id tell an
+// operator which process it is, but they do not make it unique in containers: every container's
+// sleighd is PID 1 and host networking gives them one hostname. So 24 random bits follow (two
+// servers draw the same with probability 2^-24). The host part is cut so that the whole fits
+// the wire's 31: "sleighd-" 8, "-<pid>-<6 hex>" at most 15 (pid_max is at most 2^22).
 std::string DefaultServerName() {
   char host[256] = {0};
   if (gethostname(host, sizeof host - 1) != 0 || host[0] == '\0') std::strcpy(host, "host");
   for (char* c = host; *c != '\0'; ++c)
     if (*c == '.') *c = '\0';  // the short name
-  const std::string pid = std::to_string(getpid());
-  const size_t room = 31 - std::string("sleighd--").size() - pid.size();
-  return "sleighd-" + std::string(host).substr(0, room) + "-" + pid;
+  std::random_device entropy;  // the kernel's or the CPU's generator: differs between containers
+  char random_hex[8];
+  std::snprintf(random_hex, sizeof random_hex, "%06x", static_cast<unsigned>(entropy() & 0xffffffu));
+  const std::string tail = "-" + std::to_string(getpid()) + "-" + random_hex;
+  const size_t room = 31 - std::string("sleighd-").size() - tail.size();
+  return "sleighd-" + std::string(host).substr(0, room) + tail;
 }
 
 void PrintConfig(const sleigh::server::ServerConfig& c) {

@@ -31,12 +31,25 @@ for id in cruiser circler tumbler; do
   echo "$out" | grep -q "$id" || { echo "FAIL default fleet lacks $id: $out"; fail=1; }
 done
 # Several servers share a domain and are told apart by name: without --name or a config name,
-# each process gets its own (sleighd-<host>-<pid>); --name and the config's name win.
-name1=$(env -u CYCLONEDDS_URI "$sleighd" --print-config 2>/dev/null | head -1 | sed 's/^name \([^,]*\),.*/\1/')
-name2=$(env -u CYCLONEDDS_URI "$sleighd" --print-config 2>/dev/null | head -1 | sed 's/^name \([^,]*\),.*/\1/')
-case "$name1" in sleighd-?*-[0-9]*) ;; *) echo "FAIL default name '$name1'"; fail=1 ;; esac
+# each process gets its own (sleighd-<host>-<pid>-<6 random hex>); --name and the config's name win.
+name_of() { sed -n '1s/^name \([^,]*\),.*/\1/p'; }
+name1=$(env -u CYCLONEDDS_URI "$sleighd" --print-config 2>/dev/null | name_of)
+name2=$(env -u CYCLONEDDS_URI "$sleighd" --print-config 2>/dev/null | name_of)
+case "$name1" in sleighd-?*-[0-9]*-[0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f]) ;;
+  *) echo "FAIL default name '$name1'"; fail=1 ;; esac
 [ "${#name1}" -le 31 ] || { echo "FAIL default name longer than 31: '$name1'"; fail=1; }
 [ "$name1" != "$name2" ] || { echo "FAIL two processes got the same default name '$name1'"; fail=1; }
+# As in two containers: the same hostname and both PID 1 (a PID namespace each). The names must
+# still differ. Needs the right to make namespaces (root); says so when it cannot.
+if unshare --pid --fork true 2>/dev/null; then
+  in_pid_ns() { env -u CYCLONEDDS_URI unshare --pid --fork "$sleighd" --print-config 2>/dev/null | name_of; }
+  ns1=$(in_pid_ns)
+  ns2=$(in_pid_ns)
+  case "$ns1" in sleighd-*-1-??????) ;; *) echo "FAIL default name as PID 1: '$ns1'"; fail=1 ;; esac
+  [ "$ns1" != "$ns2" ] || { echo "FAIL two PID-1 servers on one host got the same name '$ns1'"; fail=1; }
+else
+  echo "note: cannot make a PID namespace here; the PID-1 naming case is not checked"
+fi
 env -u CYCLONEDDS_URI "$sleighd" --print-config --name lab-2 2>/dev/null | grep -q "^name lab-2," ||
   { echo "FAIL --name"; fail=1; }
 echo '{"name": "lab-3", "fleet": []}' > "$dir/named.json"
