@@ -1,9 +1,16 @@
 #!/usr/bin/env bash
-# Installs the Debian packages listed in docker/debian-packages.txt. Idempotent: when all are
-# present it changes nothing and returns at once. Run as root on Debian 12.
+# Installs the Debian packages of the given lists (one package a line, # comments), by default
+# docker/debian-packages.txt: every package sleigh needs to build, test and run. Idempotent: when
+# all are present it changes nothing and returns at once. Run as root on Debian 12.
+#   docker/setup.sh                                  # the one list, for every user and CI
+#   docker/setup.sh docker/runtime-packages.txt      # another list (the images, the docker test)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-mapfile -t packages < <(grep -v -E '^\s*(#|$)' "$here/debian-packages.txt")
+[ "$#" -gt 0 ] || set -- "$here/debian-packages.txt"
+packages=()
+for list in "$@"; do
+  mapfile -t -O "${#packages[@]}" packages < <(grep -v -E '^\s*(#|$)' "$list")
+done
 
 missing=()
 for p in "${packages[@]}"; do
