@@ -37,13 +37,38 @@ security="${security:-http://deb.debian.org/debian-security/}"
 keyring=/usr/share/keyrings/debian-archive-keyring.gpg
 
 work="$(mktemp -d "${TMPDIR:-/var/tmp}/sleigh-base.XXXXXX")"
-trap 'rm -rf "$work"' EXIT
+# debootstrap mounts /proc (and more) inside the tree while it runs; a failed or interrupted run
+# can leave them mounted. Unmount whatever is under $work first, and never cross into another
+# file system while removing, so that the host's /proc or /sys are never walked.
+# Stopped (SIGTERM, SIGINT: a time bound, Ctrl-C), it stops debootstrap and waits for it first:
+# bash runs its EXIT trap on a signal only when that signal has a trap, and defers any trap
+# while a foreground command runs, so debootstrap runs in the background and is waited for.
+boot_pid=""
+remove_work() {
+  if [ -n "$boot_pid" ]; then
+    kill -TERM "$boot_pid" 2> /dev/null || true
+    wait "$boot_pid" 2> /dev/null || true
+  fi
+  findmnt -rn -o TARGET | grep -F "$work/" | sort -r | xargs -r umount -l 2> /dev/null || true
+  # debootstrap's downloads may still be finishing a file: try again for a few seconds.
+  for _ in 1 2 3 4 5; do
+    rm -rf --one-file-system "$work" 2> /dev/null && break
+    sleep 1
+  done
+}
+trap remove_work EXIT
+trap 'exit 143' TERM
+trap 'exit 130' INT HUP
 root="$work/root"
 echo "base: debootstrap --variant=minbase $suite from $mirror"
-debootstrap --variant=minbase --keyring="$keyring" "$suite" "$root" "$mirror" > "$work/debootstrap.log" 2>&1 || {
+debootstrap --variant=minbase --keyring="$keyring" "$suite" "$root" "$mirror" > "$work/debootstrap.log" 2>&1 &
+boot_pid=$!
+if ! wait "$boot_pid"; then
+  boot_pid=""
   tail -20 "$work/debootstrap.log" >&2
   exit 1
-}
+fi
+boot_pid=""
 
 # apt inside: the same archive, deb822 as in Debian's own images.
 rm -f "$root/etc/apt/sources.list"
