@@ -10,9 +10,10 @@
 # compiler cache (RUN --mount=type=cache) and skips the stages a target does not use.
 #
 # Stages, in cache order: deps (the package lists only: kept while sources change), build
-# (configure, build, strip; ccache in a cache mount, so a one-line change recompiles one file),
-# runtime (runtime libraries + the stripped programs), test (the build tree, its entrypoint runs
-# tests/run.sh).
+# (configure, build the four programs only, strip; ccache in a cache mount, so a one-line change
+# recompiles one file), runtime (runtime libraries + the stripped programs), test (the rest of
+# the build tree: tests and benchmarks; its entrypoint runs tests/run.sh). The programs are
+# about half of the build's steps (75 of 154), and `--target runtime` compiles no test.
 ARG BASE=sleigh/debian:12
 
 FROM ${BASE} AS deps
@@ -21,6 +22,7 @@ RUN bash /opt/sleigh-setup/setup.sh /opt/sleigh-setup/debian-packages.txt /opt/s
     && rm -rf /var/lib/apt/lists/*
 
 # The same configuration as tests/run.sh, so that the test image's run of it builds nothing.
+# The programs only: the runtime image needs nothing else.
 FROM deps AS build
 ARG JOBS=2
 ENV CCACHE_DIR=/var/cache/ccache CCACHE_BASEDIR=/src
@@ -29,7 +31,7 @@ COPY . /src
 RUN --mount=type=cache,target=/var/cache/ccache \
     cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSLEIGH_WERROR=ON \
           -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache \
-    && cmake --build build -j "${JOBS}" \
+    && cmake --build build -j "${JOBS}" --target sleighd sleighctl sleigh-speed-controller sleigh-analyze \
     && { ccache --show-stats || true; } \
     && mkdir -p /opt/sleigh/bin \
     && for p in sleighd sleighctl sleigh-speed-controller sleigh-analyze; do \
@@ -56,8 +58,12 @@ WORKDIR /home/sleigh
 # stops cleanly as PID 1; so do sleighctl and sleigh-speed-controller (their own handlers).
 ENTRYPOINT ["sleighd"]
 
-# The suite in the build tree: tests/run.sh configures (unchanged), builds (nothing to do) and
-# runs ctest with the arguments given. tini is PID 1 and passes SIGTERM to the whole group.
+# The suite in the build tree, built here (the same ccache): tests/run.sh then configures
+# (unchanged), builds (nothing to do) and runs ctest with the arguments given. tini is PID 1 and
+# passes SIGTERM to the whole group.
 FROM build AS test
+ARG JOBS=2
+RUN --mount=type=cache,target=/var/cache/ccache \
+    cmake --build build -j "${JOBS}" && { ccache --show-stats || true; }
 ENTRYPOINT ["tini", "-g", "--", "bash", "/src/tests/run.sh"]
 CMD []
