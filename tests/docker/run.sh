@@ -13,18 +13,39 @@
 # leaves loopback but the archive's (apt in the image builds, debootstrap).
 #
 # Environment: SLEIGH_DOCKER_TEST=0 skips; SLEIGH_DOCKER_DIR: where an engine of our own keeps
-# its state (default a new /tmp/sleigh-docker.*, removed at the end); SLEIGH_DOCKER_KEEP=1 keeps
-# that engine running with its images (the next run reuses it: see docker/README.md);
-# SLEIGH_DOCKER_LOG_DIR keeps the image builds' logs.
+# its state (default a new /tmp/sleigh-docker.*, removed at the end; a given one is kept, with
+# its images and build cache, so the next run starts warm: .ci/run's cache; one run at a time
+# uses it, a second one says SKIPPED); SLEIGH_DOCKER_KEEP=1 also leaves that engine running;
+# SLEIGH_DOCKER_LOG_DIR keeps the image builds' logs; SLEIGH_DOCKER_BUDGET=S bounds the whole
+# run to S seconds (0, the default: unbounded): a step that would pass it is stopped and the
+# test FAILS saying so (what was built stays in a kept SLEIGH_DOCKER_DIR for the next run);
+# SLEIGH_DOCKER_DOMAIN: the first of its two DDS domains (default SLEIGH_TEST_DOMAIN_BASE + 18,
+# else 226).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$root"
 t0=$(date +%s)
+budget="${SLEIGH_DOCKER_BUDGET:-0}"
 skip() {
   echo "docker test: SKIPPED: $*"
   exit 0
 }
 say() { echo "docker test: [$(($(date +%s) - t0)) s] $*"; }
+# bounded STEP COMMAND...: runs COMMAND, stopped (and the test failed) when it would pass the
+# budget. Stopping a `docker build` client cancels the build; finished layers stay cached.
+bounded() {
+  local step="$1" left rc=0
+  shift
+  if [ "$budget" -le 0 ]; then
+    "$@"
+    return
+  fi
+  left=$((t0 + budget - $(date +%s)))
+  [ "$left" -gt 0 ] || { echo "docker test: FAILED: out of its ${budget} s budget before $step" >&2; exit 1; }
+  timeout -k 20 "$left" "$@" || rc=$?
+  [ "$rc" -ne 124 ] || { echo "docker test: FAILED: $step stopped at the end of its ${budget} s budget" >&2; exit 1; }
+  return "$rc"
+}
 
 # --- Can this machine run it? -------------------------------------------------------------------
 [ "${SLEIGH_DOCKER_TEST:-1}" != 0 ] || skip "SLEIGH_DOCKER_TEST=0"
@@ -43,7 +64,14 @@ bash docker/setup.sh tests/docker/debian-packages.txt | tail -1
 # Debian's client, matching its engine, before any other docker on PATH.
 export PATH="/usr/bin:/usr/sbin:$PATH"
 
-domain="${SLEIGH_DOCKER_DOMAIN:-226}"
+# Host networking: the scenario's domains meet every DDS process on this host's loopback, so
+# they come from the top of the checkout's own range (base .. base+19) when it has one.
+if [ -n "${SLEIGH_TEST_DOMAIN_BASE:-}" ]; then
+  domain="${SLEIGH_DOCKER_DOMAIN:-$((SLEIGH_TEST_DOMAIN_BASE + 18))}"
+else
+  domain="${SLEIGH_DOCKER_DOMAIN:-226}"
+fi
+[ "$domain" -ge 0 ] && [ "$domain" -le 229 ] || { echo "docker test: domain $domain: 0..229 (it uses two)" >&2; exit 2; }
 names_domain=$((domain + 1))
 project=sleigh-dockertest
 work="$(mktemp -d /tmp/sleigh-dockertest.XXXXXX)"
@@ -61,7 +89,7 @@ cleanup() {
     bash tests/docker/dockerd.sh stop "$own_engine"
     # Nothing may stay mounted inside before the state is removed.
     findmnt -rn -o TARGET | grep -F "$own_engine/" | sort -r | xargs -r umount -l 2> /dev/null
-    [ -n "${SLEIGH_DOCKER_DIR:-}" ] || rm -rf "$own_engine"
+    [ -n "${SLEIGH_DOCKER_DIR:-}" ] || rm -rf --one-file-system "$own_engine"
   fi
   rm -rf "$work"
   exit $status
@@ -73,6 +101,13 @@ if engine_answers; then
   say "using the engine that answers ($(docker version -f '{{.Server.Version}}'))"
 else
   own_engine="${SLEIGH_DOCKER_DIR:-$(mktemp -d /tmp/sleigh-docker.XXXXXX)}"
+  mkdir -p "$own_engine"
+  # One run at a time per state directory: two engines on one data root would corrupt it.
+  exec 9> "$own_engine/.lock"
+  if ! flock -n 9; then
+    own_engine=""
+    skip "another docker test is using $SLEIGH_DOCKER_DIR"
+  fi
   eval "export $(bash tests/docker/dockerd.sh start "$own_engine")"
   say "started dockerd $(cat "$own_engine/dockerd.pid") ($DOCKER_HOST)"
 fi
@@ -95,12 +130,12 @@ seconds_of() { local s; s=$(date +%s); "$@" > /dev/null; echo $(($(date +%s) - s
 
 # --- Images ---------------------------------------------------------------------------------------
 s=$(date +%s)
-bash docker/base.sh
+bounded "making the base" bash docker/base.sh
 base_s=$(($(date +%s) - s))
 build() {  # build TARGET TAG
   local s
   s=$(date +%s)
-  DOCKER_BUILDKIT=1 docker build --progress plain --network host -f docker/Dockerfile --target "$1" -t "$2" . \
+  bounded "building $1" env DOCKER_BUILDKIT=1 docker build --progress plain --network host -f docker/Dockerfile --target "$1" -t "$2" . \
     > "$logs/build-$1.log" 2>&1 || {
     tail -40 "$logs/build-$1.log" >&2
     echo "FAIL build $1" >&2
@@ -110,9 +145,8 @@ build() {  # build TARGET TAG
 }
 deps_s=$(build deps sleigh/deps)
 runtime_s=$(build runtime sleigh)
-test_s=$(build test sleigh/test)
-say "built: base ${base_s} s, deps ${deps_s} s, build + runtime ${runtime_s} s, test ${test_s} s"
-say "sizes: base $(mb sleigh/debian:12) MB, deps $(mb sleigh/deps) MB, test $(mb sleigh/test) MB, runtime $(mb sleigh) MB"
+say "built: base ${base_s} s, deps ${deps_s} s, build (the programs) + runtime ${runtime_s} s"
+say "sizes: base $(mb sleigh/debian:12) MB, deps $(mb sleigh/deps) MB, runtime $(mb sleigh) MB"
 
 check "runtime image within 350 MB (base included)" [ "$(mb sleigh)" -le 350 ]
 run_rt() { docker run --rm --network host --label sleigh.dockertest --entrypoint "$1" sleigh "${@:2}"; }
@@ -127,24 +161,6 @@ programs_small() {  # stripped programs on PATH: each under 5 MB (unstripped the
 check "runtime: four stripped programs on PATH" programs_small
 check "runtime has no compiler and no SUNDIALS headers" \
   run_rt sh -c '! command -v c++ && ! command -v cmake && [ ! -d /usr/include/sundials ]'
-
-# --- The suite in the test image ------------------------------------------------------------------
-# docker stop ends it at once (tini passes SIGTERM on), not after the 10 s grace period.
-docker run -d --name "$project-stop" --label sleigh.dockertest --network none sleigh/test > /dev/null
-sleep 5
-stop_s=$(seconds_of docker stop -t 30 "$project-stop")
-docker rm -f "$project-stop" > /dev/null
-check "docker stop ends the running suite within 5 s (took ${stop_s} s)" [ "$stop_s" -le 5 ]
-s=$(date +%s)
-if docker run --rm --label sleigh.dockertest --network none sleigh/test > "$work/suite.log" 2>&1; then
-  suite_ok=1
-else
-  suite_ok=0
-  tail -60 "$work/suite.log"
-fi
-suite_s=$(($(date +%s) - s))
-grep -E "tests passed|tests failed" "$work/suite.log" | tail -1
-check "the suite passes in the test image (${suite_s} s)" [ "$suite_ok" -eq 1 ]
 
 # --- The compose scenario ---------------------------------------------------------------------------
 compose() { SLEIGH_IMAGE=sleigh SLEIGH_DOMAIN="$domain" docker-compose -p "$project" -f docker/compose.yaml "$@"; }
@@ -201,6 +217,28 @@ until [ "$(servers | wc -l)" -ge 2 ] || [ "$(date +%s)" -ge "$deadline" ]; do sl
 servers
 check "two default-named server containers announce two distinct names" [ "$(servers | grep -c '"name":"sleighd-.*-1-')" -eq 2 ]
 docker rm -f "$project-named-1" "$project-named-2" > /dev/null
+
+# --- The suite in the test image ------------------------------------------------------------------
+# Last: the test stage compiles the tests (the larger part of the build), so under a budget the
+# runtime image and the scenario are checked first.
+test_s=$(build test sleigh/test)
+say "built: test (the tests and benchmarks) ${test_s} s; test image $(mb sleigh/test) MB"
+# docker stop ends it at once (tini passes SIGTERM on), not after the 10 s grace period.
+docker run -d --name "$project-stop" --label sleigh.dockertest --network none sleigh/test > /dev/null
+sleep 5
+stop_s=$(seconds_of docker stop -t 30 "$project-stop")
+docker rm -f "$project-stop" > /dev/null
+check "docker stop ends the running suite within 5 s (took ${stop_s} s)" [ "$stop_s" -le 5 ]
+s=$(date +%s)
+if bounded "the suite" docker run --rm --label sleigh.dockertest --network none sleigh/test > "$work/suite.log" 2>&1; then
+  suite_ok=1
+else
+  suite_ok=0
+  tail -60 "$work/suite.log"
+fi
+suite_s=$(($(date +%s) - s))
+grep -E "tests passed|tests failed" "$work/suite.log" | tail -1
+check "the suite passes in the test image (${suite_s} s)" [ "$suite_ok" -eq 1 ]
 
 # --- Nothing but loopback ------------------------------------------------------------------------
 check "the engine has no bridge network" [ -z "$(docker network ls -q --filter driver=bridge)" ]
