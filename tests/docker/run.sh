@@ -109,7 +109,7 @@ else
     skip "another docker test is using $SLEIGH_DOCKER_DIR"
   fi
   eval "export $(bash tests/docker/dockerd.sh start "$own_engine")"
-  say "started dockerd $(cat "$own_engine/dockerd.pid") ($DOCKER_HOST)"
+  say "our own dockerd, PID $(cat "$own_engine/dockerd.pid") ($DOCKER_HOST, state in $own_engine)"
 fi
 
 passed=0
