@@ -32,7 +32,13 @@ skip() {
 }
 say() { echo "docker test: [$(($(date +%s) - t0)) s] $*"; }
 # bounded STEP COMMAND...: runs COMMAND, stopped (and the test failed) when it would pass the
-# budget. Stopping a `docker build` client cancels the build; finished layers stay cached.
+# budget. Stopping a `docker build` client cancels the build; finished layers stay cached. Its
+# verdict goes to fd 3, the test's own stderr, also from inside a redirected build.
+exec 3>&2
+over_budget() {
+  echo "docker test: FAILED: $1 (${passed:-0} passed, ${failed:-0} failed before)" >&3
+  exit 1
+}
 bounded() {
   local step="$1" left rc=0
   shift
@@ -41,9 +47,9 @@ bounded() {
     return
   fi
   left=$((t0 + budget - $(date +%s)))
-  [ "$left" -gt 0 ] || { echo "docker test: FAILED: out of its ${budget} s budget before $step" >&2; exit 1; }
+  [ "$left" -gt 0 ] || over_budget "out of its ${budget} s budget before $step"
   timeout -k 20 "$left" "$@" || rc=$?
-  [ "$rc" -ne 124 ] || { echo "docker test: FAILED: $step stopped at the end of its ${budget} s budget" >&2; exit 1; }
+  [ "$rc" -ne 124 ] || over_budget "$step stopped at the end of its ${budget} s budget"
   return "$rc"
 }
 
