@@ -20,6 +20,10 @@ FROM ${BASE} AS deps
 COPY docker/setup.sh docker/debian-packages.txt docker/image-packages.txt /opt/sleigh-setup/
 RUN bash /opt/sleigh-setup/setup.sh /opt/sleigh-setup/debian-packages.txt /opt/sleigh-setup/image-packages.txt \
     && rm -rf /var/lib/apt/lists/*
+# The browser test's npm package (playwright-core, pinned by the lock file), from the lock file
+# alone so it is kept while sources change; COPY . below leaves node_modules in place.
+COPY tests/web/setup.sh tests/web/package.json tests/web/package-lock.json /src/tests/web/
+RUN bash /src/tests/web/setup.sh && rm -rf /var/lib/apt/lists/*
 
 # The same configuration as tests/run.sh, so that the test image's run of it builds nothing.
 # The programs only: the runtime image needs nothing else.
