@@ -20,10 +20,6 @@ FROM ${BASE} AS deps
 COPY docker/setup.sh docker/debian-packages.txt docker/image-packages.txt /opt/sleigh-setup/
 RUN bash /opt/sleigh-setup/setup.sh /opt/sleigh-setup/debian-packages.txt /opt/sleigh-setup/image-packages.txt \
     && rm -rf /var/lib/apt/lists/*
-# The browser test's npm package (playwright-core, pinned by the lock file), from the lock file
-# alone so it is kept while sources change; COPY . below leaves node_modules in place.
-COPY tests/web/setup.sh tests/web/package.json tests/web/package-lock.json /src/tests/web/
-RUN bash /src/tests/web/setup.sh && rm -rf /var/lib/apt/lists/*
 
 # The same configuration as tests/run.sh, so that the test image's run of it builds nothing.
 # The programs only: the runtime image needs nothing else.
@@ -67,6 +63,11 @@ ENTRYPOINT ["sleighd"]
 # passes SIGTERM to the whole group.
 FROM build AS test
 ARG JOBS=2
+# The browser test's npm package (playwright-core, pinned by tests/web/package-lock.json). Here,
+# not in deps, so that the runtime image never depends on reaching the npm registry: on a
+# machine whose TLS goes through a private CA the host trusts, npm in the image fails
+# ("self-signed certificate in certificate chain"; docker/README.md).
+RUN bash tests/web/setup.sh && rm -rf /var/lib/apt/lists/*
 RUN --mount=type=cache,target=/var/cache/ccache \
     cmake --build build -j "${JOBS}" && { ccache --show-stats || true; }
 ENTRYPOINT ["tini", "-g", "--", "bash", "/src/tests/run.sh"]
