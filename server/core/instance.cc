@@ -1,7 +1,10 @@
 #include "sleigh/server/instance.h"
 
 #include <cmath>
+#include <cstdio>
 #include <utility>
+
+#include "sleigh/models/limits.h"
 
 namespace sleigh::server {
 namespace {
@@ -38,6 +41,19 @@ void RequirePhysicalNames(const models::ModelInfo& info, const models::ParamMap&
                              ") are accepted at spawn only; set takes the physical names " + physical);
 }
 
+// `value` with as few digits as tell it apart from `other` (6, up to 17): "|100| N m exceeds the
+// limit 100 N m" for 100.00000000000001 said nothing.
+std::string FormatApart(double value, double other) {
+  char a[40], b[40];
+  for (int digits = 6; digits < 17; ++digits) {
+    std::snprintf(a, sizeof a, "%.*g", digits, value);
+    std::snprintf(b, sizeof b, "%.*g", digits, other);
+    if (std::string(a) != b) return a;
+  }
+  std::snprintf(a, sizeof a, "%.17g", value);
+  return a;
+}
+
 }  // namespace
 
 Instance::Instance(std::string id, const InstanceSpec& spec, const InstanceDefaults& defaults,
@@ -57,8 +73,13 @@ Instance::Instance(std::string id, const InstanceSpec& spec, const InstanceDefau
   if (spec.atol) integrator_options_.atol = *spec.atol;
   if (spec.max_steps) integrator_options_.max_steps_per_call = *spec.max_steps;
   try {
-    models::RequirePositive("torque_limit", torque_limit_);
-    models::RequireNonNegative("command_timeout", command_timeout_);
+    // The catalogue's ranges (models/limits.h): torque_limit 1e308 was accepted, and a torque of
+    // 1e300 under it faulted the instance.
+    models::RequireWithin("torque_limit", models::kTorqueLimit, torque_limit_);
+    models::RequireWithin("command_timeout", models::kCommandTimeout, command_timeout_);
+    models::RequireWithin("rtol", models::kRtol, integrator_options_.rtol);
+    models::RequireWithin("atol", models::kAtol, integrator_options_.atol);
+    models::RequireWithin("max_steps", models::kMaxSteps, static_cast<double>(integrator_options_.max_steps_per_call));
     sim::Validate(integrator_options_);
   } catch (const ParameterError& e) {
     throw FieldError(ErrorCode::kInvalidParameter, "", e);
@@ -91,6 +112,8 @@ void Instance::InstallController(Plan plan) {
   controller_.reset();
   controller_model_ = std::move(plan.model);
   controller_ = std::move(plan.controller);
+  plan_t0_ = plan.t0;
+  restarted_at_.reset();
   saturated_ = false;
   saturation_reported_ = false;
 }
@@ -101,9 +124,9 @@ bool Instance::CommandTorque(double tau, TorqueSource source, double wall_now) {
   if (!model_->actuated())
     throw CommandError(ErrorCode::kNotActuated, "tau: model '" + model_id_ + "' has no actuator");
   if (std::abs(tau) > torque_limit_)
-    throw CommandError(ErrorCode::kTorqueLimit, "tau: |" + models::FormatValue(tau) +
+    throw CommandError(ErrorCode::kTorqueLimit, "tau: |" + FormatApart(tau, torque_limit_) +
                                                     "| N m exceeds the instance's limit " +
-                                                    models::FormatValue(torque_limit_) + " N m");
+                                                    FormatApart(torque_limit_, tau) + " N m");
   RequireNotFaulted();
   const bool cancelled = controller_ != nullptr;
   InstallController(Plan{});
@@ -121,7 +144,6 @@ bool Instance::CommandTorque(double tau, TorqueSource source, double wall_now) {
 PlanRequest Instance::RequestFor(const control::Goal& goal, double t) const { return RequestFor(goal, t, *model_); }
 
 PlanRequest Instance::RequestFor(const control::Goal& goal, double t, const models::Model& model) const {
-  RequireNotFaulted();
   PlanRequest r;
   r.model = model_id_;
   r.params = model.Params();
@@ -132,7 +154,6 @@ PlanRequest Instance::RequestFor(const control::Goal& goal, double t, const mode
 }
 
 void Instance::ApplyGoal(const control::Goal& goal, Plan plan) {
-  RequireNotFaulted();
   InstallController(std::move(plan));
   goal_ = goal;
   mode_ = protocol::ModeOf(goal);
@@ -162,6 +183,7 @@ void Instance::Reset(const models::ParamMap& init, double t) {
   }
   integrator_->Reset(t, x0);
   controller_ = std::move(restarted);
+  if (controller_ != nullptr) restarted_at_ = t;
   saturated_ = false;
   saturation_reported_ = false;
   held_torque_ = 0.0;

@@ -41,3 +41,8 @@ add_executable(sleigh-record-bench record_bench.cc)
 target_link_libraries(sleigh-record-bench PRIVATE sleigh_bench_dds sleigh::client sleigh::recording sleigh::warnings)
 set_target_properties(sleigh-record-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 add_dependencies(sleigh-record-bench sleighd sleigh-record)
+# Crash recovery's costs: capture, encode, atomic write, load and restore of a checkpoint.
+add_executable(sleigh-checkpoint-bench checkpoint_bench.cc)
+target_link_libraries(sleigh-checkpoint-bench PRIVATE sleigh_server_state sleigh_server_json
+  nlohmann_json::nlohmann_json sleigh::warnings)
+set_target_properties(sleigh-checkpoint-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
