@@ -73,6 +73,13 @@ sleigh_add_test(control_test
   LIBS sleigh::models
   LABELS control)
 
+# The analyses against cases with known answers (equilibria, continuation, efficiency, sweeps).
+sleigh_add_test(analysis_test
+  SOURCES
+    analysis/jacobian_test.cc
+  LIBS sleigh::models
+  LABELS analysis)
+
 # The CLI as a user runs it (exit codes, one-line errors, nothing printed half).
 add_test(NAME cli.analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_test.sh
          $<TARGET_FILE:sleigh-analyze>)

@@ -32,4 +32,6 @@ void ChaplyginSystem::Validate(const Params& p) {
   if (!(p.J + p.m * p.b * p.b > 0.0)) throw ParameterError("J", "J + m b^2 must be > 0");
 }
 
+template class SystemModel<ChaplyginSystem>;
+
 }  // namespace sleigh::models

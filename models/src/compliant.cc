@@ -145,4 +145,6 @@ std::optional<Wells> CompliantSystem::ShapeWells(const Params& p) {
   return Wells{kNq - 1, kNq + kNv - 1, minima->phi1, minima->phi2};
 }
 
+template class SystemModel<CompliantSystem>;
+
 }  // namespace sleigh::models

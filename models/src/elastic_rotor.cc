@@ -93,4 +93,6 @@ bool ElasticRotorSystem::ReplacedByScaled(const std::string& name) {
   return false;
 }
 
+template class SystemModel<ElasticRotorSystem>;
+
 }  // namespace sleigh::models

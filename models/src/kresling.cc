@@ -104,4 +104,6 @@ std::optional<Wells> KreslingSystem::ShapeWells(const Params& p) {
   return Wells{kNq - 1, kNq + kNv - 1, g.alpha_e, g.alpha_c};
 }
 
+template class SystemModel<KreslingSystem>;
+
 }  // namespace sleigh::models

@@ -40,4 +40,6 @@ void OneLinkSystem::Validate(const Params& p) {
   RequireNonNegative("c_omega", p.c_omega);
 }
 
+template class SystemModel<OneLinkSystem>;
+
 }  // namespace sleigh::models

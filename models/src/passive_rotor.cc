@@ -81,4 +81,6 @@ PassiveRotorParams PassiveRotorSystem::FromScaled(const ScaledParams& s) {
 
 bool PassiveRotorSystem::ReplacedByScaled(const std::string&) { return true; }
 
+template class SystemModel<PassiveRotorSystem>;
+
 }  // namespace sleigh::models

@@ -49,4 +49,6 @@ void TwoLinkSystem::Validate(const Params& p) {
   RequireNonNegative("c_delta", p.c_delta);
 }
 
+template class SystemModel<TwoLinkSystem>;
+
 }  // namespace sleigh::models

@@ -36,4 +36,6 @@ void ViscousSystem::Validate(const Params& p) {
   if (!(p.I + p.m * p.b * p.b > 0.0)) throw ParameterError("I", "I + m b^2 must be > 0");
 }
 
+template class SystemModel<ViscousSystem>;
+
 }  // namespace sleigh::models

@@ -95,4 +95,7 @@ struct ChaplyginSystem {
   }
 };
 
+// Instantiated once, in chaplygin.cc (the AutoDiff Jacobian is heavy to compile).
+extern template class SystemModel<ChaplyginSystem>;
+
 }  // namespace sleigh::models

@@ -176,7 +176,7 @@ struct CompliantSystem {
     Mat<T, 4, 4> M = Mat<T, 4, 4>::Zero();
     for (int i = 0; i < 4; ++i) {
       const Mat<T, 2, 4> J = PointMassJacobian(q(2), n.b[i], n.db[i]);
-      M += n.m[i] * (J.transpose() * J);
+      M += T(n.m[i]) * (J.transpose() * J);  // T(): a matrix times double is not defined for nested AutoDiff
     }
     return M;
   }
@@ -227,5 +227,8 @@ struct CompliantSystem {
   // For ShapeWells: phi (x[3]) and its rate omega2 (x[6]); lower = phi1, upper = phi2.
   static std::optional<Wells> ShapeWells(const Params& p);
 };
+
+// Instantiated once, in compliant.cc (the AutoDiff Jacobian is heavy to compile).
+extern template class SystemModel<CompliantSystem>;
 
 }  // namespace sleigh::models

@@ -193,4 +193,7 @@ struct ElasticRotorSystem {
   }
 };
 
+// Instantiated once, in elastic_rotor.cc (the AutoDiff Jacobian is heavy to compile).
+extern template class SystemModel<ElasticRotorSystem>;
+
 }  // namespace sleigh::models

@@ -171,7 +171,7 @@ struct KreslingSystem {
     const Vec<T, 2> b(T(0.0), kresling::Length(p, g, q(3)));
     const Vec<T, 2> db(T(0.0), kresling::LengthSlope(p, g, q(3)));
     const Mat<T, 2, 4> J = PointMassJacobian(q(2), b, db);
-    Mat<T, 4, 4> M = p.m_k * (J.transpose() * J);
+    Mat<T, 4, 4> M = T(p.m_k) * (J.transpose() * J);  // T(): see compliant.h
     M(0, 0) += p.m_c;
     M(1, 1) += p.m_c;
     M(2, 2) += p.I1 + p.I3;
@@ -223,5 +223,8 @@ struct KreslingSystem {
   // For ShapeWells: alpha (x[3]) and its rate omega2 (x[6]); lower = alpha_e, upper = alpha_c.
   static std::optional<Wells> ShapeWells(const Params& p);
 };
+
+// Instantiated once, in kresling.cc (the AutoDiff Jacobian is heavy to compile).
+extern template class SystemModel<KreslingSystem>;
 
 }  // namespace sleigh::models

@@ -104,4 +104,7 @@ struct OneLinkSystem {
   static Vec<double, 5> DefaultInitialState(const Params&) { return Vec<double, 5>::Zero(); }
 };
 
+// Instantiated once, in one_link.cc (the AutoDiff Jacobian is heavy to compile).
+extern template class SystemModel<OneLinkSystem>;
+
 }  // namespace sleigh::models

@@ -183,4 +183,7 @@ struct PassiveRotorSystem {
   }
 };
 
+// Instantiated once, in passive_rotor.cc (the AutoDiff Jacobian is heavy to compile).
+extern template class SystemModel<PassiveRotorSystem>;
+
 }  // namespace sleigh::models

@@ -86,6 +86,31 @@ class SystemModel final : public Model {
     return tau * System::InputMap(params_, Vec<double, kNq>(q)).dot(q_dot);
   }
 
+  bool StateJacobian(const double* x, double tau, double* dfdx, double* dfdtau) const override {
+    using E = Engine<System>;
+    typename E::JacobianMatrix J;
+    Vec<double, kNq + kNv> J_tau;
+    E::Jacobian(params_, Vec<double, kNq>(Eigen::Map<const Vec<double, kNq>>(x)),
+                Vec<double, kNv>(Eigen::Map<const Vec<double, kNv>>(x + kNq)), tau, &J, &J_tau);
+    Eigen::Map<typename E::JacobianMatrix> dfdx_out(dfdx);
+    dfdx_out = J;
+    if (dfdtau != nullptr) {
+      Eigen::Map<Vec<double, kNq + kNv>> dfdtau_out(dfdtau);
+      dfdtau_out = J_tau;
+    }
+    return J.allFinite() && J_tau.allFinite();
+  }
+
+  double EnergyGradient(const double* x, double* gradient) const override {
+    Vec<double, kNq + kNv> g;
+    const double E = Engine<System>::EnergyGradient(
+        params_, Vec<double, kNq>(Eigen::Map<const Vec<double, kNq>>(x)),
+        Vec<double, kNv>(Eigen::Map<const Vec<double, kNv>>(x + kNq)), &g);
+    Eigen::Map<Vec<double, kNq + kNv>> gradient_out(gradient);
+    gradient_out = g;
+    return E;
+  }
+
   std::vector<double> DefaultInitialState() const override {
     const Vec<double, kNq + kNv> x0 = System::DefaultInitialState(params_);
     return std::vector<double>(x0.data(), x0.data() + kNq + kNv);

@@ -191,4 +191,7 @@ struct TwoLinkSystem {
   static Vec<double, 7> DefaultInitialState(const Params&) { return Vec<double, 7>::Zero(); }
 };
 
+// Instantiated once, in two_link.cc (the AutoDiff Jacobian is heavy to compile).
+extern template class SystemModel<TwoLinkSystem>;
+
 }  // namespace sleigh::models

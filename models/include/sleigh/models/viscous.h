@@ -91,4 +91,7 @@ struct ViscousSystem {
   static Vec<double, 5> DefaultInitialState(const Params&) { return Vec<double, 5>::Zero(); }
 };
 
+// Instantiated once, in viscous.cc (the AutoDiff Jacobian is heavy to compile).
+extern template class SystemModel<ViscousSystem>;
+
 }  // namespace sleigh::models
