@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <utility>
 
 namespace sleigh::sim {
 namespace {
@@ -67,9 +68,21 @@ struct Integrator::Cvode {
       auto* self = static_cast<Integrator*>(user);
       const double* x = N_VGetArrayPointer(y);
       double* xdot = N_VGetArrayPointer(ydot);
-      const double tau = (*self->torque_)(t, x);
+      if (self->system_ != nullptr) return self->system_->Rhs(t, x, xdot) ? 0 : 1;
+      const double tau = self->torque_ != nullptr ? (*self->torque_)(t, x) : 0.0;
       if (!std::isfinite(tau)) return 1;  // recoverable: CVODE retries with a smaller step
-      return self->model_.Derivatives(x, tau, xdot, nullptr) ? 0 : 1;
+      return self->model_->Derivatives(x, tau, xdot, nullptr) ? 0 : 1;
+    } catch (...) {
+      return -1;
+    }
+  }
+
+  // CVRootFn: the registered root functions; an exception fails the step (-1).
+  static int Roots(realtype t, N_Vector y, realtype* gout, void* user) noexcept {
+    try {
+      auto* self = static_cast<Integrator*>(user);
+      self->roots_(t, N_VGetArrayPointer(y), gout);
+      return 0;
     } catch (...) {
       return -1;
     }
@@ -87,7 +100,17 @@ struct Integrator::Cvode {
 };
 
 Integrator::Integrator(const models::Model& model, const IntegratorOptions& options)
-    : model_(model), options_(options), n_(model.nx()), cvode_(std::make_unique<Cvode>()) {
+    : model_(&model), options_(options), n_(model.nx()), cvode_(std::make_unique<Cvode>()) {
+  Setup();
+}
+
+Integrator::Integrator(const OdeSystem& system, const IntegratorOptions& options)
+    : system_(&system), options_(options), n_(system.size()), cvode_(std::make_unique<Cvode>()) {
+  if (n_ <= 0) throw models::ParameterError("size", "an ODE system needs at least one state");
+  Setup();
+}
+
+void Integrator::Setup() {
   Validate(options_);
   Cvode& c = *cvode_;
   Check(SUNContext_Create(nullptr, &c.context), "SUNContext_Create");
@@ -117,7 +140,9 @@ void Integrator::Reset(double t, const double* x) {
   if (!std::isfinite(t)) throw models::ParameterError("t", "initial time must be finite");
   for (int i = 0; i < n_; ++i)
     if (!std::isfinite(x[i]))
-      throw models::ParameterError(model_.StateNames()[i], "initial value must be finite");
+      throw models::ParameterError(model_ != nullptr ? model_->StateNames()[i]
+                                                     : "x[" + std::to_string(i) + "]",
+                                   "initial value must be finite");
   double* y = N_VGetArrayPointer(cvode_->y);
   for (int i = 0; i < n_; ++i) y[i] = x[i];
   t_ = t;
@@ -127,6 +152,24 @@ void Integrator::Reset(double t, const double* x) {
 }
 
 const double* Integrator::state() const { return N_VGetArrayPointer(cvode_->y); }
+
+const models::Model& Integrator::model() const {
+  if (model_ == nullptr) throw std::logic_error("Integrator::model: integrating an OdeSystem");
+  return *model_;
+}
+
+void Integrator::SetRoots(int count, RootFn g) {
+  if (count < 0 || (count > 0 && !g))
+    throw models::ParameterError("roots", "needs a count >= 0 and a function when count > 0");
+  roots_ = std::move(g);
+  roots_found_.assign(count, 0);
+  Check(CVodeRootInit(cvode_->mem, count, count > 0 ? &Cvode::Roots : nullptr), "CVodeRootInit");
+}
+
+AdvanceResult Integrator::AdvanceTo(double t_out) {
+  const auto no_torque = [](double, const double*) { return 0.0; };
+  return AdvanceTo(t_out, no_torque);
+}
 
 AdvanceResult Integrator::AdvanceTo(double t_out, TorqueFn torque) {
   AdvanceResult result;
@@ -150,6 +193,10 @@ AdvanceResult Integrator::AdvanceTo(double t_out, TorqueFn torque) {
   torque_ = nullptr;
   t_ = t_reached;
   result.flag = flag;
+  if (flag == CV_ROOT_RETURN) {
+    result.root = true;
+    Check(CVodeGetRootInfo(c.mem, roots_found_.data()), "CVodeGetRootInfo");
+  }
   if (flag < 0) {
     result.status = Status::kFault;
     result.reason = FlagName(flag) + (last_error_.empty() ? "" : ": " + last_error_);

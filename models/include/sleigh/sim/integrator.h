@@ -9,11 +9,20 @@
 // controller updates at tick boundaries). Call MarkDiscontinuity() after such a change so the
 // next step restarts the multistep history instead of differencing across the jump.
 //
+// Root finding (CVodeRootInit): SetRoots registers functions g_i(t, x); AdvanceTo then stops
+// early where one changes sign, at the root's time (CVODE's tolerance: about 100 unit round-offs
+// of t) with the state interpolated there, and roots_found() says which g_i crossed and which
+// way. The next AdvanceTo carries on from the root. Poincare sections are built on this.
+//
+// Besides a catalogue model, an OdeSystem (any x_dot = f(t, x)) can be integrated: the
+// variational equations of an analysis, or a test system with a known answer.
+//
 // Failures never abort the process: a non-finite derivative is reported to CVODE as a
 // recoverable error (it retries with a smaller step); when CVODE gives up, AdvanceTo returns
 // kFault with CVODE's flag name and message and the state stays at the last good point.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,15 +60,31 @@ struct AdvanceResult {
   Status status = Status::kOk;
   int flag = 0;        // CVODE return flag
   std::string reason;  // empty on success; CVODE's flag name and message on failure
+  bool root = false;   // stopped before t_out at a root of SetRoots' functions
   bool ok() const { return status == Status::kOk; }
 };
 
 // tau(t, x): must not throw and must be a pure function of (t, x) during one AdvanceTo.
 using TorqueFn = FunctionRef<double(double, const double*)>;
 
+// A first-order system x_dot = f(t, x) of fixed size, integrated instead of a model's state.
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+  virtual int size() const = 0;
+  // x_dot = f(t, x). Must not throw; false when x_dot is not finite (CVODE retries smaller).
+  virtual bool Rhs(double t, const double* x, double* x_dot) const = 0;
+};
+
+// g(t, x, g_out): writes the count values g_i whose sign changes are roots. Must not throw and
+// must be a pure function of (t, x) during one AdvanceTo; it may change between calls (CVODE
+// re-evaluates it where it stopped), e.g. to move a level after a root.
+using RootFn = std::function<void(double t, const double* x, double* g)>;
+
 class Integrator {
  public:
   explicit Integrator(const models::Model& model, const IntegratorOptions& options = {});
+  explicit Integrator(const OdeSystem& system, const IntegratorOptions& options = {});
   ~Integrator();
   Integrator(const Integrator&) = delete;
   Integrator& operator=(const Integrator&) = delete;
@@ -70,6 +95,13 @@ class Integrator {
 
   // Integrates to exactly t_out >= time() with the torque program. See the header comment.
   AdvanceResult AdvanceTo(double t_out, TorqueFn torque);
+  // An OdeSystem, or a model with tau = 0.
+  AdvanceResult AdvanceTo(double t_out);
+
+  // Root functions for the following AdvanceTo calls (count 0 removes them). See the header.
+  void SetRoots(int count, RootFn g);
+  // After a result with root set: per g_i, +1 (rising), -1 (falling) or 0 (no crossing).
+  const std::vector<int>& roots_found() const { return roots_found_; }
 
   // The next AdvanceTo restarts from the current state (order 1, fresh step size).
   void MarkDiscontinuity() { restart_pending_ = true; }
@@ -77,16 +109,21 @@ class Integrator {
   double time() const { return t_; }
   const double* state() const;
   int size() const { return n_; }
-  const models::Model& model() const { return model_; }
+  // The model integrated; only for an integrator made from a model (logic_error otherwise).
+  const models::Model& model() const;
   const IntegratorOptions& options() const { return options_; }
   IntegratorStats stats() const;
 
  private:
   struct Cvode;  // owns the SUNDIALS objects, the right-hand side and the error handler
+  void Setup();  // creates the SUNDIALS objects for n_ states and the options
 
-  const models::Model& model_;
+  const models::Model* model_ = nullptr;  // exactly one of model_ and system_ is set
+  const OdeSystem* system_ = nullptr;
   IntegratorOptions options_;
   int n_;
+  RootFn roots_;
+  std::vector<int> roots_found_;
   double t_ = 0.0;
   bool restart_pending_ = false;
   long restarts_ = 0;
