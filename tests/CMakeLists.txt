@@ -80,6 +80,14 @@ sleigh_add_test(analysis_test
   LIBS sleigh::models
   LABELS analysis)
 
+# The Ch. 5 analyses (Poincare maps, Lyapunov spectra, Welch PSD) and the closed-form Jacobian
+# they use, each against a case with a known answer.
+sleigh_add_test(analysis_chaos_test
+  SOURCES
+    analysis/closed_form_jacobian_test.cc
+  LIBS sleigh::models
+  LABELS analysis)
+
 # The CLI as a user runs it (exit codes, one-line errors, nothing printed half).
 add_test(NAME cli.analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_test.sh
          $<TARGET_FILE:sleigh-analyze>)

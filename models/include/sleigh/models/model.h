@@ -79,8 +79,10 @@ class Model {
 
   // Jacobian of x_dot = f(x, tau): dfdx (nx x nx, column-major, dfdx[i + nx j] = d xdot_i /
   // d x_j) and, when dfdtau is not null, d xdot / d tau (nx). Forward AutoDiff through the
-  // generic engine (engine.h, Jacobian) whatever path() is: the closed forms are held equal to
-  // the engine in the tests. Returns false when a value is not finite. Allocates nothing.
+  // generic engine (engine.h, Jacobian), or through the closed form where the model templates it
+  // (closed_form_jacobian.h: passive_rotor) and path() is kClosedForm; the closed forms are held
+  // equal to the engine in the tests. Returns false when a value is not finite. Allocates
+  // nothing.
   virtual bool StateJacobian(const double* x, double tau, double* dfdx, double* dfdtau) const = 0;
   // Total energy (kinetic + potential) and its gradient with respect to x (nx), by AutoDiff.
   virtual double EnergyGradient(const double* x, double* gradient) const = 0;

@@ -155,20 +155,36 @@ struct PassiveRotorSystem {
     return Vec<double, 4>::Zero();
   }
 
+  // I(delta) and g of the header comment for any scalar type: double for ClosedForm, AutoDiff
+  // over (x, tau) for the closed form's own Jacobian (closed_form_jacobian.h; ~0.5 us against
+  // ~50 us through the engine's nested AutoDiff, one per right-hand side of the Lyapunov
+  // spectrum's variational equations). No input: tau does not appear.
+  template <class T>
+  static void ReducedTerms(const Params& p, const Vec<T, 4>& q, const Vec<T, 3>& v,
+                           const T& /*tau*/, Mat<T, 3, 3>* I, Vec<T, 3>* g) {
+    using std::cos;
+    using std::sin;
+    const double m = p.m_c + p.m_r, ra = p.m_r * p.a;
+    const T sd = sin(q(3)), cd = cos(q(3));
+    const T &u = v(0), &Om = v(1), &om = v(2);
+    *I << T(m), T(0.0), ra * sd,                          //
+        T(0.0), T(p.I_c + m * p.b * p.b), ra * p.b * cd,  //
+        ra * sd, ra * p.b * cd, T(p.I_r + ra * p.a);
+    *g << m * p.b * Om * Om + ra * om * om * cd,      //
+        -m * p.b * u * Om - ra * p.b * om * om * sd,  //
+        ra * (p.b * Om * Om * sd - u * Om * cd);
+  }
+
   // I(delta) v_dot = g of the header comment, solved with a fixed-size LDL^T; lambda from the
   // lateral momentum balance.
   static void ClosedForm(const Params& p, const Vec<double, 4>& q, const Vec<double, 3>& v,
-                         double /*tau*/, Vec<double, 3>* v_dot, double* lambda) {
-    const double m = p.m_c + p.m_r, sd = std::sin(q(3)), cd = std::cos(q(3));
+                         double tau, Vec<double, 3>* v_dot, double* lambda) {
+    const double sd = std::sin(q(3)), cd = std::cos(q(3));
     const double u = v(0), Om = v(1), om = v(2);
-    const double ra = p.m_r * p.a;
+    const double ra = p.m_r * p.a, m = p.m_c + p.m_r;
     Mat<double, 3, 3> I;
-    I << m, 0.0, ra * sd,                           //
-        0.0, p.I_c + m * p.b * p.b, ra * p.b * cd,  //
-        ra * sd, ra * p.b * cd, p.I_r + ra * p.a;
-    const Vec<double, 3> g(m * p.b * Om * Om + ra * om * om * cd,
-                           -m * p.b * u * Om - ra * p.b * om * om * sd,
-                           ra * (p.b * Om * Om * sd - u * Om * cd));
+    Vec<double, 3> g;
+    ReducedTerms<double>(p, q, v, tau, &I, &g);
     *v_dot = I.ldlt().solve(g);
     *lambda = m * p.b * (*v_dot)(1) + ra * ((*v_dot)(2) * cd - om * (Om - om) * sd) +
               Om * (m * u + ra * om * sd);

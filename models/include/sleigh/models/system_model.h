@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "sleigh/models/closed_form_jacobian.h"
 #include "sleigh/models/engine.h"
 #include "sleigh/models/model.h"
 
@@ -86,12 +87,20 @@ class SystemModel final : public Model {
     return tau * System::InputMap(params_, Vec<double, kNq>(q)).dot(q_dot);
   }
 
+  // The closed form's own Jacobian where the System templates its reduced equations and that
+  // path is chosen (closed_form_jacobian.h), the engine's otherwise.
   bool StateJacobian(const double* x, double tau, double* dfdx, double* dfdtau) const override {
     using E = Engine<System>;
     typename E::JacobianMatrix J;
     Vec<double, kNq + kNv> J_tau;
-    E::Jacobian(params_, Vec<double, kNq>(Eigen::Map<const Vec<double, kNq>>(x)),
-                Vec<double, kNv>(Eigen::Map<const Vec<double, kNv>>(x + kNq)), tau, &J, &J_tau);
+    const Vec<double, kNq> q = Eigen::Map<const Vec<double, kNq>>(x);
+    const Vec<double, kNv> v = Eigen::Map<const Vec<double, kNv>>(x + kNq);
+    bool closed = false;
+    if constexpr (HasReducedTerms<System>::value) {
+      closed = path_ == EvalPath::kClosedForm;
+      if (closed) ClosedFormJacobian<System>(params_, q, v, tau, &J, &J_tau);
+    }
+    if (!closed) E::Jacobian(params_, q, v, tau, &J, &J_tau);
     Eigen::Map<typename E::JacobianMatrix> dfdx_out(dfdx);
     dfdx_out = J;
     if (dfdtau != nullptr) {
