@@ -23,6 +23,10 @@ add_library(sleigh_models
   src/shooting.cc
   src/surrogate_fit.cc
   src/goal_grammar.cc
+  src/analysis/poincare.cc
+  src/analysis/lyapunov.cc
+  src/analysis/psd.cc
+  src/analysis/energy_scaling.cc
 )
 add_library(sleigh::models ALIAS sleigh_models)
 target_include_directories(sleigh_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -85,6 +85,9 @@ sleigh_add_test(analysis_test
 sleigh_add_test(analysis_chaos_test
   SOURCES
     analysis/closed_form_jacobian_test.cc
+    analysis/poincare_test.cc
+    analysis/lyapunov_test.cc
+    analysis/psd_test.cc
   LIBS sleigh::models
   LABELS analysis)
 
