@@ -16,6 +16,10 @@ add_executable(sleigh-analyze
   analyze/hb_command.cc
   analyze/track_command.cc
   analyze/trajectory.cc
+  analyze/model_setup.cc
+  analyze/poincare_command.cc
+  analyze/lyapunov_command.cc
+  analyze/psd_command.cc
 )
 target_link_libraries(sleigh-analyze PRIVATE sleigh::cli nlohmann_json::nlohmann_json sleigh::warnings)
 

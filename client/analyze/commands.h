@@ -13,5 +13,8 @@ std::string SimulateCommand(cli::ArgScanner& args);
 std::string HbCommand(cli::ArgScanner& args);
 std::string TrackCommand(cli::ArgScanner& args);
 std::string FitCommand(cli::ArgScanner& args);
+std::string PoincareCommand(cli::ArgScanner& args);
+std::string LyapunovCommand(cli::ArgScanner& args);
+std::string PsdCommand(cli::ArgScanner& args);
 
 }  // namespace sleigh::analyze

@@ -42,6 +42,23 @@ commands:
   fit --A A --Omega W --harmonics u_c=..,A_u=..,B_u=..,A_w=..,B_w=.. [--wave sin|cos]
                               surrogate sleigh (m b, m, c, alpha) by non-negative least squares (3.13)
 
+  poincare MODEL --section NAME=VALUE [options]   crossings of a state coordinate (Fig. 5.8, 5.11)
+      --period P              the section NAME = VALUE (mod P), e.g. 2pi, pi/2; 0 = one value
+      --direction up|down|both  crossings counted (default up)
+      --transient T --t-end T   record crossings in [T, t-end] (default 0, transient + 1000)
+      --max-points N          stop after N points
+      --param, --init, --energy E (scale the velocities onto energy E), --engine, --rtol, --atol,
+      --format csv|jsonl|table  rows n, t, return_time, direction, state, energy
+  lyapunov MODEL [options]    Lyapunov spectrum by Benettin's method, JSON (Ch. 5, Fig. 5.9)
+      --transient T (1e4) --duration T (4e4) --qr-interval DT (1) --record DT (duration/200)
+      --coords a,b,..         subsystem (default: all states but x, y, theta)
+      --count K --seed S      the K largest exponents; the random initial frame's seed (1)
+      --param, --init, --energy E, --engine, --rtol, --atol
+  psd --column NAME [options] Welch power spectral density of a CSV column (Fig. 5.12-5.13)
+      --csv FILE|-            the CSV (default stdin), e.g. from 'simulate'; '#' lines skipped
+      --t-column t --from T --to T   the time column and the range used
+      --segment N (4096) --overlap O (0.5)   Hann segments; rows f, psd, then a '#' summary
+
 exit status: 0 success, 2 bad arguments, 1 computation failed; errors are one line on stderr.
 )";
 
@@ -62,6 +79,9 @@ int main(int argc, char** argv) {
     else if (command == "hb") out = analyze::HbCommand(args);
     else if (command == "track") out = analyze::TrackCommand(args);
     else if (command == "fit") out = analyze::FitCommand(args);
+    else if (command == "poincare") out = analyze::PoincareCommand(args);
+    else if (command == "lyapunov") out = analyze::LyapunovCommand(args);
+    else if (command == "psd") out = analyze::PsdCommand(args);
     else throw cli::UsageError("unknown command '" + command + "' (try --help)");
     std::fwrite(out.data(), 1, out.size(), stdout);
     return 0;

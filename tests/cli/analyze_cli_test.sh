@@ -58,6 +58,50 @@ check fit 0 -- "$bin" fit --A 2 --Omega 1 --harmonics u_c=0.6341,A_u=0.1103,B_u=
 echo "$LAST_OUT" | grep -q '"m": 1.000' || { echo "FAIL fit: $LAST_OUT"; fail=1; }
 check fit-missing 2 -- "$bin" fit --A 2 --Omega 1 --harmonics u_c=1
 
+# Ch. 5 analyses: poincare, lyapunov, psd (fast settings; the physics is in tests/analysis).
+check poincare 0 -- "$bin" poincare passive_rotor --section delta=0 --period 2pi --direction down --t-end 30
+[ "$(echo "$LAST_OUT" | head -1)" = "n,t,return_time,direction,x,y,theta,delta,u,Omega,omega,energy" ] || { echo "FAIL poincare header: $(echo "$LAST_OUT" | head -1)"; fail=1; }
+[ "$(echo "$LAST_OUT" | wc -l)" -ge 3 ] || { echo "FAIL poincare: too few crossings"; fail=1; }
+check poincare-quarter 0 -- "$bin" poincare passive_rotor --section delta=pi/4 --period pi/2 --direction both --energy 0.1127 --t-end 5 --max-points 4 --format jsonl
+[ "$(echo "$LAST_OUT" | wc -l)" -eq 4 ] || { echo "FAIL poincare --max-points: $LAST_OUT"; fail=1; }
+echo "$LAST_OUT" | head -1 | grep -q '"energy":0.1127' || { echo "FAIL poincare --energy: $(echo "$LAST_OUT" | head -1)"; fail=1; }
+check poincare-no-section 2 -- "$bin" poincare passive_rotor
+check poincare-bad-section 2 -- "$bin" poincare passive_rotor --section delta
+check poincare-unknown-state 2 -- "$bin" poincare passive_rotor --section beta=0
+check poincare-bad-period 2 -- "$bin" poincare passive_rotor --section delta=0 --period 2pie
+check poincare-bad-direction 2 -- "$bin" poincare passive_rotor --section delta=0 --direction sideways
+check poincare-bad-times 2 -- "$bin" poincare passive_rotor --section delta=0 --transient 10 --t-end 5
+check poincare-bad-energy 2 -- "$bin" poincare passive_rotor --section delta=0 --energy -1
+check poincare-unknown-option 2 -- "$bin" poincare passive_rotor --section delta=0 --frobnicate
+
+check lyapunov 0 -- "$bin" lyapunov chaplygin --transient 50 --duration 200 --qr-interval 1
+echo "$LAST_OUT" | grep -q '"coordinates": \[' || { echo "FAIL lyapunov: $LAST_OUT"; fail=1; }
+echo "$LAST_OUT" | grep -q '"mean_divergence"' || { echo "FAIL lyapunov sum rule missing"; fail=1; }
+check lyapunov-no-model 2 -- "$bin" lyapunov
+check lyapunov-bad-qr 2 -- "$bin" lyapunov passive_rotor --qr-interval 0
+check lyapunov-bad-duration 2 -- "$bin" lyapunov passive_rotor --duration -5
+check lyapunov-bad-coords 2 -- "$bin" lyapunov passive_rotor --coords u,spin
+check lyapunov-bad-count 2 -- "$bin" lyapunov passive_rotor --count 9 --duration 1 --transient 0
+check lyapunov-open-subsystem 1 -- "$bin" lyapunov chaplygin --coords x,u,omega --duration 1 --transient 0
+check lyapunov-unknown-option 2 -- "$bin" lyapunov passive_rotor --frobnicate
+
+csv=/tmp/analyze_cli_psd.$$
+"$bin" simulate viscous --torque periodic:A=2,Omega=1 --t-end 200 --dt 0.1 > "$csv"
+check psd 0 -- "$bin" psd --csv "$csv" --column omega --from 100 --segment 512
+[ "$(echo "$LAST_OUT" | head -1)" = "f,psd" ] || { echo "FAIL psd header: $(echo "$LAST_OUT" | head -1)"; fail=1; }
+echo "$LAST_OUT" | tail -1 | grep -q '^# {"summary"' || { echo "FAIL psd summary: $(echo "$LAST_OUT" | tail -1)"; fail=1; }
+check psd-stdin 0 -- sh -c "\"$bin\" psd --column u --format jsonl < \"$csv\""
+echo "$LAST_OUT" | tail -1 | grep -q '^{"summary"' || { echo "FAIL psd jsonl summary"; fail=1; }
+check psd-no-column 2 -- "$bin" psd --csv "$csv"
+check psd-unknown-column 2 -- "$bin" psd --csv "$csv" --column spin
+check psd-missing-file 2 -- "$bin" psd --csv /nonexistent/file.csv --column u
+check psd-bad-segment 2 -- "$bin" psd --csv "$csv" --column u --segment 4
+check psd-bad-overlap 2 -- "$bin" psd --csv "$csv" --column u --overlap 1
+check psd-too-short 2 -- "$bin" psd --csv "$csv" --column u --from 199.5
+printf 't,u\n0,1\n0.1,2\n0.3,1\n0.4,2\n0.5,1\n0.6,2\n0.7,1\n0.8,2\n0.9,1\n' > "$csv"
+check psd-not-uniform 2 -- "$bin" psd --csv "$csv" --column u
+rm -f "$csv"
+
 rm -f /tmp/analyze_cli_err.$$
 [ "$fail" -eq 0 ] && echo "all sleigh-analyze CLI checks passed"
 exit "$fail"
