@@ -23,6 +23,11 @@ add_library(sleigh_models
   src/shooting.cc
   src/surrogate_fit.cc
   src/goal_grammar.cc
+  src/analysis/linearization.cc
+  src/analysis/equilibrium.cc
+  src/analysis/continuation.cc
+  src/analysis/forced_response.cc
+  src/analysis/sweep.cc
 )
 add_library(sleigh::models ALIAS sleigh_models)
 target_include_directories(sleigh_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

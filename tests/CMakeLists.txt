@@ -77,6 +77,9 @@ sleigh_add_test(control_test
 sleigh_add_test(analysis_test
   SOURCES
     analysis/jacobian_test.cc
+    analysis/equilibrium_test.cc
+    analysis/continuation_test.cc
+    analysis/forced_response_test.cc
   LIBS sleigh::models
   LABELS analysis)
 
