@@ -16,8 +16,14 @@ add_executable(sleigh-analyze
   analyze/hb_command.cc
   analyze/track_command.cc
   analyze/trajectory.cc
+  analyze/analysis_json.cc
+  analyze/equilibria_command.cc
+  analyze/continue_command.cc
+  analyze/sweep_command.cc
+  analyze/sweep_runner.cc
 )
-target_link_libraries(sleigh-analyze PRIVATE sleigh::cli nlohmann_json::nlohmann_json sleigh::warnings)
+target_link_libraries(sleigh-analyze PRIVATE sleigh::cli nlohmann_json::nlohmann_json Threads::Threads
+                      sleigh::warnings)
 
 # libsleigh_client: the C++ API to sleighd (hides DDS and the generated types).
 add_library(sleigh_client STATIC lib/client.cc lib/placement.cc)

@@ -87,6 +87,9 @@ sleigh_add_test(analysis_test
 add_test(NAME cli.analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_test.sh
          $<TARGET_FILE:sleigh-analyze>)
 set_tests_properties(cli.analyze PROPERTIES LABELS cli)
+add_test(NAME cli.analyze_sweep_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_sweep_resume_test.sh
+         $<TARGET_FILE:sleigh-analyze>)
+set_tests_properties(cli.analyze_sweep_resume PROPERTIES LABELS "cli;analysis" TIMEOUT 180)
 add_test(NAME cli.sleighctl COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sleighctl_cli_test.sh
          $<TARGET_FILE:sleighctl> $<TARGET_FILE:sleigh-analyze>)
 set_tests_properties(cli.sleighctl PROPERTIES LABELS cli TIMEOUT 60)

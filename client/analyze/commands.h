@@ -13,5 +13,8 @@ std::string SimulateCommand(cli::ArgScanner& args);
 std::string HbCommand(cli::ArgScanner& args);
 std::string TrackCommand(cli::ArgScanner& args);
 std::string FitCommand(cli::ArgScanner& args);
+std::string EquilibriaCommand(cli::ArgScanner& args);
+std::string ContinueCommand(cli::ArgScanner& args);
+std::string SweepCommand(cli::ArgScanner& args);
 
 }  // namespace sleigh::analyze

@@ -42,6 +42,29 @@ commands:
   fit --A A --Omega W --harmonics u_c=..,A_u=..,B_u=..,A_w=..,B_w=.. [--wave sin|cos]
                               surrogate sleigh (m b, m, c, alpha) by non-negative least squares (3.13)
 
+  equilibria MODEL [options]  fixed points of the reduced dynamics (rest, lines, circles), KINSOL from
+                              seeds, AutoDiff Jacobian, eigenvalues and stability; JSON (or --format csv)
+      --seed k=v[,k=v]        one seed (repeatable; unnamed entries are 0)
+      --grid NAME=A:B:N       a seed grid over a state entry (repeatable; crossed with every --seed)
+      --energy E              on the energy level E (energy-conserving models; eigenvalues restricted to it)
+      --tau T                 under the constant torque T
+      --param k=v, --engine, --format json|csv
+  continue MODEL --vary P --from A --to B --seed k=v,.. [options]
+                              an equilibrium followed in P (E, tau or a model parameter) by pseudo-arclength
+                              (--natural: natural parameter); folds, Hopf points, branch points and
+                              node-focus changes located by bisection to --locate-tol (1e-6) in P
+      --energy E, --tau T, --param k=v, --step S (0.01), --max-step S, --max-points N (5000),
+      --engine, --format json|csv
+  sweep MODEL --axis NAME=A:B:N|V1,V2,.. [options]
+                              a grid of independent forced simulations on every core; per point v_net,
+                              E_in (input energy per period), mu (efficiency, Ch. 7), turn_rate; CSV
+      NAME: A | Omega | tau0 | phi | settle | param.NAME | init.NAME (repeatable --axis)
+      --torque periodic:..    the forcing the axes modify (default A=0, Omega=1, sin)
+      --param, --init, --settle S (0), --settle-periods N (40), --measure-periods N (1)
+      --mean NAMES --final NAMES  window means / final values of states
+      --out FILE              rows as they finish, resumable (rerun the same command), sorted at the end
+      --threads N (all cores), --progress S (2; 0 off), --rtol, --atol, --max-steps, --engine, --bdf
+
 exit status: 0 success, 2 bad arguments, 1 computation failed; errors are one line on stderr.
 )";
 
@@ -62,6 +85,9 @@ int main(int argc, char** argv) {
     else if (command == "hb") out = analyze::HbCommand(args);
     else if (command == "track") out = analyze::TrackCommand(args);
     else if (command == "fit") out = analyze::FitCommand(args);
+    else if (command == "equilibria") out = analyze::EquilibriaCommand(args);
+    else if (command == "continue") out = analyze::ContinueCommand(args);
+    else if (command == "sweep") out = analyze::SweepCommand(args);
     else throw cli::UsageError("unknown command '" + command + "' (try --help)");
     std::fwrite(out.data(), 1, out.size(), stdout);
     return 0;

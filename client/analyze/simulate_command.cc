@@ -1,10 +1,14 @@
 // sleigh-analyze simulate MODEL [...]: integrates one model with CVODE and prints the trajectory
-// t, x, y, theta, the model's named state, tau, lambda, energy.
+// t, x, y, theta, the model's named state, tau, lambda, energy; with --efficiency also the
+// per-period v_net, E_in and mu of the last completed forcing period
+// (models/include/sleigh/analysis/forced_response.h).
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "commands.h"
 #include "trajectory.h"
+#include "sleigh/analysis/forced_response.h"
 #include "sleigh/control/goal_grammar.h"
 #include "sleigh/models/model.h"
 #include "sleigh/sim/integrator.h"
@@ -16,7 +20,7 @@ std::string SimulateCommand(cli::ArgScanner& args) {
   const std::string id = args.Next();
   models::ParamMap params, init;
   control::PeriodicTorque torque;
-  bool torque_given = false;
+  bool torque_given = false, efficiency = false;
   double t_end = 100.0, dt = 0.1;
   sim::IntegratorOptions options;
   cli::Format format = cli::Format::kCsv;
@@ -34,6 +38,7 @@ std::string SimulateCommand(cli::ArgScanner& args) {
     else if (arg == "--format") format = cli::ParseFormat(args.Value(arg));
     else if (arg == "--engine") path = models::EvalPath::kEngine;
     else if (arg == "--bdf") options.method = sim::Method::kBdf;
+    else if (arg == "--efficiency") efficiency = true;
     else throw cli::UsageError("simulate: unknown option '" + arg + "'");
   }
   if (!(t_end > 0.0)) throw cli::UsageError("--t-end must be > 0");
@@ -45,22 +50,43 @@ std::string SimulateCommand(cli::ArgScanner& args) {
   const bool has_torque = torque.A != 0.0 || torque.tau0 != 0.0;
   if (torque_given && has_torque && !model->actuated())
     throw cli::UsageError("--torque: model '" + id + "' has no actuator");
+  if (efficiency && (!torque_given || !model->actuated()))
+    throw cli::UsageError("--efficiency needs a forced model and --torque periodic:...");
   const std::vector<double> x0 = models::InitialState(*model, init);
 
-  TrajectoryRecorder recorder(*model, format);
-  auto record = [&](double t, const double* x) { recorder.Record(t, x, torque(t)); };
+  // With --efficiency the integrated model carries the work and position quadratures, and the
+  // integrator also stops on every period boundary so the per-period values are exact.
+  std::unique_ptr<analysis::QuadratureModel> quadrature;
+  if (efficiency) quadrature = std::make_unique<analysis::QuadratureModel>(*model);
+  const models::Model& integrated = efficiency ? *quadrature : *model;
+  const double period = 2.0 * M_PI / torque.Omega;
+  std::unique_ptr<analysis::EfficiencyMeter> meter;
+  if (efficiency) meter = std::make_unique<analysis::EfficiencyMeter>(*quadrature, 0.0, period);
+  TrajectoryRecorder recorder(*model, format,
+                              efficiency ? std::vector<std::string>{"v_net", "E_in", "mu"} : std::vector<std::string>{});
+  auto record = [&](double t, const double* x) {
+    if (efficiency) recorder.Record(t, x, torque(t), {meter->Speed(), meter->InputEnergy(), meter->Efficiency()});
+    else recorder.Record(t, x, torque(t));
+  };
 
-  sim::Integrator integrator(*model, options);
-  integrator.Reset(0.0, x0);
+  sim::Integrator integrator(integrated, options);
+  integrator.Reset(0.0, efficiency ? quadrature->Augment(x0) : x0);
   auto tau_of_t = [&torque](double t, const double*) { return torque(t); };
-  record(0.0, integrator.state());
-  const long steps = static_cast<long>(std::ceil(t_end / dt - 1e-9));
-  for (long k = 1; k <= steps; ++k) {
-    const double t = std::min(t_end, k * dt);
+  auto advance = [&](double t) {
     const sim::AdvanceResult r = integrator.AdvanceTo(t, tau_of_t);
     if (!r.ok())
       throw std::runtime_error("integration failed at t = " + std::to_string(integrator.time()) +
                                ": " + r.reason);
+    if (meter) meter->Add(t, integrator.state());
+  };
+  if (meter) meter->Add(0.0, integrator.state());
+  record(0.0, integrator.state());
+  const long steps = static_cast<long>(std::ceil(t_end / dt - 1e-9));
+  long boundary = 1;
+  for (long k = 1; k <= steps; ++k) {
+    const double t = std::min(t_end, k * dt);
+    for (; efficiency && boundary * period < t - 1e-9 * period; ++boundary) advance(boundary * period);
+    advance(t);
     record(t, integrator.state());
   }
   return recorder.text();

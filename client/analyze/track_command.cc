@@ -1,8 +1,10 @@
 // sleigh-analyze track MODEL --goal ...: a closed-loop run under one of the controllers, with
 // the controller's per-period measurements beside the trajectory and a summary at the end.
 #include <cmath>
+#include <memory>
 #include <nlohmann/json.hpp>
 
+#include "sleigh/analysis/forced_response.h"
 #include "sleigh/control/goal_grammar.h"
 #include "commands.h"
 #include "sleigh/control/controller.h"
@@ -22,6 +24,7 @@ std::string TrackCommand(cli::ArgScanner& args) {
   double t_end = 200.0, dt = 0.1;
   cli::Format format = cli::Format::kCsv;
   sim::ClosedLoopOptions options;
+  bool efficiency = false;
   while (!args.done()) {
     const std::string arg = args.Next();
     if (arg == "--param") cli::ParseAssignments(arg, args.Value(arg), &params);
@@ -31,6 +34,7 @@ std::string TrackCommand(cli::ArgScanner& args) {
     else if (arg == "--dt") dt = cli::ParseNumber(arg, args.Value(arg));
     else if (arg == "--update") options.update_interval = cli::ParseNumber(arg, args.Value(arg));
     else if (arg == "--format") format = cli::ParseFormat(args.Value(arg));
+    else if (arg == "--efficiency") efficiency = true;
     else throw cli::UsageError("track: unknown option '" + arg + "'");
   }
   if (goal_text.empty()) throw cli::UsageError("track needs --goal (see --help for the grammar)");
@@ -43,16 +47,32 @@ std::string TrackCommand(cli::ArgScanner& args) {
   const std::vector<double> x0 = models::InitialState(*model, init);
   const auto controller = control::MakeController(*model, goal, 0.0);
 
-  TrajectoryRecorder recorder(*model, format, {"v_bar", "theta_bar", "e_v", "heading_error", "cross_track"});
+  // --efficiency: the integrated model carries the work and position quadratures; the meter
+  // closes a window every forcing period of the controller's plan (interpolating between updates).
+  const double Omega = controller->Status().Omega;
+  if (efficiency && !(Omega > 0.0)) throw cli::UsageError("--efficiency needs a periodic goal (the plan has no Omega)");
+  std::unique_ptr<analysis::QuadratureModel> quadrature;
+  std::unique_ptr<analysis::EfficiencyMeter> meter;
+  if (efficiency) {
+    quadrature = std::make_unique<analysis::QuadratureModel>(*model);
+    meter = std::make_unique<analysis::EfficiencyMeter>(*quadrature, 0.0, 2.0 * M_PI / Omega);
+  }
+  std::vector<std::string> extra{"v_bar", "theta_bar", "e_v", "heading_error", "cross_track"};
+  if (efficiency) extra.insert(extra.end(), {"v_net", "E_in", "mu"});
+  TrajectoryRecorder recorder(*model, format, extra);
   const long every = std::max(1L, std::lround(dt / options.update_interval));
   long k = 0;
   double max_tau = 0.0;
-  const auto r = sim::RunClosedLoop(*model, *controller, x0, 0.0, t_end, options,
-                                    [&](double t, const double* x, double tau) {
+  const models::Model& integrated = efficiency ? *quadrature : *model;
+  const auto r = sim::RunClosedLoop(integrated, *controller, efficiency ? quadrature->Augment(x0) : x0, 0.0,
+                                    t_end, options, [&](double t, const double* x, double tau) {
     max_tau = std::max(max_tau, std::abs(tau));
+    if (meter) meter->Add(t, x);
     if (k++ % every != 0) return;
     const control::ControllerStatus s = controller->Status();
-    recorder.Record(t, x, tau, {s.measured_speed, s.mean_heading, s.speed_error, s.heading_error, s.cross_track});
+    std::vector<double> values{s.measured_speed, s.mean_heading, s.speed_error, s.heading_error, s.cross_track};
+    if (meter) values.insert(values.end(), {meter->Speed(), meter->InputEnergy(), meter->Efficiency()});
+    recorder.Record(t, x, tau, values);
   });
   if (!r.ok()) throw std::runtime_error("integration failed: " + r.reason);
 

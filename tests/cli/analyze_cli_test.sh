@@ -58,6 +58,45 @@ check fit 0 -- "$bin" fit --A 2 --Omega 1 --harmonics u_c=0.6341,A_u=0.1103,B_u=
 echo "$LAST_OUT" | grep -q '"m": 1.000' || { echo "FAIL fit: $LAST_OUT"; fail=1; }
 check fit-missing 2 -- "$bin" fit --A 2 --Omega 1 --harmonics u_c=1
 
+# equilibria, continue, sweep (analyses): one success each, and bad arguments exit 2 with one line.
+check equilibria 0 -- "$bin" equilibria chaplygin --energy 0.5 --seed u=1,omega=0.1
+echo "$LAST_OUT" | grep -q '"stability": "stable"' || { echo "FAIL equilibria: $LAST_OUT"; fail=1; }
+check equilibria-csv 0 -- "$bin" equilibria viscous --tau 1 --grid u=0.5:2:4 --seed omega=0.5 --format csv
+[ "$(echo "$LAST_OUT" | wc -l)" -eq 2 ] || { echo "FAIL equilibria-csv: one circle expected: $LAST_OUT"; fail=1; }
+check equilibria-no-model 2 -- "$bin" equilibria
+check equilibria-bad-grid 2 -- "$bin" equilibria viscous --grid u
+check equilibria-bad-range 2 -- "$bin" equilibria viscous --grid u=0:1
+check equilibria-bad-state 2 -- "$bin" equilibria viscous --seed omega2=1
+check equilibria-unactuated 2 -- "$bin" equilibria chaplygin --tau 1
+check equilibria-format 2 -- "$bin" equilibria viscous --format xml
+check equilibria-unknown 2 -- "$bin" equilibria viscous --frobnicate
+check continue 0 -- "$bin" continue viscous --vary tau --from 0.5 --to 1 --seed u=1,omega=0.7 --format csv
+echo "$LAST_OUT" | head -1 | grep -q '^p,u,omega,energy' || { echo "FAIL continue header: $(echo "$LAST_OUT" | head -1)"; fail=1; }
+check continue-no-vary 2 -- "$bin" continue viscous --from 0 --to 1
+check continue-no-to 2 -- "$bin" continue viscous --vary tau --from 1
+check continue-same 2 -- "$bin" continue viscous --vary tau --from 1 --to 1
+check continue-bad-param 2 -- "$bin" continue viscous --vary frobnicate --from 0 --to 1
+check continue-energy-twice 2 -- "$bin" continue chaplygin --vary E --energy 1 --from 1 --to 2
+check continue-bad-step 2 -- "$bin" continue viscous --vary tau --from 0.5 --to 1 --step -1
+check sweep 0 -- "$bin" sweep viscous --axis A=1,2 --axis Omega=1 --settle-periods 5 --progress 0 --mean u
+[ "$(echo "$LAST_OUT" | head -1)" = "index,A,Omega,ok,v_net,E_in,mu,turn_rate,mean_u" ] || { echo "FAIL sweep header: $LAST_OUT"; fail=1; }
+[ "$(echo "$LAST_OUT" | wc -l)" -eq 3 ] || { echo "FAIL sweep rows: $LAST_OUT"; fail=1; }
+check sweep-no-axis 2 -- "$bin" sweep viscous
+check sweep-bad-axis 2 -- "$bin" sweep viscous --axis A=1:2
+check sweep-unknown-axis 2 -- "$bin" sweep viscous --axis frobnicate=1,2
+check sweep-bad-state 2 -- "$bin" sweep viscous --axis A=1 --mean omega2
+check sweep-unactuated 2 -- "$bin" sweep chaplygin --axis A=1,2
+check sweep-threads 2 -- "$bin" sweep viscous --axis A=1,2 --threads 0
+check sweep-bad-param 2 -- "$bin" sweep viscous --axis param.c=-1,1
+sweep_out=/tmp/analyze_cli_sweep.$$
+printf '# sleigh-analyze sweep another\nindex\n' > "$sweep_out"
+check sweep-other-file 2 -- "$bin" sweep viscous --axis A=1,2 --out "$sweep_out" --progress 0
+rm -f "$sweep_out"
+check simulate-efficiency 0 -- "$bin" simulate one_link --torque periodic:A=20,Omega=5,phase=cos --t-end 5 --dt 0.5 --efficiency
+echo "$LAST_OUT" | head -1 | grep -q ',v_net,E_in,mu$' || { echo "FAIL simulate-efficiency header: $(echo "$LAST_OUT" | head -1)"; fail=1; }
+check simulate-efficiency-unforced 2 -- "$bin" simulate chaplygin --efficiency
+check track-efficiency 0 -- "$bin" track viscous --goal periodic:A=2,Omega=1 --t-end 20 --dt 5 --efficiency
+
 rm -f /tmp/analyze_cli_err.$$
 [ "$fail" -eq 0 ] && echo "all sleigh-analyze CLI checks passed"
 exit "$fail"
