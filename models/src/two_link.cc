@@ -15,6 +15,10 @@ const ParamTable<TwoLinkParams>& TwoLinkSystem::Table() {
       {"c_omega", "M L^2/s", "rotational damping of the tail link (R = 1/2 c_omega omega1^2)",
        &P::c_omega},
       {"c_delta", "M L^2/s", "damping of the joint (R = 1/2 c_delta omega2^2)", &P::c_delta},
+      {"hinge", "1",
+       "hinge distance from P in units of eps: 2 (same mass distribution as one_link at delta = 0), "
+       "3 (the printed Ch. 7 equations)",
+       &P::hinge},
   };
   return table;
 }
@@ -25,7 +29,7 @@ const ModelInfo& TwoLinkSystem::Info() {
         "two_link",
         "two-link Chaplygin sleigh (nondimensional): tail with the runner, head on a passive "
         "elastic joint driven by a joint torque",
-        "Ch. 7 (hinge at 2 eps from P, see header)", PoseCoordinates("the contact point P"),
+        "Ch. 7 (hinge at 2 eps from P; hinge=3 the printed equations, see header)", PoseCoordinates("the contact point P"),
         {{"u", "L/s", false, "velocity of P along the tail axis X_b"},
          {"omega1", "rad/s", false, "angular velocity of the tail link theta_dot"},
          {"omega2", "rad/s", false, "rate of the joint angle delta_dot"}},
@@ -47,6 +51,7 @@ void TwoLinkSystem::Validate(const Params& p) {
   RequireNonNegative("c_u", p.c_u);
   RequireNonNegative("c_omega", p.c_omega);
   RequireNonNegative("c_delta", p.c_delta);
+  RequirePositive("hinge", p.hinge);
 }
 
 template class SystemModel<TwoLinkSystem>;

@@ -107,6 +107,32 @@ TEST(TwoLink, PrintedEquationsAreTheHingeAtThreeEps) {
   }
 }
 
+// The printed variant is selectable: hinge = 3 makes the catalogue model (both evaluation paths)
+// integrate the printed equations, LockedInertia(3 eps)^-1 Rhs(3 eps) above; the default stays 2.
+TEST(TwoLink, HingeParameterSelectsThePrintedEquations) {
+  std::mt19937 rng(73);
+  std::uniform_real_distribution<double> d(-2.0, 2.0);
+  TwoLinkParams p;
+  p.hinge = 3.0;
+  const TwoLinkGeometry g3 = TwoLinkSystem::Geometry(p, 3.0 * p.eps);
+  for (auto path : {models::EvalPath::kClosedForm, models::EvalPath::kEngine}) {
+    const auto printed = models::MakeModel("two_link", {{"hinge", 3.0}}, path);
+    for (int i = 0; i < 20; ++i) {
+      const std::vector<double> x{d(rng), d(rng), d(rng), d(rng), d(rng), d(rng), d(rng)};
+      const double tau = d(rng);
+      std::vector<double> xdot(7);
+      ASSERT_TRUE(printed->Derivatives(x.data(), tau, xdot.data(), nullptr));
+      const Eigen::Vector3d v(x[kU], x[kW1], x[kW2]);
+      const Eigen::Vector3d expected =
+          TwoLinkSystem::LockedInertia(g3, x[kDelta]).ldlt().solve(TwoLinkSystem::Rhs(g3, p, x[kDelta], v, tau));
+      // a 3 x 3 solve of O(1-10) numbers, the engine's via a 4 x 4 mass matrix: round-off
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(xdot[kU + k], expected(k), 1e-10) << "state " << i;
+    }
+  }
+  EXPECT_EQ(models::MakeModel("two_link")->Params().at("hinge"), 2.0);
+  ExpectRejected([] { models::MakeModel("two_link", {{"hinge", 0.0}}); }, "hinge");
+}
+
 TEST(TwoLink, EnergyBalanceWithDissipationAndTorque) {
   // dE/dt = tau omega2 - (c_u u^2 + c_omega omega1^2 + c_delta omega2^2), E = T + 1/2 K delta^2.
   const models::ParamMap params{{"eps", 0.35}, {"gamma", 0.1},    {"K", 3.0},

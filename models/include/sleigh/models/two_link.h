@@ -19,8 +19,10 @@
 // side), but only h = 2 eps, the front end of the tail link, gives the same total centre of mass
 // (1 ahead of P) and rotational inertia about P (5 gamma + 1, for gamma = 1/12) as the one-link
 // sleigh at delta = 0, which the chapter states as the premise of its comparison. With h = 3 eps
-// the centre of mass is at 1 + eps - eps^2. We implement h = 2 eps. The printed M_23 also misses
-// its closing parenthesis (after "+ 1").
+// the centre of mass is at 1 + eps - eps^2. We implement h = 2 eps by default; the parameter
+// hinge = h / eps selects the text's printed variant (hinge = 3), so that Ch. 7's figures can be
+// made as printed beside the corrected ones. The printed M_23 also misses its closing
+// parenthesis (after "+ 1").
 //
 // Coordinates q = (x, y, theta, delta): (x, y) = P (not the centre of mass), theta the heading of
 // the tail link (X_b), delta the head's angle relative to the tail, counter-clockwise.
@@ -43,7 +45,7 @@
 //   g2 = H s omega2 (2 omega1 + omega2) - (A c + D) u omega1 - c_omega omega1
 //   g3 = -A c u omega1 - H s omega1^2 - K delta - c_delta omega2 + tau,
 //   M_b v_dot = g.
-// Here (h = 2 eps): A = (1 - eps)^2, D = eps (2 - eps), H = 2 eps (1 - eps)^2. The text's
+// Here (h = 2 eps, the default): A = (1 - eps)^2, D = eps (2 - eps), H = 2 eps (1 - eps)^2. The text's
 // right-hand side has (3 - 2 eps) eps for D and 3 eps (1 - eps)^2 for H (h = 3 eps).
 // Constraint force (lambda Y_b at P): the lateral rate of the total momentum,
 //   lambda = D omega1_dot + A (W_dot c - W omega2 s) + omega1 ((m_t + m_h) u - A W s).
@@ -67,6 +69,7 @@ struct TwoLinkParams {
   double c_u = 1.0;           // [M/s] longitudinal viscous friction
   double c_omega = 1.0;       // [M L^2/s] rotational damping of the tail link
   double c_delta = 1.0;       // [M L^2/s] damping of the joint
+  double hinge = 2.0;         // [1] hinge distance from P in units of eps: 2 (default), 3 printed
 };
 
 // Mass distribution of the two links (see the header comment), all nondimensional.
@@ -86,13 +89,13 @@ struct TwoLinkSystem {
   static const ModelInfo& Info();
   static void Validate(const Params& p);
 
-  // The links for a given hinge position; the model uses Geometry(p) = Geometry(p, 2 eps).
+  // The links for a given hinge position; the model uses Geometry(p) = Geometry(p, hinge eps).
   static TwoLinkGeometry Geometry(const Params& p, double hinge) {
     const double e = p.eps, f = 1.0 - p.eps;
     return {e, p.gamma * e * (4.0 * e * e + 1.0), e, hinge,
             f, p.gamma * f * (4.0 * f * f + 1.0), f};
   }
-  static TwoLinkGeometry Geometry(const Params& p) { return Geometry(p, 2.0 * p.eps); }
+  static TwoLinkGeometry Geometry(const Params& p) { return Geometry(p, p.hinge * p.eps); }
 
   template <class T>
   static Mat<T, 4, 4> MassMatrix(const Params& p, const Vec<T, 4>& q) {
