@@ -1,7 +1,10 @@
 // sleigh-analyze continue MODEL --vary P --from A --to B ...: an equilibrium followed in one
 // parameter (natural or pseudo-arclength) with its folds, Hopf points, branch points and
 // node-focus changes located by bisection (models/include/sleigh/analysis/continuation.h).
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "analysis_json.h"
 #include "commands.h"

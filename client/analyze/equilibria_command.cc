@@ -19,6 +19,7 @@ struct EquilibriaArgs {
   analysis::EquilibriumProblem problem;
   models::EvalPath path = models::EvalPath::kClosedForm;
   ResultFormat format = ResultFormat::kJson;
+  bool linearize = false;  // --linearize: the spectrum at each seed as given, no Newton
 };
 
 EquilibriaArgs ParseEquilibriaArgs(cli::ArgScanner& args) {
@@ -45,6 +46,8 @@ EquilibriaArgs ParseEquilibriaArgs(cli::ArgScanner& args) {
       a.path = models::EvalPath::kEngine;
     } else if (arg == "--format") {
       a.format = ParseResultFormat(args.Value(arg));
+    } else if (arg == "--linearize") {
+      a.linearize = true;
     } else {
       throw cli::UsageError("equilibria: unknown option '" + arg + "'");
     }
@@ -87,7 +90,15 @@ std::string EquilibriaCommand(cli::ArgScanner& args) {
   const EquilibriaArgs a = ParseEquilibriaArgs(args);
   const auto model = models::MakeModel(a.model, a.params, a.path);
   const auto seeds = Seeds(*model, a);
-  const analysis::EquilibriumSet set = analysis::FindEquilibria(*model, seeds, a.problem);
+  analysis::EquilibriumSet set;
+  if (a.linearize) {
+    for (const auto& seed : seeds) {
+      set.equilibria.push_back(analysis::LinearizeAt(*model, seed, a.problem));
+      set.seeds_reached.push_back(1);
+    }
+  } else {
+    set = analysis::FindEquilibria(*model, seeds, a.problem);
+  }
   if (a.format == ResultFormat::kCsv) {
     const int k = model->nx() - analysis::kPoseSize;
     std::vector<std::string> columns = EquilibriumColumns(*model, k);
@@ -104,6 +115,7 @@ std::string EquilibriaCommand(cli::ArgScanner& args) {
   for (size_t i = 0; i < set.equilibria.size(); ++i) {
     nlohmann::json e = EquilibriumJson(*model, set.equilibria[i]);
     e["seeds_reached"] = set.seeds_reached[i];
+    if (!set.equilibria[i].message.empty()) e["message"] = set.equilibria[i].message;
     list.push_back(e);
   }
   nlohmann::json problem{{"tau", a.problem.tau}, {"energy", a.problem.energy ? Number(*a.problem.energy) : nullptr}};

@@ -48,6 +48,8 @@ commands:
       --grid NAME=A:B:N       a seed grid over a state entry (repeatable; crossed with every --seed)
       --energy E              on the energy level E (energy-conserving models; eigenvalues restricted to it)
       --tau T                 under the constant torque T
+      --linearize             no Newton: the spectrum at each seed as given (with --energy, u from the
+                              energy and the text's chart eliminating u; a diagnostic off fixed points)
       --param k=v, --engine, --format json|csv
   continue MODEL --vary P --from A --to B --seed k=v,.. [options]
                               an equilibrium followed in P (E, tau or a model parameter) by pseudo-arclength

@@ -63,9 +63,12 @@ std::string SimulateCommand(cli::ArgScanner& args) {
   std::unique_ptr<analysis::EfficiencyMeter> meter;
   if (efficiency) meter = std::make_unique<analysis::EfficiencyMeter>(*quadrature, 0.0, period);
   TrajectoryRecorder recorder(*model, format,
-                              efficiency ? std::vector<std::string>{"v_net", "E_in", "mu"} : std::vector<std::string>{});
+                              efficiency ? std::vector<std::string>{"v_net", "E_in", "mu", "E_pos", "mu_pos"}
+                                         : std::vector<std::string>{});
   auto record = [&](double t, const double* x) {
-    if (efficiency) recorder.Record(t, x, torque(t), {meter->Speed(), meter->InputEnergy(), meter->Efficiency()});
+    if (efficiency)
+      recorder.Record(t, x, torque(t), {meter->Speed(), meter->InputEnergy(), meter->Efficiency(),
+                                        meter->PositiveInputEnergy(), meter->PositiveEfficiency()});
     else recorder.Record(t, x, torque(t));
   };
 

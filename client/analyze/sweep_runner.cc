@@ -9,9 +9,9 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <sstream>
 #include <stdexcept>
+#include <sys/resource.h>
 #include <thread>
 #include <vector>
 
@@ -22,6 +22,13 @@ namespace sleigh::analyze {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// User + system CPU time of this process (every thread) [s].
+double CpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 std::string HeaderLine(const std::vector<std::string>& columns) {
   std::string s;
@@ -121,6 +128,7 @@ std::string RunSweep(const analysis::SweepSpec& spec, const SweepRunOptions& opt
   size_t done = 0, failed_points = 0;
   std::string error;
   const auto start = Clock::now();
+  const double cpu_start = CpuSeconds();
   auto worker = [&] {
     for (;;) {
       const size_t k = next.fetch_add(1);
@@ -168,6 +176,7 @@ std::string RunSweep(const analysis::SweepSpec& spec, const SweepRunOptions& opt
   if (file != nullptr) std::fclose(file);
   if (!error.empty()) throw std::runtime_error("sweep: " + error);
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const double cpu_seconds = CpuSeconds() - cpu_start;
 
   if (options.out.empty()) {
     std::string text = header + "\n";
@@ -180,6 +189,7 @@ std::string RunSweep(const analysis::SweepSpec& spec, const SweepRunOptions& opt
     if (cli::Split(line, ',')[1 + spec.axes.size()] != "1") ++failed_points;
   const nlohmann::json summary{{"points", points}, {"computed", done}, {"resumed", resumed},
                                {"failed_points", failed_points}, {"seconds", seconds},
+                               {"cpu_seconds", cpu_seconds},
                                {"points_per_second", done / std::max(seconds, 1e-9)},
                                {"threads", threads}, {"out", options.out}};
   return summary.dump() + "\n";

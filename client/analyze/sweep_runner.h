@@ -26,7 +26,7 @@ struct SweepRunOptions {
 };
 
 // Returns what goes to stdout: the sorted CSV without --out, else a one-line JSON summary
-// (points, computed, resumed, failed points, seconds, points per second, threads).
+// (points, computed, resumed, failed points, wall and CPU seconds, points per second, threads).
 // Throws cli::UsageError when --out holds another sweep, std::runtime_error on I/O failures.
 std::string RunSweep(const analysis::SweepSpec& spec, const SweepRunOptions& options);
 

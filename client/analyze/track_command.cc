@@ -58,7 +58,7 @@ std::string TrackCommand(cli::ArgScanner& args) {
     meter = std::make_unique<analysis::EfficiencyMeter>(*quadrature, 0.0, 2.0 * M_PI / Omega);
   }
   std::vector<std::string> extra{"v_bar", "theta_bar", "e_v", "heading_error", "cross_track"};
-  if (efficiency) extra.insert(extra.end(), {"v_net", "E_in", "mu"});
+  if (efficiency) extra.insert(extra.end(), {"v_net", "E_in", "mu", "E_pos", "mu_pos"});
   TrajectoryRecorder recorder(*model, format, extra);
   const long every = std::max(1L, std::lround(dt / options.update_interval));
   long k = 0;
@@ -71,7 +71,9 @@ std::string TrackCommand(cli::ArgScanner& args) {
     if (k++ % every != 0) return;
     const control::ControllerStatus s = controller->Status();
     std::vector<double> values{s.measured_speed, s.mean_heading, s.speed_error, s.heading_error, s.cross_track};
-    if (meter) values.insert(values.end(), {meter->Speed(), meter->InputEnergy(), meter->Efficiency()});
+    if (meter)
+      values.insert(values.end(), {meter->Speed(), meter->InputEnergy(), meter->Efficiency(),
+                                   meter->PositiveInputEnergy(), meter->PositiveEfficiency()});
     recorder.Record(t, x, tau, values);
   });
   if (!r.ok()) throw std::runtime_error("integration failed: " + r.reason);

@@ -138,6 +138,26 @@ TEST(Equilibria, ElasticRotorCircleOfSection63) {
   EXPECT_EQ(eq.spectrum.eigenvalues.size(), 3u);  // restricted to the level: 4 - 1
 }
 
+// At a fixed point the text's chart (u eliminated through the energy, (6.6)) and the orthonormal
+// restriction to the level give the same eigenvalues (similar matrices); LinearizeAt also puts
+// the state on the level by u alone. Case 1 line at eps = 0.5, E = 3: u = sqrt(6).
+TEST(Equilibria, ChartEliminatingUAgreesWithTheRestrictionAtAFixedPoint) {
+  const auto model = models::MakeModel("elastic_rotor", {{"eps", 0.5}, {"k1", 1.0}});
+  EquilibriumProblem level;
+  level.energy = 3.0;
+  const auto solved = SolveEquilibrium(*model, State(*model, {{"u", 2.0}, {"delta", 0.1}}), level);
+  ASSERT_TRUE(solved.converged) << solved.message;
+  const auto chart = analysis::LinearizeAt(*model, State(*model, {{"u", 99.0}}), level);
+  EXPECT_NEAR(chart.x[model->IndexOf("u")], std::sqrt(6.0), kTol);
+  EXPECT_TRUE(chart.message.empty()) << chart.message;  // a fixed point
+  ASSERT_EQ(chart.spectrum.eigenvalues.size(), solved.spectrum.eigenvalues.size());
+  for (size_t i = 0; i < chart.spectrum.eigenvalues.size(); ++i)
+    EXPECT_LT(std::abs(chart.spectrum.eigenvalues[i] - solved.spectrum.eigenvalues[i]), 1e-8) << i;
+  // Off a fixed point it says so.
+  const auto off = analysis::LinearizeAt(*model, State(*model, {{"delta", 0.4}}), level);
+  EXPECT_NE(off.message.find("not a fixed point"), std::string::npos);
+}
+
 // Seeds that reach the same point are merged; the set counts them.
 TEST(Equilibria, DistinctSolutionsFromManySeeds) {
   const auto model = models::MakeModel("chaplygin");

@@ -49,6 +49,9 @@ TEST(ForcedResponse, EfficiencyOnTheViscousCircleByHand) {
   EXPECT_NEAR(r.input_energy, E_in, 1e-7 * E_in);
   EXPECT_NEAR(r.speed, v_net, 1e-7 * v_net);
   EXPECT_NEAR(r.efficiency, mu, 1e-7 * mu);
+  // P = tau w > 0 throughout: the positive work is all the work.
+  EXPECT_NEAR(r.positive_input_energy, E_in, 1e-7 * E_in);
+  EXPECT_NEAR(r.positive_efficiency, mu, 1e-7 * mu);
   EXPECT_NEAR(r.turn_rate, w, 1e-7 * w);
   EXPECT_NEAR(r.means[model->IndexOf("u")], u, 1e-7 * u);
   EXPECT_NEAR(r.t_start, T, 1e-12);
@@ -103,7 +106,14 @@ TEST(ForcedResponse, MeterOnSamplesMatchesTheMeasurement) {
     EXPECT_NEAR(meter.InputEnergy(), r.input_energy, tol * r.input_energy) << samples;
     EXPECT_NEAR(meter.Speed(), r.speed, tol * std::abs(r.speed)) << samples;
     EXPECT_NEAR(meter.Efficiency(), r.efficiency, 2.0 * tol * r.efficiency) << samples;
+    // W+ integrates max(P, 0), which has a kink at every sign change of P: there CVODE's error
+    // estimate loses its order, and two runs with different step sequences differ by ~1e-6.
+    EXPECT_NEAR(meter.PositiveInputEnergy(), r.positive_input_energy,
+                std::max(tol, 1e-5) * r.positive_input_energy) << samples;
   }
+  // The forced one-link sleigh's rotor takes energy back for part of each period: the positive
+  // work exceeds the net work (by 21 % here: 19.17 vs 15.90 per period).
+  EXPECT_GT(r.positive_input_energy, 1.1 * r.input_energy);
 }
 
 TEST(Sweep, GridOrderColumnsAndDeterminism) {
@@ -116,7 +126,8 @@ TEST(Sweep, GridOrderColumnsAndDeterminism) {
   analysis::Validate(spec);
   EXPECT_EQ(analysis::PointCount(spec), 6u);
   EXPECT_EQ(analysis::PointValues(spec, 4), (std::vector<double>{2.0, 1.0}));  // last axis fastest
-  const std::vector<std::string> columns{"index", "A", "Omega", "ok", "v_net", "E_in", "mu", "turn_rate", "mean_u"};
+  const std::vector<std::string> columns{"index", "A",    "Omega",  "ok",        "v_net", "E_in",
+                                         "mu",    "E_pos", "mu_pos", "turn_rate", "mean_u"};
   EXPECT_EQ(analysis::SweepColumns(spec), columns);
   const auto row = analysis::EvaluatePoint(spec, 4);
   ASSERT_EQ(row.size(), columns.size());

@@ -79,7 +79,7 @@ check continue-bad-param 2 -- "$bin" continue viscous --vary frobnicate --from 0
 check continue-energy-twice 2 -- "$bin" continue chaplygin --vary E --energy 1 --from 1 --to 2
 check continue-bad-step 2 -- "$bin" continue viscous --vary tau --from 0.5 --to 1 --step -1
 check sweep 0 -- "$bin" sweep viscous --axis A=1,2 --axis Omega=1 --settle-periods 5 --progress 0 --mean u
-[ "$(echo "$LAST_OUT" | head -1)" = "index,A,Omega,ok,v_net,E_in,mu,turn_rate,mean_u" ] || { echo "FAIL sweep header: $LAST_OUT"; fail=1; }
+[ "$(echo "$LAST_OUT" | head -1)" = "index,A,Omega,ok,v_net,E_in,mu,E_pos,mu_pos,turn_rate,mean_u" ] || { echo "FAIL sweep header: $LAST_OUT"; fail=1; }
 [ "$(echo "$LAST_OUT" | wc -l)" -eq 3 ] || { echo "FAIL sweep rows: $LAST_OUT"; fail=1; }
 check sweep-no-axis 2 -- "$bin" sweep viscous
 check sweep-bad-axis 2 -- "$bin" sweep viscous --axis A=1:2
@@ -93,7 +93,7 @@ printf '# sleigh-analyze sweep another\nindex\n' > "$sweep_out"
 check sweep-other-file 2 -- "$bin" sweep viscous --axis A=1,2 --out "$sweep_out" --progress 0
 rm -f "$sweep_out"
 check simulate-efficiency 0 -- "$bin" simulate one_link --torque periodic:A=20,Omega=5,phase=cos --t-end 5 --dt 0.5 --efficiency
-echo "$LAST_OUT" | head -1 | grep -q ',v_net,E_in,mu$' || { echo "FAIL simulate-efficiency header: $(echo "$LAST_OUT" | head -1)"; fail=1; }
+echo "$LAST_OUT" | head -1 | grep -q ',v_net,E_in,mu,E_pos,mu_pos$' || { echo "FAIL simulate-efficiency header: $(echo "$LAST_OUT" | head -1)"; fail=1; }
 check simulate-efficiency-unforced 2 -- "$bin" simulate chaplygin --efficiency
 check track-efficiency 0 -- "$bin" track viscous --goal periodic:A=2,Omega=1 --t-end 20 --dt 5 --efficiency
 

@@ -121,6 +121,46 @@ Equilibrium SolveEquilibrium(const models::Model& model, const std::vector<doubl
   return eq;
 }
 
+Equilibrium LinearizeAt(const models::Model& model, const std::vector<double>& x,
+                        const EquilibriumProblem& problem, const EquilibriumOptions& options) {
+  CheckProblem(model, x, problem);
+  Equilibrium eq;
+  eq.x = x;
+  const int u = model.nq();  // the first reduced velocity
+  if (problem.energy) {
+    // E(u) = a0 + a1 u + a2 u^2 at the other entries fixed: three evaluations, exact.
+    std::vector<double> probe = x;
+    probe[u] = 0.0;
+    const double a0 = model.Energy(probe.data());
+    probe[u] = 1.0;
+    const double ep = model.Energy(probe.data());
+    probe[u] = -1.0;
+    const double em = model.Energy(probe.data());
+    const double a1 = 0.5 * (ep - em), a2 = 0.5 * (ep + em) - a0;
+    const double disc = a1 * a1 - 4.0 * a2 * (a0 - *problem.energy);
+    if (!(a2 > 0.0) || disc < 0.0)
+      throw models::ParameterError("energy", "no u puts this state on the level E = " +
+                                                 models::FormatValue(*problem.energy));
+    eq.x[u] = (-a1 + std::sqrt(disc)) / (2.0 * a2);
+  }
+  Normalize(model, &eq.x);
+  Eigen::VectorXd f, grad;
+  Eigen::MatrixXd J;
+  if (!ReducedRates(model, eq.x, problem.tau, &f) || !ReducedJacobian(model, eq.x, problem.tau, &J)) {
+    eq.message = "the model is not defined at this state";
+    return eq;
+  }
+  eq.energy = ReducedEnergyGradient(model, eq.x, &grad);
+  eq.residual = f.lpNorm<Eigen::Infinity>();
+  eq.converged = true;
+  eq.restricted = problem.energy.has_value();
+  eq.spectrum = Classify(eq.restricted ? EliminateAlongLevel(J, grad, u - kPoseSize) : J, options.eigen_tolerance);
+  eq.motion = ClassifyMotion(model, eq.x, problem.tau, options.eigen_tolerance);
+  if (eq.residual > 1e3 * options.residual_tolerance)
+    eq.message = "not a fixed point (|f| = " + models::FormatValue(eq.residual) + "): the derivative of the vector field there";
+  return eq;
+}
+
 EquilibriumSet FindEquilibria(const models::Model& model, const std::vector<std::vector<double>>& seeds,
                               const EquilibriumProblem& problem, const EquilibriumOptions& options) {
   EquilibriumSet set;

@@ -1,5 +1,6 @@
 #include "sleigh/analysis/forced_response.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -13,6 +14,7 @@ constexpr double kTwoPi = 6.283185307179586476925286766559;
 
 QuadratureModel::QuadratureModel(const models::Model& inner) : inner_(inner), info_(inner.info()) {
   info_.v.push_back({"int_P", "J", false, "work of the input, int tau B^T q_dot dt"});
+  info_.v.push_back({"int_P_pos", "J", false, "positive work of the input, int max(P, 0) dt"});
   for (const auto& name : inner.StateNames())
     info_.v.push_back({"int_" + name, "", false, "time integral of " + name});
 }
@@ -21,13 +23,14 @@ bool QuadratureModel::Derivatives(const double* x, double tau, double* xdot, dou
   const int nx = inner_.nx();
   if (!inner_.Derivatives(x, tau, xdot, lambda)) return false;
   xdot[nx] = inner_.InputPower(x, tau);
-  for (int i = 0; i < nx; ++i) xdot[nx + 1 + i] = x[i];
+  xdot[nx + 1] = std::max(xdot[nx], 0.0);
+  for (int i = 0; i < nx; ++i) xdot[nx + kQuadratures + i] = x[i];
   return std::isfinite(xdot[nx]);
 }
 
 double QuadratureModel::EnergyGradient(const double* x, double* gradient) const {
   const int nx = inner_.nx();
-  for (int i = nx; i < 2 * nx + 1; ++i) gradient[i] = 0.0;
+  for (int i = nx; i < 2 * nx + kQuadratures; ++i) gradient[i] = 0.0;
   return inner_.EnergyGradient(x, gradient);
 }
 
@@ -37,7 +40,7 @@ std::vector<double> QuadratureModel::DefaultInitialState() const {
 
 std::vector<double> QuadratureModel::Augment(const std::vector<double>& x0) const {
   std::vector<double> x = x0;
-  x.resize(2 * inner_.nx() + 1, 0.0);
+  x.resize(2 * inner_.nx() + kQuadratures, 0.0);
   return x;
 }
 
@@ -55,30 +58,31 @@ EfficiencyMeter::EfficiencyMeter(const QuadratureModel& model, double t0, double
 
 bool EfficiencyMeter::Add(double t, const double* x_aug) {
   const int nx = model_.inner().nx();
-  const double* q = x_aug + nx;  // W, X_0 .. X_{nx-1}
+  const int nq = nx + QuadratureModel::kQuadratures;
+  const double* q = x_aug + nx;  // W, W+, X_0 .. X_{nx-1}
   if (!started_) {
     mass_ = TotalMass(model_.inner(), std::vector<double>(x_aug, x_aug + nx));
     started_ = true;
     // The first boundary at or after the first sample; a window that began earlier is skipped.
     next_ = static_cast<int>(std::ceil((t - t0_) / period_ - 1e-9));
     if (std::abs(t - (t0_ + next_ * period_)) <= 1e-9 * period_) {
-      q_boundary_.assign(q, q + nx + 1);
+      q_boundary_.assign(q, q + nq);
       ++next_;
     }
     t_prev_ = t;
-    q_prev_.assign(q, q + nx + 1);
+    q_prev_.assign(q, q + nq);
     return false;
   }
   bool closed = false;
   while (t >= t0_ + next_ * period_ - 1e-9 * period_) {
     const double tb = t0_ + next_ * period_;
     const double f = t > t_prev_ ? std::min(1.0, (tb - t_prev_) / (t - t_prev_)) : 1.0;
-    std::vector<double> at(nx + 1);
-    for (int i = 0; i <= nx; ++i) at[i] = q_prev_[i] + f * (q[i] - q_prev_[i]);
+    std::vector<double> at(nq);
+    for (int i = 0; i < nq; ++i) at[i] = q_prev_[i] + f * (q[i] - q_prev_[i]);
     if (!q_boundary_.empty()) {
       before_ = last_;
-      last_.resize(nx + 1);
-      for (int i = 0; i <= nx; ++i) last_[i] = at[i] - q_boundary_[i];
+      last_.resize(nq);
+      for (int i = 0; i < nq; ++i) last_[i] = at[i] - q_boundary_[i];
       ++completed_;
       closed = true;
     }
@@ -86,24 +90,28 @@ bool EfficiencyMeter::Add(double t, const double* x_aug) {
     ++next_;
   }
   t_prev_ = t;
-  q_prev_.assign(q, q + nx + 1);
+  q_prev_.assign(q, q + nq);
   return closed;
 }
 
-double EfficiencyMeter::InputEnergy() const { return completed_ >= 1 ? last_[0] : kNaN; }
+// Window integrals: [0] W, [1] W+, [2 + i] X_i (x, y, theta at i = 0, 1, 2).
+constexpr int kX = QuadratureModel::kQuadratures, kY = kX + 1, kTheta = kX + 2;
 
-double EfficiencyMeter::Mean(int i) const { return completed_ >= 1 ? last_[1 + i] / period_ : kNaN; }
+double EfficiencyMeter::InputEnergy() const { return completed_ >= 1 ? last_[0] : kNaN; }
+double EfficiencyMeter::PositiveInputEnergy() const { return completed_ >= 1 ? last_[1] : kNaN; }
+
+double EfficiencyMeter::Mean(int i) const { return completed_ >= 1 ? last_[kX + i] / period_ : kNaN; }
 
 double EfficiencyMeter::TurnRate() const {
   if (completed_ < 2) return kNaN;
-  return (last_[3] - before_[3]) / (period_ * period_);
+  return (last_[kTheta] - before_[kTheta]) / (period_ * period_);
 }
 
 double EfficiencyMeter::Speed() const {
   if (completed_ < 2) return kNaN;
   const double T = period_;
-  const double dx = (last_[1] - before_[1]) / T, dy = (last_[2] - before_[2]) / T;
-  const double th_last = last_[3] / T, th_before = before_[3] / T;
+  const double dx = (last_[kX] - before_[kX]) / T, dy = (last_[kY] - before_[kY]) / T;
+  const double th_last = last_[kTheta] / T, th_before = before_[kTheta] / T;
   const double half = 0.5 * (th_last - th_before);
   const double arc_over_chord = std::abs(half) < 1e-9 ? 1.0 : half / std::sin(half);
   const double v = std::hypot(dx, dy) * arc_over_chord / T;
@@ -113,6 +121,11 @@ double EfficiencyMeter::Speed() const {
 
 double EfficiencyMeter::Efficiency() const {
   const double v = Speed(), E = InputEnergy();
+  return std::isfinite(v) && std::isfinite(E) ? 0.5 * mass_ * v * v / E : kNaN;
+}
+
+double EfficiencyMeter::PositiveEfficiency() const {
+  const double v = Speed(), E = PositiveInputEnergy();
   return std::isfinite(v) && std::isfinite(E) ? 0.5 * mass_ * v * v / E : kNaN;
 }
 
@@ -152,7 +165,7 @@ ForcedResponse MeasureForcedResponse(const models::Model& model, const control::
   for (int k = 1; k <= N + 1; ++k) {
     if (!advance(t_reference + k * T)) return out;
     meter.Add(integrator.time(), integrator.state());
-    if (k == 1) start_integrals.assign(integrator.state() + nx, integrator.state() + 2 * nx + 1);
+    if (k == 1) start_integrals.assign(integrator.state() + nx, integrator.state() + 2 * nx + QuadratureModel::kQuadratures);
     if (k >= 2) speed += meter.Speed(), turn += meter.TurnRate();
   }
   const double* q_end = integrator.state() + nx;
@@ -160,8 +173,10 @@ ForcedResponse MeasureForcedResponse(const models::Model& model, const control::
   out.turn_rate = turn / N;
   out.input_energy = (q_end[0] - start_integrals[0]) / N;
   out.efficiency = 0.5 * out.mass * out.speed * out.speed / out.input_energy;
+  out.positive_input_energy = (q_end[1] - start_integrals[1]) / N;
+  out.positive_efficiency = 0.5 * out.mass * out.speed * out.speed / out.positive_input_energy;
   out.means.resize(nx);
-  for (int i = 0; i < nx; ++i) out.means[i] = (q_end[1 + i] - start_integrals[1 + i]) / (N * T);
+  for (int i = 0; i < nx; ++i) out.means[i] = (q_end[kX + i] - start_integrals[kX + i]) / (N * T);
   out.final_state.assign(integrator.state(), integrator.state() + nx);
   out.ok = true;
   return out;

@@ -52,6 +52,18 @@ Eigen::MatrixXd RestrictToLevel(const Eigen::MatrixXd& jacobian, const Eigen::Ve
   return P.transpose() * jacobian * P;
 }
 
+Eigen::MatrixXd EliminateAlongLevel(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& gradient, int k) {
+  const int n = static_cast<int>(gradient.size());
+  std::vector<int> keep;
+  for (int i = 0; i < n; ++i)
+    if (i != k) keep.push_back(i);
+  Eigen::MatrixXd J_R(n - 1, n - 1);
+  for (int r = 0; r < n - 1; ++r)
+    for (int c = 0; c < n - 1; ++c)
+      J_R(r, c) = jacobian(keep[r], keep[c]) - jacobian(keep[r], k) * gradient(keep[c]) / gradient(k);
+  return J_R;
+}
+
 Spectrum Classify(const Eigen::MatrixXd& jacobian, double tolerance) {
   Spectrum s;
   if (jacobian.rows() == 0) {

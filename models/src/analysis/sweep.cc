@@ -59,7 +59,7 @@ std::vector<double> PointValues(const SweepSpec& spec, std::size_t index) {
 std::vector<std::string> SweepColumns(const SweepSpec& spec) {
   std::vector<std::string> columns{"index"};
   for (const auto& axis : spec.axes) columns.push_back(axis.name);
-  for (const char* c : {"ok", "v_net", "E_in", "mu", "turn_rate"}) columns.push_back(c);
+  for (const char* c : {"ok", "v_net", "E_in", "mu", "E_pos", "mu_pos", "turn_rate"}) columns.push_back(c);
   for (const auto& name : spec.means) columns.push_back("mean_" + name);
   for (const auto& name : spec.finals) columns.push_back("final_" + name);
   return columns;
@@ -97,7 +97,7 @@ std::vector<double> EvaluatePoint(const SweepSpec& spec, std::size_t index) {
   const std::vector<double> values = PointValues(spec, index);
   std::vector<double> row{static_cast<double>(index)};
   row.insert(row.end(), values.begin(), values.end());
-  const std::size_t n_out = 5 + spec.means.size() + spec.finals.size();
+  const std::size_t n_out = 7 + spec.means.size() + spec.finals.size();
   ForcedResponse r;
   std::unique_ptr<models::Model> model;
   try {
@@ -112,7 +112,8 @@ std::vector<double> EvaluatePoint(const SweepSpec& spec, std::size_t index) {
     row.resize(row.size() + n_out - 1, kNaN);
     return row;
   }
-  row.insert(row.end(), {1.0, r.speed, r.input_energy, r.efficiency, r.turn_rate});
+  row.insert(row.end(), {1.0, r.speed, r.input_energy, r.efficiency, r.positive_input_energy,
+                         r.positive_efficiency, r.turn_rate});
   for (const auto& name : spec.means) row.push_back(r.means[model->IndexOf(name)]);
   for (const auto& name : spec.finals) row.push_back(r.final_state[model->IndexOf(name)]);
   return row;

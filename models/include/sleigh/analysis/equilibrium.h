@@ -67,6 +67,15 @@ struct EquilibriumSet {
 EquilibriumSet FindEquilibria(const models::Model& model, const std::vector<std::vector<double>>& seeds,
                               const EquilibriumProblem& problem, const EquilibriumOptions& options = {});
 
+// The spectrum at a given state, fixed point or not: a diagnostic for readings of the text that
+// evaluate D f_R somewhere else (Ch. 6, case 7 at the printed spring minimum). No Newton; the
+// residual reports |f_z| there and `message` says when it is not a fixed point. With an energy
+// level, u (the first reduced velocity) is set to the positive root of E(x) = E0 (E is quadratic
+// in u; no root throws ParameterError) and the spectrum is that of the chart eliminating u
+// (EliminateAlongLevel), the text's (6.6).
+Equilibrium LinearizeAt(const models::Model& model, const std::vector<double>& x,
+                        const EquilibriumProblem& problem, const EquilibriumOptions& options = {});
+
 // The spectrum and motion at a known fixed point (used by SolveEquilibrium and continuation).
 void Characterize(const models::Model& model, const EquilibriumProblem& problem,
                   const EquilibriumOptions& options, Equilibrium* eq);

@@ -4,6 +4,7 @@
 // Quadratures. QuadratureModel wraps a model and appends, as extra states integrated by CVODE
 // with the same error control,
 //   W   = int P dt,  P = tau B(q)^T q_dot (Model::InputPower): the work done by the input [J];
+//   W+  = int max(P, 0) dt: the positive work, what a drive that cannot take energy back draws;
 //   X_i = int x_i dt for every state entry i = 0 .. nx-1,
 // so that every per-period value is a difference of quadratures at the period boundaries: no
 // sampling error (EfficiencyMeter interpolates linearly only when a boundary falls between two
@@ -18,8 +19,9 @@
 // Efficiency (Sec. 7.2):  mu = 1/2 m v_net^2 / E_in,
 //   v_net the speed above (the text's "average velocity of the sleigh in the (x, y) plane"),
 //   E_in  the input energy per period: the net work W over one period. On a limit cycle it
-//         equals the energy dissipated per period. (The text does not say net or positive
-//         work; with a rotor that can recover energy, net work is the energy drawn.)
+//         equals the energy dissipated per period. The text does not say net or positive work,
+//         nor per period or per unit time: E_pos (the positive work W+ per period) and mu_pos
+//         = 1/2 m v_net^2 / E_pos are reported beside, and E_in / T is the mean input power.
 //   m     the total mass: 2 T(x) at unit u and zero other velocities (every catalogue model
 //         then translates rigidly), i.e. m = 1 in Ch. 7's nondimensional units.
 #pragma once
@@ -33,7 +35,8 @@
 
 namespace sleigh::analysis {
 
-// A model with the quadratures above appended to its state: x_aug = [x (nx); W; X_0..X_{nx-1}].
+// A model with the quadratures above appended to its state:
+// x_aug = [x (nx); W; W+; X_0..X_{nx-1}].
 class QuadratureModel final : public models::Model {
  public:
   explicit QuadratureModel(const models::Model& inner);
@@ -52,8 +55,10 @@ class QuadratureModel final : public models::Model {
   std::vector<double> DefaultInitialState() const override;
 
   const models::Model& inner() const { return inner_; }
-  int work_index() const { return inner_.nx(); }             // W
-  int integral_index(int i) const { return inner_.nx() + 1 + i; }  // X_i
+  int work_index() const { return inner_.nx(); }                   // W
+  int positive_work_index() const { return inner_.nx() + 1; }      // W+
+  int integral_index(int i) const { return inner_.nx() + 2 + i; }  // X_i
+  static constexpr int kQuadratures = 2;                           // W, W+ before the X_i
   // [x0; 0 ...]: the quadratures start at zero.
   std::vector<double> Augment(const std::vector<double>& x0) const;
 
@@ -77,9 +82,11 @@ class EfficiencyMeter {
   double period() const { return period_; }
   // Of the last completed window (NaN before one completes; speed before two).
   double InputEnergy() const;  // [J] work of the input over the window
+  double PositiveInputEnergy() const;  // [J] positive work over the window
   double Speed() const;        // [m/s] signed v between the last two windows
   double TurnRate() const;     // [rad/s] mean heading change per second between them
   double Efficiency() const;   // mu = 1/2 m v^2 / E_in
+  double PositiveEfficiency() const;  // 1/2 m v^2 / E_pos
   // Mean of state entry i over the last window.
   double Mean(int i) const;
 
@@ -91,7 +98,7 @@ class EfficiencyMeter {
   double t_prev_ = 0.0;
   std::vector<double> q_prev_;        // quadratures at the previous sample
   std::vector<double> q_boundary_;    // at the last boundary crossed
-  std::vector<double> last_, before_; // window integrals (W, X_i) of the last two windows
+  std::vector<double> last_, before_; // window integrals (W, W+, X_i) of the last two windows
 };
 
 struct ForcedResponseOptions {
@@ -109,6 +116,8 @@ struct ForcedResponse {
   double speed = 0.0;         // v_net, averaged over the N window pairs (signed)
   double input_energy = 0.0;  // E_in, averaged over the N windows
   double efficiency = 0.0;    // mu from the averages
+  double positive_input_energy = 0.0;  // E_pos, averaged over the N windows
+  double positive_efficiency = 0.0;    // 1/2 m v_net^2 / E_pos
   double turn_rate = 0.0;     // [rad/s] mean over the N windows
   std::vector<double> means;  // every state entry's mean over [t_s, t_s + N T] (nx)
   std::vector<double> final_state;  // x at t_s + N T (nx)

@@ -49,6 +49,12 @@ double ReducedEnergyGradient(const models::Model& model, const std::vector<doubl
 
 // P^T J P with P an orthonormal basis of the complement of `normal` (see the header comment).
 Eigen::MatrixXd RestrictToLevel(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& normal);
+// The Jacobian of the flow on the level in the chart that eliminates coordinate k through the
+// energy (the text's D f_R of (6.6) eliminates u): with y the other coordinates and
+// dz_k/dy = -grad_y E / dE/dz_k,  J_R = J_yy + J_yk (dz_k/dy)^T. At a fixed point it is similar
+// to RestrictToLevel's; off fixed points (where the text's chart is all there is) it is the
+// derivative of the chart's vector field, not a linearization about anything.
+Eigen::MatrixXd EliminateAlongLevel(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& gradient, int k);
 
 struct Spectrum {
   std::vector<std::complex<double>> eigenvalues;  // sorted by descending real part

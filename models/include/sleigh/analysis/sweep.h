@@ -10,7 +10,8 @@
 //   init.NAME             an entry of the initial state (a name of the model's state)
 // Points are numbered 0 .. count-1 in row-major order of the axes (the last axis varies
 // fastest). Each point's row: index, the axis values, ok (1, or 0 when the point failed: an
-// invalid parameter there or an integration fault), v_net, E_in, mu, turn_rate, then mean_NAME
+// invalid parameter there or an integration fault), v_net, E_in, mu, E_pos, mu_pos, turn_rate
+// (forced_response.h), then mean_NAME
 // and final_NAME for every requested state name. A failed point has NaN measurements.
 #pragma once
 
