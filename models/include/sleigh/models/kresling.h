@@ -53,9 +53,15 @@
 //   from alpha_c: u_bar = 6.008e-3, omega1_bar = 9.030e-3   text 4.15e-3, 7.94e-3 (+45 %, +14 %)
 // and omega2_bar = 0. The qualitative claims hold: u_bar, omega1_bar > 0 (circles), both larger
 // in the extended well, the circle u_bar / omega1_bar larger there (1.28 vs 0.67), a brief
-// backward transient. The transient is much slower than the text's: from alpha_c u_bar stays
-// < 0 for ~900 s and settles after ~6000 s, while Fig. 8.13 has settled on its circle by 300 s.
-// Unresolved (the appendix is missing); not tuned. Readings we tried and rejected: P at the plate
+// backward transient. The transient is slow: from alpha_c u_bar stays < 0 for ~900 s and the
+// limit cycle settles after ~6000 s. The text's pairs are one-period means on this transient:
+// `sleigh-analyze sweep` over the start of the measured period (client/analyze/figures/ch8.py,
+// gallery/ch8.md) matches both components at one time, from alpha_e over [1379.5, 1385.8] s
+// (1.7521e-2, 1.4681e-2; 0.13 %) and from alpha_c over [1872.0, 1878.3] s (4.1574e-3, 7.9265e-3;
+// 0.18 %), as an independent derivation of Ch. 8 had suggested. So the model reproduces the
+// text's numbers on its transient and predicts the settled means above; not tuned. (Fig. 8.13
+// shows 300 s per well; the text does not say when its means were taken.) Other readings we
+// tried and rejected: P at the plate
 // (a absent, the printed (8.16)) or (x, y) = P with the plate at P + a X_b and the face at
 // P + l Y_b: the face then moves along the line through P and the sleigh does not move at all;
 // adding the double-counted m_k l^2 (approximated through I3) moves alpha_c further away
