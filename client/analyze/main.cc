@@ -25,6 +25,7 @@ commands:
       --max-steps N           CVODE steps allowed per output interval (default 100000)
       --engine                evaluate with the generic engine instead of the closed form
       --bdf                   BDF instead of Adams
+      --efficiency            per-period columns v_net, E_in, mu, E_pos, mu_pos (Ch. 7; a periodic --torque)
       --format csv|jsonl|table  (default csv)
 
   hb MODEL [options]          harmonic balance (viscous) or shooting (other forced models), JSON
@@ -38,7 +39,8 @@ commands:
       GOAL: none | periodic:A=2,Omega=1 | speed:v=0.2[,heading=1.57][,law=integral]
             | path:line:X0,Y0,DIR[,v=0.2,L=2] | path:circle:CX,CY,R[,v=0.2,L=1.5]
             | path:waypoints:X1,Y1;X2,Y2;...[,end=stop|hold] | well:to=0|1[,Kp,Kd,e,e_rate,A=100,Omega]
-      --param, --init, --t-end T (200), --dt DT (0.1), --update U (0.01), --format csv|jsonl|table
+      --param, --init, --t-end T (200), --dt DT (0.1), --update U (0.01), --format csv|jsonl|table,
+      --efficiency (the per-period columns of simulate --efficiency, for the plan's Omega)
   fit --A A --Omega W --harmonics u_c=..,A_u=..,B_u=..,A_w=..,B_w=.. [--wave sin|cos]
                               surrogate sleigh (m b, m, c, alpha) by non-negative least squares (3.13)
 
