@@ -56,6 +56,7 @@ sleigh_add_test(models_test
     models/compliant_test.cc
     models/kresling_test.cc
     models/engine_vs_closed_form_test.cc
+    models/planar_body_test.cc
     models/validation_test.cc
     unit/integrator_test.cc
   LIBS sleigh::models
@@ -70,6 +71,8 @@ sleigh_add_test(control_test
     control/shooting_test.cc
     control/well_switch_test.cc
     control/goal_grammar_test.cc
+    control/restart_test.cc
+    control/control_facts_test.cc
   LIBS sleigh::models
   LABELS control)
 
@@ -99,6 +102,7 @@ set_tests_properties(cli.sleighd PROPERTIES LABELS cli TIMEOUT 60)
 sleigh_add_test(server_core_test
   SOURCES server/world_test.cc server/world_servers_test.cc server/scheduler_test.cc server/server_loop_test.cc
           server/config_json_test.cc server/barrier_test.cc server/lockstep_test.cc
+          server/foreign_ids_test.cc server/plan_queue_test.cc
   LIBS sleigh::server_core sleigh_server_json
   LABELS server)
 target_include_directories(server_core_test PRIVATE server)
@@ -136,9 +140,17 @@ sleigh_add_dds_test(dds_transport_test
   LABELS dds)
 
 sleigh_add_dds_test(client_test
-  SOURCES client/client_test.cc client/placement_test.cc
+  SOURCES client/client_test.cc
   LIBS sleigh::client sleigh_server_dds
   LABELS dds)
+
+# The client library's rules of several servers (placement, routing), pure: no DDS. The routing
+# header is private to the library.
+sleigh_add_test(client_rules_test
+  SOURCES client/placement_test.cc client/routing_test.cc
+  LIBS sleigh::client
+  LABELS unit)
+target_include_directories(client_rules_test PRIVATE ${PROJECT_SOURCE_DIR}/client/lib)
 
 # End to end: sleighd, sleighctl and the example controller as separate processes on real DDS
 # over loopback. One binary, one ctest test (and DDS domain) per suite, each bounded in time.

@@ -40,7 +40,7 @@ class ManualPlanner : public Planner {
     ASSERT_FALSE(jobs.empty());
     auto [ticket, request] = std::move(jobs.front());
     jobs.pop_front();
-    world.Handle({PlanDone{std::make_shared<PlanOutcome>(RunPlan(ticket, request))}, std::nullopt}, wall_now);
+    world.Handle(PlanDone{std::make_shared<PlanOutcome>(RunPlan(ticket, request))}, std::nullopt, wall_now);
   }
   std::deque<std::pair<uint64_t, PlanRequest>> jobs;
 };
@@ -50,10 +50,10 @@ class WorldTest : public ::testing::Test {
   WorldTest() : world_(config_, transport_) {}
 
   // Handles a command as a request without expecting a reply yet; returns its seq.
-  uint64_t Send(Command command) {
+  uint64_t Send(FleetCommand command) {
     RequestOrigin origin;
     origin.seq = ++seq_;
-    world_.Handle({std::move(command), origin}, wall_);
+    world_.Handle(std::move(command), origin, wall_);
     return seq_;
   }
   // The reply to request `seq`, if there is one.
@@ -64,10 +64,10 @@ class WorldTest : public ::testing::Test {
   }
 
   // Handles a command as a request and returns the reply.
-  protocol::Reply Request(Command command) {
+  protocol::Reply Request(FleetCommand command) {
     RequestOrigin origin;
     origin.seq = ++seq_;
-    world_.Handle({std::move(command), origin}, wall_);
+    world_.Handle(std::move(command), origin, wall_);
     EXPECT_FALSE(transport_.replies.empty());
     EXPECT_EQ(transport_.replies.back().origin.seq, seq_);
     return transport_.replies.back().data;
@@ -163,8 +163,8 @@ TEST_F(WorldTest, BadSpawnsGetTypedErrorsAndChangeNothing) {
 TEST_F(WorldTest, CapacityIsEnforced) {
   config_.capacity = 1;
   World small(config_, transport_);
-  small.Handle({SpawnCommand{Spec("a", "viscous")}, RequestOrigin{}}, 0.0);
-  small.Handle({SpawnCommand{Spec("b", "viscous")}, RequestOrigin{}}, 0.0);
+  small.Handle(SpawnCommand{Spec("a", "viscous")}, RequestOrigin{}, 0.0);
+  small.Handle(SpawnCommand{Spec("b", "viscous")}, RequestOrigin{}, 0.0);
   EXPECT_EQ(transport_.replies.back().data.code, ErrorCode::kCapacity);
   EXPECT_EQ(small.fleet().size(), 1u);
 }
@@ -319,7 +319,7 @@ TEST_F(WorldTest, AFaultStopsOnlyThatInstance) {
 
   FakeTransport alone_transport;
   World alone(config_, alone_transport);
-  alone.Handle({SpawnCommand{good}, std::nullopt}, 0.0);
+  alone.Handle(SpawnCommand{good}, std::nullopt, 0.0);
   for (int i = 0; i < 50; ++i) alone.Tick(kDt, 0.0);
   const Instance* ref = alone.fleet().Find("good");
   for (int i = 0; i < ref->model().nx(); ++i) EXPECT_EQ(StateOf("good")[i], ref->state()[i]) << i;
@@ -352,11 +352,11 @@ TEST_F(WorldTest, CommandTimeoutZeroesTheTorqueOnceWithAnEvent) {
 TEST_F(WorldTest, LosingTheTorqueWriterZeroesTopicTorqueOnly) {
   ASSERT_TRUE(Request(SpawnCommand{Spec("topic", "viscous")}).ok());
   ASSERT_TRUE(Request(SpawnCommand{Spec("request", "viscous")}).ok());
-  world_.Handle({TorqueCommand{"topic", 1.0, TorqueSource::kTopic}, std::nullopt}, wall_);
-  world_.Handle({TorqueCommand{"request", 1.0, TorqueSource::kRequest}, std::nullopt}, wall_);
-  world_.Handle({TorqueWriterLost{"topic"}, std::nullopt}, wall_);
-  world_.Handle({TorqueWriterLost{"request"}, std::nullopt}, wall_);
-  world_.Handle({TorqueWriterLost{"topic"}, std::nullopt}, wall_);  // once is enough
+  world_.Handle(TorqueCommand{"topic", 1.0, TorqueSource::kTopic}, std::nullopt, wall_);
+  world_.Handle(TorqueCommand{"request", 1.0, TorqueSource::kRequest}, std::nullopt, wall_);
+  world_.Handle(TorqueWriterLost{"topic"}, std::nullopt, wall_);
+  world_.Handle(TorqueWriterLost{"request"}, std::nullopt, wall_);
+  world_.Handle(TorqueWriterLost{"topic"}, std::nullopt, wall_);  // once is enough
   EXPECT_EQ(Get("topic").held_torque(), 0.0);
   EXPECT_EQ(Get("request").held_torque(), 1.0);
   const auto lost = transport_.EventsOf(EventKind::kTorqueWriterLost);
@@ -438,7 +438,7 @@ TEST_F(WorldTest, StatesArePublishedEveryDecimationTicks) {
   config_.state_decimation = 5;
   FakeTransport t;
   World w(config_, t);
-  w.Handle({SpawnCommand{Spec("a", "viscous")}, std::nullopt}, 0.0);
+  w.Handle(SpawnCommand{Spec("a", "viscous")}, std::nullopt, 0.0);
   for (int i = 0; i < 20; ++i) w.Tick(kDt, 0.0);
   const auto states = t.StatesOf("a");
   ASSERT_EQ(states.size(), 5u);  // spawn + ticks 5, 10, 15, 20
@@ -489,6 +489,33 @@ TEST_F(WorldTest, APlannedGoalAppliesWhenItsPlanIsBackAndLaterCommandsWait) {
   ASSERT_EQ(transport_.EventsOf(EventKind::kGoalSet).size(), 1u);
   ASSERT_EQ(transport_.EventsOf(EventKind::kGoalCancelled).size(), 1u);
   EXPECT_LT(transport_.EventsOf(EventKind::kGoalSet)[0].seq, transport_.EventsOf(EventKind::kGoalCancelled)[0].seq);
+}
+
+// At most PlanQueue::kMaxWaiting commands wait behind one plan: the next is refused with
+// BAD_REQUEST (and an event) and changes nothing; those that waited apply in their order.
+TEST_F(WorldTest, AFloodBehindAPlanIsRefusedBeyondTheBound) {
+  ManualPlanner planner;
+  world_.SetPlanner(&planner);
+  ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).ok());
+  const uint64_t goal = Send(GoalCommand{"a", control::PeriodicGoal{{2.0, 1.0}}});
+  for (size_t k = 1; k <= PlanQueue::kMaxWaiting; ++k)  // a streamed torque per sample: 0.001, ..., 1.024 N m
+    world_.Handle(TorqueCommand{"a", 0.001 * static_cast<double>(k), TorqueSource::kTopic}, std::nullopt, wall_);
+  EXPECT_EQ(world_.plans().waiting("a"), PlanQueue::kMaxWaiting);
+  EXPECT_TRUE(transport_.EventsOf(EventKind::kCommandRejected).empty());
+  const protocol::Reply refused = Request(TorqueCommand{"a", 5.0, TorqueSource::kRequest});
+  EXPECT_EQ(refused.code, ErrorCode::kBadRequest);
+  EXPECT_NE(refused.message.find("1024 commands waiting behind its plan"), std::string::npos) << refused.message;
+  ASSERT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 1u);
+  EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected)[0].id, "a");
+  EXPECT_EQ(world_.plans().waiting("a"), PlanQueue::kMaxWaiting);
+
+  planner.FinishOne(world_, wall_);
+  ASSERT_TRUE(ReplyTo(goal));
+  EXPECT_TRUE(ReplyTo(goal)->ok());
+  EXPECT_EQ(world_.plans().waiting("a"), 0u);
+  EXPECT_EQ(Get("a").mode(), ControlMode::kExternal);
+  EXPECT_EQ(Get("a").held_torque(), 0.001 * static_cast<double>(PlanQueue::kMaxWaiting));  // the last one, not 5
+  EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 1u);
 }
 
 // A spawn with a goal enters the fleet when its plan is back; its id is reserved meanwhile (a
@@ -609,7 +636,7 @@ bool ValidUtf8(const std::string& s) {
 TEST_F(WorldTest, LongEventTextsAreCutOnACharacterBoundary) {
   std::string message(238, 'a');
   for (int i = 0; i < 20; ++i) message += "\xc3\xa9";  // U+00E9
-  world_.Handle({InvalidCommand{ErrorCode::kBadRequest, message}, std::nullopt}, wall_);
+  world_.Handle(InvalidCommand{ErrorCode::kBadRequest, message}, std::nullopt, wall_);
   const auto rejected = transport_.EventsOf(EventKind::kCommandRejected);
   ASSERT_EQ(rejected.size(), 1u);
   const std::string& text = rejected[0].text;
