@@ -16,5 +16,8 @@ std::string FitCommand(cli::ArgScanner& args);
 std::string PoincareCommand(cli::ArgScanner& args);
 std::string LyapunovCommand(cli::ArgScanner& args);
 std::string PsdCommand(cli::ArgScanner& args);
+std::string EquilibriaCommand(cli::ArgScanner& args);
+std::string ContinueCommand(cli::ArgScanner& args);
+std::string SweepCommand(cli::ArgScanner& args);
 
 }  // namespace sleigh::analyze

@@ -25,6 +25,7 @@ commands:
       --max-steps N           CVODE steps allowed per output interval (default 100000)
       --engine                evaluate with the generic engine instead of the closed form
       --bdf                   BDF instead of Adams
+      --efficiency            per-period columns v_net, E_in, mu, E_pos, mu_pos (Ch. 7; a periodic --torque)
       --format csv|jsonl|table  (default csv)
 
   hb MODEL [options]          harmonic balance (viscous) or shooting (other forced models), JSON
@@ -38,7 +39,8 @@ commands:
       GOAL: none | periodic:A=2,Omega=1 | speed:v=0.2[,heading=1.57][,law=integral]
             | path:line:X0,Y0,DIR[,v=0.2,L=2] | path:circle:CX,CY,R[,v=0.2,L=1.5]
             | path:waypoints:X1,Y1;X2,Y2;...[,end=stop|hold] | well:to=0|1[,Kp,Kd,e,e_rate,A=100,Omega]
-      --param, --init, --t-end T (200), --dt DT (0.1), --update U (0.01), --format csv|jsonl|table
+      --param, --init, --t-end T (200), --dt DT (0.1), --update U (0.01), --format csv|jsonl|table,
+      --efficiency (the per-period columns of simulate --efficiency, for the plan's Omega)
   fit --A A --Omega W --harmonics u_c=..,A_u=..,B_u=..,A_w=..,B_w=.. [--wave sin|cos]
                               surrogate sleigh (m b, m, c, alpha) by non-negative least squares (3.13)
 
@@ -58,6 +60,30 @@ commands:
       --csv FILE|-            the CSV (default stdin), e.g. from 'simulate'; '#' lines skipped
       --t-column t --from T --to T   the time column and the range used
       --segment N (4096) --overlap O (0.5)   Hann segments; rows f, psd, then a '#' summary
+  equilibria MODEL [options]  fixed points of the reduced dynamics (rest, lines, circles), KINSOL from
+                              seeds, AutoDiff Jacobian, eigenvalues and stability; JSON (or --format csv)
+      --seed k=v[,k=v]        one seed (repeatable; unnamed entries are 0)
+      --grid NAME=A:B:N       a seed grid over a state entry (repeatable; crossed with every --seed)
+      --energy E              on the energy level E (energy-conserving models; eigenvalues restricted to it)
+      --tau T                 under the constant torque T
+      --linearize             no Newton: the spectrum at each seed as given (with --energy, u from the
+                              energy and the text's chart eliminating u; a diagnostic off fixed points)
+      --param k=v, --engine, --format json|csv
+  continue MODEL --vary P --from A --to B --seed k=v,.. [options]
+                              an equilibrium followed in P (E, tau or a model parameter) by pseudo-arclength
+                              (--natural: natural parameter); folds, Hopf points, branch points and
+                              node-focus changes located by bisection to --locate-tol (1e-6) in P
+      --energy E, --tau T, --param k=v, --step S (0.01), --max-step S, --max-points N (5000),
+      --engine, --format json|csv
+  sweep MODEL --axis NAME=A:B:N|V1,V2,.. [options]
+                              a grid of independent forced simulations on every core; per point v_net,
+                              E_in (input energy per period), mu (efficiency, Ch. 7), turn_rate; CSV
+      NAME: A | Omega | tau0 | phi | settle | param.NAME | init.NAME (repeatable --axis)
+      --torque periodic:..    the forcing the axes modify (default A=0, Omega=1, sin)
+      --param, --init, --settle S (0), --settle-periods N (40), --measure-periods N (1)
+      --mean NAMES --final NAMES  window means / final values of states
+      --out FILE              rows as they finish, resumable (rerun the same command), sorted at the end
+      --threads N (all cores), --progress S (2; 0 off), --rtol, --atol, --max-steps, --engine, --bdf
 
 exit status: 0 success, 2 bad arguments, 1 computation failed; errors are one line on stderr.
 )";
@@ -82,6 +108,9 @@ int main(int argc, char** argv) {
     else if (command == "poincare") out = analyze::PoincareCommand(args);
     else if (command == "lyapunov") out = analyze::LyapunovCommand(args);
     else if (command == "psd") out = analyze::PsdCommand(args);
+    else if (command == "equilibria") out = analyze::EquilibriaCommand(args);
+    else if (command == "continue") out = analyze::ContinueCommand(args);
+    else if (command == "sweep") out = analyze::SweepCommand(args);
     else throw cli::UsageError("unknown command '" + command + "' (try --help)");
     std::fwrite(out.data(), 1, out.size(), stdout);
     return 0;
