@@ -24,8 +24,18 @@ add_executable(sleigh-analyze
   analyze/track_command.cc
   analyze/trajectory.cc
   analyze/export_command.cc
+  analyze/model_setup.cc
+  analyze/poincare_command.cc
+  analyze/lyapunov_command.cc
+  analyze/psd_command.cc
+  analyze/analysis_json.cc
+  analyze/equilibria_command.cc
+  analyze/continue_command.cc
+  analyze/sweep_command.cc
+  analyze/sweep_runner.cc
 )
-target_link_libraries(sleigh-analyze PRIVATE sleigh::cli nlohmann_json::nlohmann_json sleigh::warnings)
+target_link_libraries(sleigh-analyze PRIVATE sleigh::cli nlohmann_json::nlohmann_json Threads::Threads
+                      sleigh::warnings)
 # export reads sleigh-record's MCAP files (client/record/): their CDR decoded by Cyclone's
 # serializer, without DDS entities.
 target_link_libraries(sleigh-analyze PRIVATE sleigh::recording)

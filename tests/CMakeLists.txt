@@ -76,10 +76,34 @@ sleigh_add_test(control_test
   LIBS sleigh::models
   LABELS control)
 
+# The analyses against cases with known answers (equilibria, continuation, efficiency, sweeps).
+sleigh_add_test(analysis_test
+  SOURCES
+    analysis/jacobian_test.cc
+    analysis/equilibrium_test.cc
+    analysis/continuation_test.cc
+    analysis/forced_response_test.cc
+  LIBS sleigh::models
+  LABELS analysis)
+
+# The Ch. 5 analyses (Poincare maps, Lyapunov spectra, Welch PSD) and the closed-form Jacobian
+# they use, each against a case with a known answer.
+sleigh_add_test(analysis_chaos_test
+  SOURCES
+    analysis/closed_form_jacobian_test.cc
+    analysis/poincare_test.cc
+    analysis/lyapunov_test.cc
+    analysis/psd_test.cc
+  LIBS sleigh::models
+  LABELS analysis)
+
 # The CLI as a user runs it (exit codes, one-line errors, nothing printed half).
 add_test(NAME cli.analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_test.sh
          $<TARGET_FILE:sleigh-analyze>)
 set_tests_properties(cli.analyze PROPERTIES LABELS cli)
+add_test(NAME cli.analyze_sweep_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_sweep_resume_test.sh
+         $<TARGET_FILE:sleigh-analyze>)
+set_tests_properties(cli.analyze_sweep_resume PROPERTIES LABELS "cli;analysis" TIMEOUT 180)
 add_test(NAME cli.sleighctl COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sleighctl_cli_test.sh
          $<TARGET_FILE:sleighctl> $<TARGET_FILE:sleigh-analyze>)
 set_tests_properties(cli.sleighctl PROPERTIES LABELS cli TIMEOUT 60)

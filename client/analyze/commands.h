@@ -14,5 +14,11 @@ std::string HbCommand(cli::ArgScanner& args);
 std::string TrackCommand(cli::ArgScanner& args);
 std::string FitCommand(cli::ArgScanner& args);
 std::string ExportCommand(cli::ArgScanner& args);  // export_command.cc: a sleigh-record recording's states
+std::string PoincareCommand(cli::ArgScanner& args);
+std::string LyapunovCommand(cli::ArgScanner& args);
+std::string PsdCommand(cli::ArgScanner& args);
+std::string EquilibriaCommand(cli::ArgScanner& args);
+std::string ContinueCommand(cli::ArgScanner& args);
+std::string SweepCommand(cli::ArgScanner& args);
 
 }  // namespace sleigh::analyze

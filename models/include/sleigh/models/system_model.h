@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "sleigh/models/closed_form_jacobian.h"
 #include "sleigh/models/engine.h"
 #include "sleigh/models/model.h"
 
@@ -84,6 +85,39 @@ class SystemModel final : public Model {
     const Eigen::Map<const Vec<double, kNv>> v(x + kNq);
     const Vec<double, kNq> q_dot = System::template KinematicMap<double>(params_, q) * v;
     return tau * System::InputMap(params_, Vec<double, kNq>(q)).dot(q_dot);
+  }
+
+  // The closed form's own Jacobian where the System templates its reduced equations and that
+  // path is chosen (closed_form_jacobian.h), the engine's otherwise.
+  bool StateJacobian(const double* x, double tau, double* dfdx, double* dfdtau) const override {
+    using E = Engine<System>;
+    typename E::JacobianMatrix J;
+    Vec<double, kNq + kNv> J_tau;
+    const Vec<double, kNq> q = Eigen::Map<const Vec<double, kNq>>(x);
+    const Vec<double, kNv> v = Eigen::Map<const Vec<double, kNv>>(x + kNq);
+    bool closed = false;
+    if constexpr (HasReducedTerms<System>::value) {
+      closed = path_ == EvalPath::kClosedForm;
+      if (closed) ClosedFormJacobian<System>(params_, q, v, tau, &J, &J_tau);
+    }
+    if (!closed) E::Jacobian(params_, q, v, tau, &J, &J_tau);
+    Eigen::Map<typename E::JacobianMatrix> dfdx_out(dfdx);
+    dfdx_out = J;
+    if (dfdtau != nullptr) {
+      Eigen::Map<Vec<double, kNq + kNv>> dfdtau_out(dfdtau);
+      dfdtau_out = J_tau;
+    }
+    return J.allFinite() && J_tau.allFinite();
+  }
+
+  double EnergyGradient(const double* x, double* gradient) const override {
+    Vec<double, kNq + kNv> g;
+    const double E = Engine<System>::EnergyGradient(
+        params_, Vec<double, kNq>(Eigen::Map<const Vec<double, kNq>>(x)),
+        Vec<double, kNv>(Eigen::Map<const Vec<double, kNv>>(x + kNq)), &g);
+    Eigen::Map<Vec<double, kNq + kNv>> gradient_out(gradient);
+    gradient_out = g;
+    return E;
   }
 
   std::vector<double> DefaultInitialState() const override {
