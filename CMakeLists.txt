@@ -21,6 +21,18 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(SLEIGH_WERROR "Treat compiler warnings as errors" OFF)
 option(SLEIGH_BUILD_TESTS "Build the test suite" ON)
+# The libFuzzer targets of tests/fuzz (clang only, a build directory of its own: tests/fuzz/run.sh).
+# Everything is then built with AddressSanitizer, UndefinedBehaviorSanitizer (any report aborts)
+# and libFuzzer's coverage instrumentation; the main gcc build is unaffected.
+option(SLEIGH_FUZZ "Build the fuzz targets with sanitizers (clang)" OFF)
+if(SLEIGH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SLEIGH_FUZZ needs clang (CXX=clang++ CC=clang), got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_library(sleigh_warnings INTERFACE)
 target_compile_options(sleigh_warnings INTERFACE -Wall -Wextra $<$<BOOL:${SLEIGH_WERROR}>:-Werror>)
 add_library(sleigh::warnings ALIAS sleigh_warnings)
@@ -36,6 +48,10 @@ add_subdirectory(models)
 add_subdirectory(idl)
 add_subdirectory(client)
 add_subdirectory(server)
+
+if(SLEIGH_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(SLEIGH_BUILD_TESTS)
   find_package(GTest REQUIRED)
