@@ -123,6 +123,8 @@ ServerConfig ParseConfig(const std::string& text, const std::string& base_dir) {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw ConfigError(std::string("not valid JSON: ") + e.what());
+  } catch (const json::out_of_range& e) {  // a number beyond a double, e.g. 1e400 (found by tests/fuzz)
+    throw ConfigError(std::string("not valid JSON: ") + e.what());
   }
   RequireObject(j, "", {"name", "rate_hz", "rtf", "as_fast_as_possible", "time_mode", "lockstep_timeout", "paused",
                         "state_decimation", "status_decimation", "capacity", "defaults", "dds", "fleet"});

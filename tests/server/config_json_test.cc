@@ -96,5 +96,14 @@ TEST(ConfigJson, IntegersOutOfRangeNameTheField) {
   EXPECT_EQ(ErrorOf(R"({"state_decimation": 0})"), "state_decimation: must be >= 1");
 }
 
+// A number beyond a double is refused at parse time; it used to escape as nlohmann's out_of_range
+// (sleighd exited 1 with "json.exception.out_of_range.406"). tests/fuzz/corpus/config_json/
+// crash-number-overflow is the fuzzer's input.
+TEST(ConfigJson, NumberOverflowIsAConfigError) {
+  EXPECT_EQ(ErrorOf(R"({"rate_hz": 1e400})").rfind("not valid JSON: ", 0), 0u);
+  EXPECT_NE(ErrorOf(R"({"rate_hz": 1e400})").find("1e400"), std::string::npos);
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "params": {"c": -1e311}}]})").rfind("not valid JSON: ", 0), 0u);
+}
+
 }  // namespace
 }  // namespace sleigh::server
