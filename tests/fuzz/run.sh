@@ -29,9 +29,12 @@ CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithD
   -DSLEIGH_FUZZ=ON -DSLEIGH_BUILD_TESTS=OFF >/dev/null
 cmake --build "$build" -j "$jobs" --target "${targets[@]/#/fuzz_}"
 
-# A plan may take a second (a shooting plan) and more under ASan; one that takes longer than
+# A shooting plan takes 0.2-0.9 s, 10-50 times that under ASan on a loaded 2-core machine (a
+# config with a two_link speed goal plans once in CheckFleet: 51 s measured); a plan slower than
 # this holds up every other client's plan and is a finding. The rest answer in microseconds.
-declare -A timeout=([plan]=60)
+# The other decoders answer in microseconds; their 60 s is for this machine, where a loaded
+# moment once stalled a 5 ms goal_grammar input past 10 s (a false timeout).
+declare -A timeout=([plan]=120 [config_json]=120)
 failed=0
 for t in "${targets[@]}"; do
   work="$build/fuzz/corpus/$t"
@@ -39,21 +42,24 @@ for t in "${targets[@]}"; do
   mkdir -p "$work" "$findings"
   log="$build/fuzz/$t.log"
   status=ok
+  start=$(date +%s)
   # -rss_limit_mb: a decoder that allocates without bound is a finding too.
-  if ! "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout="${timeout[$t]:-10}" -rss_limit_mb=2048 \
+  if ! "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout="${timeout[$t]:-60}" -rss_limit_mb=2048 \
       -max_len=4096 -print_final_stats=1 -artifact_prefix="$findings/" "$work" "tests/fuzz/corpus/$t" \
       >"$log" 2>&1; then
     status=FINDING
     failed=1
   fi
-  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  last=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
+  elapsed=$(($(date +%s) - start))
+  # (-a: a log quotes the inputs, so it may not be text)
+  execs=$(grep -a '^stat::number_of_executed_units:' "$log" | tail -1 | tr -dc 0-9)
+  last=$(grep -a -E '^#[0-9]+' "$log" | tail -1 || true)
   cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")
   ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")
   corp=$(sed -n 's/.* corp: \([0-9]*\).*/\1/p' <<<"$last")
-  echo "fuzz $t: $seconds s, ${execs:-?} execs, cov ${cov:-?}, ft ${ft:-?}, corpus ${corp:-?}, $status"
+  echo "fuzz $t: $elapsed s, ${execs:-?} execs, cov ${cov:-?}, ft ${ft:-?}, corpus ${corp:-?}, $status"
   if [ "$status" != ok ]; then
-    grep -E 'ERROR|finding:|SUMMARY|runtime error|Test unit written' "$log" | head -20 || true
+    grep -a -E 'ERROR|finding:|SUMMARY|runtime error|Test unit written' "$log" | head -20 || true
   fi
 done
 exit "$failed"
