@@ -4,7 +4,8 @@
 // limit. Input: bytes read by FuzzedDataProvider; each field takes its usual value unless the
 // input replaces it, so most inputs are near-valid plans and the planners themselves run.
 // Findings: a sanitizer report, an exception other than CommandError (MakePlan's contract), or a
-// plan slower than the -timeout run.sh gives this target (it would hold up every other plan).
+// plan that does not end (run.sh's -timeout, wall time, set far above what a shooting plan takes
+// under the sanitizers; how long plans take is measured without them, not here).
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cstdint>

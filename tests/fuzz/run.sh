@@ -29,12 +29,12 @@ CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithD
   -DSLEIGH_FUZZ=ON -DSLEIGH_BUILD_TESTS=OFF >/dev/null
 cmake --build "$build" -j "$jobs" --target "${targets[@]/#/fuzz_}"
 
-# A shooting plan takes 0.2-0.9 s, 10-50 times that under ASan on a loaded 2-core machine (a
-# config with a two_link speed goal plans once in CheckFleet: 51 s measured); a plan slower than
-# this holds up every other client's plan and is a finding. The rest answer in microseconds.
-# The other decoders answer in microseconds; their 60 s is for this machine, where a loaded
-# moment once stalled a 5 ms goal_grammar input past 10 s (a false timeout).
-declare -A timeout=([plan]=120 [config_json]=120)
+# -timeout catches a decoder that hangs; it is wall time. The decoders of text and CDR answer in
+# microseconds; their 60 s is for this machine, where a loaded moment once stalled a 5 ms
+# goal_grammar input past 10 s. A shooting plan takes 0.7 s of CPU without sanitizers and 15
+# times that under ASan + UBSan, and wall time was 12 times CPU time at this machine's load:
+# a two_link speed plan once took 145 s (config_json plans a fleet's goals once, in CheckFleet).
+declare -A timeout=([plan]=900 [config_json]=900)
 failed=0
 for t in "${targets[@]}"; do
   work="$build/fuzz/corpus/$t"
