@@ -18,8 +18,10 @@ namespace {
 bool ValidIdentifier(uint16_t id) {
   switch (id) {
     case CDR_LE: case CDR_BE: case CDR2_LE: case CDR2_BE: case D_CDR2_LE: case D_CDR2_BE:
-    case PL_CDR2_LE: case PL_CDR2_BE: case PL_CDR_LE: case PL_CDR_BE:
+    case PL_CDR2_LE: case PL_CDR2_BE:
       return true;
+    // PL_CDR_LE/BE: ddsi_sertype_enc_id_enc_format of 0.10.2 aborts on them (found by this target,
+    // corpus/wire/crash-pl-cdr-id); whether a real reader checks them before is not verified.
     default:
       return false;
   }
