@@ -9,6 +9,13 @@ add_library(sleigh::cli ALIAS sleigh_cli)
 target_include_directories(sleigh_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)
 target_link_libraries(sleigh_cli PUBLIC sleigh::models PRIVATE nlohmann_json::nlohmann_json sleigh::warnings)
 
+# The protocol types as JSON, field by field (no DDS): the printer of sleighctl and sleigh-web.
+add_library(sleigh_json STATIC json/fields_json.cc)
+add_library(sleigh::json ALIAS sleigh_json)
+target_include_directories(sleigh_json PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/json/include)
+target_link_libraries(sleigh_json PUBLIC sleigh::models sleigh::protocol nlohmann_json::nlohmann_json
+                      PRIVATE sleigh::warnings)
+
 # sleigh-analyze: offline analysis, no DDS.
 add_executable(sleigh-analyze
   analyze/main.cc
@@ -16,8 +23,12 @@ add_executable(sleigh-analyze
   analyze/hb_command.cc
   analyze/track_command.cc
   analyze/trajectory.cc
+  analyze/export_command.cc
 )
 target_link_libraries(sleigh-analyze PRIVATE sleigh::cli nlohmann_json::nlohmann_json sleigh::warnings)
+# export reads sleigh-record's MCAP files (client/record/): their CDR decoded by Cyclone's
+# serializer, without DDS entities.
+target_link_libraries(sleigh-analyze PRIVATE sleigh::recording)
 
 # libsleigh_client: the C++ API to sleighd (hides DDS and the generated types).
 add_library(sleigh_client STATIC lib/client.cc lib/session.cc lib/routing.cc lib/streams.cc lib/placement.cc)
@@ -30,7 +41,7 @@ target_link_libraries(sleigh_client PUBLIC sleigh::models sleigh::protocol Threa
 # tests.
 add_library(sleigh_ctl_output STATIC ctl/output.cc)
 target_include_directories(sleigh_ctl_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ctl/include)
-target_link_libraries(sleigh_ctl_output PUBLIC sleigh::client PRIVATE nlohmann_json::nlohmann_json sleigh::warnings)
+target_link_libraries(sleigh_ctl_output PUBLIC sleigh::client PRIVATE sleigh::json sleigh::warnings)
 add_executable(sleighctl ctl/main.cc ctl/fleet_commands.cc ctl/stream_commands.cc)
 target_link_libraries(sleighctl PRIVATE sleigh_ctl_output sleigh::client sleigh::cli nlohmann_json::nlohmann_json
                       sleigh::warnings)
@@ -38,3 +49,8 @@ target_link_libraries(sleighctl PRIVATE sleigh_ctl_output sleigh::client sleigh:
 # Examples: an external speed + heading controller in its own process.
 add_executable(sleigh-speed-controller examples/speed_heading_controller.cc)
 target_link_libraries(sleigh-speed-controller PRIVATE sleigh::client sleigh::cli sleigh::warnings)
+
+# sleigh-web: the fleet live in a browser (client/web/README.md).
+add_subdirectory(web)
+# sleigh-record, sleigh-replay and the MCAP libraries (client/record/README.md).
+add_subdirectory(record)

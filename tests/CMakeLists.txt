@@ -89,14 +89,21 @@ set_tests_properties(cli.sleighd PROPERTIES LABELS cli TIMEOUT 60)
 sleigh_add_test(server_core_test
   SOURCES server/world_test.cc server/world_servers_test.cc server/scheduler_test.cc server/server_loop_test.cc
           server/config_json_test.cc server/barrier_test.cc server/lockstep_test.cc
-          server/foreign_ids_test.cc server/plan_queue_test.cc
-  LIBS sleigh::server_core sleigh_server_json
+          server/foreign_ids_test.cc server/plan_queue_test.cc server/checkpoint_test.cc
+          server/log_limiter_test.cc
+  LIBS sleigh::server_core sleigh_server_json sleigh_server_state
   LABELS server)
 target_include_directories(server_core_test PRIVATE server)
 
 sleigh_add_test(ctl_output_test
   SOURCES client/ctl_output_test.cc
   LIBS sleigh_ctl_output nlohmann_json::nlohmann_json
+  LABELS unit)
+
+# sleigh-web's pure parts: the decimator, the JSON the browser reads, the commands' parsing.
+sleigh_add_test(web_test
+  SOURCES web/decimator_test.cc web/web_json_test.cc web/commands_test.cc
+  LIBS sleigh_web_core sleigh::json nlohmann_json::nlohmann_json
   LABELS unit)
 
 # The DDS adapter's translation, on plain samples (no DDS entities, no domain).
@@ -149,7 +156,8 @@ target_include_directories(client_rules_test PRIVATE ${PROJECT_SOURCE_DIR}/clien
 # over loopback. One binary, one ctest test (and DDS domain) per suite, each bounded in time.
 add_executable(e2e_test
   e2e/process.cc e2e/e2e_support.cc e2e/fleet_test.cc e2e/commands_test.cc e2e/goals_test.cc
-  e2e/failsafe_test.cc e2e/harness_test.cc e2e/lockstep_test.cc e2e/multi_server_test.cc support/dds_test_main.cc)
+  e2e/failsafe_test.cc e2e/harness_test.cc e2e/lockstep_test.cc e2e/multi_server_test.cc e2e/crash_recovery_test.cc
+  support/dds_test_main.cc)
 target_include_directories(e2e_test PRIVATE support e2e)
 target_link_libraries(e2e_test PRIVATE sleigh::client nlohmann_json::nlohmann_json GTest::gtest sleigh::warnings)
 target_compile_definitions(e2e_test PRIVATE SLEIGH_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
@@ -158,7 +166,9 @@ add_dependencies(e2e_test sleighd sleighctl sleigh-speed-controller)
 # MultiServer (13 s when all goes well): the sum of its own limits, every wait at its worst
 # (3 server starts of 10 s per test, 5 s per client request, 20 s per sleighctl run, the lease
 # and rate windows), is about 400 s.
-foreach(suite_timeout Fleet:60 Commands:60 Goals:210 FailSafe:60 Harness:30 MultiServer:420 Lockstep:150)
+# CrashRecovery: two kill -9 cycles of at most 4 s of churn, 10 s of restart and 10 s of recovery each.
+foreach(suite_timeout Fleet:60 Commands:60 Goals:210 FailSafe:60 Harness:30 MultiServer:420 Lockstep:150
+        CrashRecovery:120)
   string(REPLACE ":" ";" parts ${suite_timeout})
   list(GET parts 0 suite)
   list(GET parts 1 seconds)
@@ -168,4 +178,15 @@ foreach(suite_timeout Fleet:60 Commands:60 Goals:210 FailSafe:60 Harness:30 Mult
                        ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain}")
 endforeach()
 
+# sleigh-web in a real browser: a real sleighd (its default fleet) and sleigh-web on loopback,
+# Debian's headless chromium driven by playwright-core (npm, pinned in web/package-lock.json;
+# docker/setup.sh installs chromium and nodejs, tests/web/setup.sh playwright-core). The
+# screenshot lands in build/tests/web/ (the README's is a copy of it).
+find_program(NODE node)
+sleigh_take_domain(domain)
+add_test(NAME web.browser COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.mjs)
+set_tests_properties(web.browser PROPERTIES LABELS web TIMEOUT 240
+  ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain};SLEIGH_SLEIGHD=$<TARGET_FILE:sleighd>;SLEIGH_WEB=$<TARGET_FILE:sleigh-web>;SLEIGH_ARTIFACTS=${CMAKE_BINARY_DIR}/tests/web")
+
+add_subdirectory(record)
 add_subdirectory(bench)

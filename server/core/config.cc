@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sleigh/control/controller.h"
+#include "sleigh/models/limits.h"
 #include "sleigh/models/model.h"
 #include "sleigh/server/types.h"
 
@@ -12,10 +13,14 @@ using models::ParameterError;
 
 void Validate(const ServerConfig& c) {
   if (c.name.size() > 31) throw ParameterError("name", "must be at most 31 characters (empty: sleighd picks one)");
-  models::RequirePositive("rate_hz", c.rate_hz);
-  if (c.rate_hz > 10000.0) throw ParameterError("rate_hz", "must be <= 10000");
-  models::RequirePositive("rtf", c.rtf);
+  if (const std::string error = models::RateError(c.rate_hz, c.rtf); !error.empty()) {
+    const size_t colon = error.find(": ");
+    throw ParameterError(error.substr(0, colon), error.substr(colon + 2));
+  }
   models::RequireNonNegative("lockstep_timeout", c.lockstep_timeout);
+  if (!(c.checkpoint_period >= 0.01 && c.checkpoint_period <= 1.0))
+    throw ParameterError("checkpoint_period", "must be in [0.01, 1] s, got " +
+                                                   models::FormatValue(c.checkpoint_period));
   if (c.time_mode == protocol::TimeMode::kKeep || c.time_mode == protocol::TimeMode::kAsFastAsPossible)
     throw ParameterError("time_mode", "must be realtime, lockstep or synchronous (as_fast_as_possible is its own flag)");
   if (c.as_fast_as_possible && c.time_mode != protocol::TimeMode::kRealtime)
@@ -25,8 +30,12 @@ void Validate(const ServerConfig& c) {
   if (c.capacity < 1) throw ParameterError("capacity", "must be >= 1");
   if (static_cast<int>(c.fleet.size()) > c.capacity)
     throw ParameterError("fleet", "has more instances than capacity");
-  models::RequirePositive("defaults.torque_limit", c.defaults.torque_limit);
-  models::RequireNonNegative("defaults.command_timeout", c.defaults.command_timeout);
+  models::RequireWithin("defaults.torque_limit", models::kTorqueLimit, c.defaults.torque_limit);
+  models::RequireWithin("defaults.command_timeout", models::kCommandTimeout, c.defaults.command_timeout);
+  models::RequireWithin("defaults.rtol", models::kRtol, c.defaults.integrator.rtol);
+  models::RequireWithin("defaults.atol", models::kAtol, c.defaults.integrator.atol);
+  models::RequireWithin("defaults.max_steps", models::kMaxSteps,
+                        static_cast<double>(c.defaults.integrator.max_steps_per_call));
   try {
     sim::Validate(c.defaults.integrator);
   } catch (const ParameterError& e) {

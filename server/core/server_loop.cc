@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sleigh/models/limits.h"
 #include "sleigh/protocol/overloaded.h"
 #include "sleigh/protocol/version.h"
 
@@ -38,6 +39,20 @@ ServerLoop::ServerLoop(const ServerConfig& config, Transport& transport)
 
 double ServerLoop::Now() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void ServerLoop::SetCheckpointSink(double period, std::function<void(FleetCheckpoint)> sink) {
+  checkpoint_period_ = period;
+  checkpoint_sink_ = std::move(sink);
+}
+
+FleetCheckpoint ServerLoop::Capture() const {
+  FleetCheckpoint c = world_.Capture();
+  c.rate_hz = scheduler_.rate_hz();
+  c.rtf = scheduler_.rtf();
+  c.time_mode = scheduler_.mode();
+  c.paused = scheduler_.paused();
+  return c;
 }
 
 void ServerLoop::Post(Envelope envelope) {
@@ -79,6 +94,8 @@ void ServerLoop::Run() {
   double next_info = 0.0;
   double next_republish = Now() + kRepublishPeriod;
   double next_refresh = kCatalogueRefreshPeriod;
+  // The first checkpoint at once: the fleet as it starts (spawned or restored) is on disk.
+  double next_checkpoint = checkpoint_sink_ ? Now() : kNever;
   std::deque<Envelope> batch;
   for (;;) {
     {
@@ -86,7 +103,7 @@ void ServerLoop::Run() {
       for (;;) {
         if (stop_ || !queue_.empty()) break;
         const double waiting = scheduler_.gated() && !world_.BarrierComplete() ? next_republish : kNever;
-        const double due = std::min({TickDueAt(), next_info, waiting, next_refresh});
+        const double due = std::min({TickDueAt(), next_info, waiting, next_refresh, next_checkpoint});
         const double now = Now();
         if (due <= now) break;
         wake_.wait_until(lock, start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -132,7 +149,12 @@ void ServerLoop::Run() {
       world_.transport().Flush();
       next_refresh = now + kCatalogueRefreshPeriod;
     }
+    if (now >= next_checkpoint) {
+      checkpoint_sink_(Capture());
+      next_checkpoint = now + checkpoint_period_;
+    }
   }
+  if (checkpoint_sink_) checkpoint_sink_(Capture());
   world_.Emit(Severity::kInfo, EventKind::kServerStopping, ErrorCode::kOk, "", world_.config().name + " stopping",
               Now());
   world_.transport().Flush();
@@ -196,13 +218,12 @@ std::optional<std::string> ServerLoop::Step(const StepCommand& c, const std::opt
 
 std::optional<std::string> ServerLoop::SetRate(const SetRateCommand& c, const std::optional<RequestOrigin>& origin,
                                                double now) {
-  const bool bad_rate = !(std::isfinite(c.rate_hz) && c.rate_hz >= 0.0 && c.rate_hz <= 10000.0);
-  const bool bad_rtf = !(std::isfinite(c.rtf) && c.rtf >= 0.0);
-  if (bad_rate || bad_rtf) {
-    world_.Reject(origin, "",
-                  {ErrorCode::kInvalidParameter,
-                   bad_rate ? "rate_hz: must be in (0, 10000]" : "rtf: must be finite and > 0"},
-                  now);
+  // 0 keeps the current value (the wire's kKeep); the pair that results must be steppable.
+  const double rate_hz = c.rate_hz == 0.0 ? scheduler_.rate_hz() : c.rate_hz;
+  const double rtf = c.rtf == 0.0 ? scheduler_.rtf() : c.rtf;
+  const std::string error = models::RateError(rate_hz, rtf);
+  if (!error.empty()) {
+    world_.Reject(origin, "", {ErrorCode::kInvalidParameter, error}, now);
     return std::nullopt;
   }
   if (c.rate_hz > 0.0) scheduler_.SetRate(c.rate_hz, now);

@@ -52,8 +52,8 @@ TEST(ConfigJson, ErrorsNameTheField) {
             "fleet[1].params.m: must be > 0, got -1");
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "parms": {}}]})").rfind("fleet[0].parms: unknown key", 0), 0u);
   EXPECT_EQ(ErrorOf(R"({"rate_hz": "fast"})"), "rate_hz: must be a number");
-  EXPECT_EQ(ErrorOf(R"({"rate_hz": 0})"), "rate_hz: must be > 0, got 0");
-  EXPECT_EQ(ErrorOf(R"({"defaults": {"rtol": 3}})"), "defaults.rtol: must be in (0, 1)");
+  EXPECT_EQ(ErrorOf(R"({"rate_hz": 0})"), "rate_hz: must be in [1, 10000] Hz, got 0");
+  EXPECT_EQ(ErrorOf(R"({"defaults": {"rtol": 3}})"), "defaults.rtol: must be in [1e-12, 0.1], got 3");
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a"}]})"), "fleet[0].model: is required");
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "hovercraft"}]})").rfind("fleet[0].model: unknown model 'hovercraft'", 0), 0u);
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "init": {"q": 1}}]})").rfind("fleet[0].init.q:", 0), 0u);
@@ -96,13 +96,44 @@ TEST(ConfigJson, IntegersOutOfRangeNameTheField) {
   EXPECT_EQ(ErrorOf(R"({"state_decimation": 0})"), "state_decimation: must be >= 1");
 }
 
-// A number beyond a double is refused at parse time; it used to escape as nlohmann's out_of_range
-// (sleighd exited 1 with "json.exception.out_of_range.406"). tests/fuzz/corpus/config_json/
-// crash-number-overflow is the fuzzer's input.
-TEST(ConfigJson, NumberOverflowIsAConfigError) {
-  EXPECT_EQ(ErrorOf(R"({"rate_hz": 1e400})").rfind("not valid JSON: ", 0), 0u);
-  EXPECT_NE(ErrorOf(R"({"rate_hz": 1e400})").find("1e400"), std::string::npos);
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "params": {"c": -1e311}}]})").rfind("not valid JSON: ", 0), 0u);
+// Issue 11, defects 1 and 2: the config's rate and rtf take the same bounds as `rate`.
+TEST(ConfigJson, RateAndRtfMakeTicksOfAtMostOneSecond) {
+  EXPECT_EQ(ErrorOf(R"({"rate_hz": 0.001})"), "rate_hz: must be in [1, 10000] Hz, got 0.001");
+  EXPECT_EQ(ErrorOf(R"({"rtf": 1e6})").rfind("rtf: 1e+06 at 100 Hz makes a tick of 10000 s", 0), 0u);
+  EXPECT_EQ(ErrorOf(R"({"rtf": 1e-300})"), "rtf: must be in [0.001, 10000], got 1e-300");
+  EXPECT_EQ(ErrorOf(R"({"rate_hz": 10, "rtf": 10})"), "no error");
+}
+
+// Issue 11, defect 6: `{"rate_hz": 1e400}` escaped as json.exception.out_of_range.406 (exit 1);
+// duplicate keys were accepted (the last one won); an error echoed a 10 MB string in full.
+TEST(ConfigJson, OverflowDuplicatesAndHugeValuesAreCleanErrors) {
+  std::string error;
+  EXPECT_NO_THROW(error = ErrorOf(R"({"rate_hz": 1e400})"));
+  EXPECT_EQ(error, "rate_hz: number out of range (beyond +-1.8e308)");
+  EXPECT_NO_THROW(error = ErrorOf(R"({"fleet": [{"model": "viscous", "params": {"c": -1e400}}]})"));
+  EXPECT_EQ(error, "fleet[0].params.c: number out of range (beyond +-1.8e308)");
+  EXPECT_EQ(ErrorOf(R"({"rtf": 1, "rtf": 2})"), "rtf: duplicate key");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "model": "chaplygin"}]})"), "fleet[0].model: duplicate key");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "params": {"c": 1, "c": 2}}]})"),
+            "fleet[0].params.c: duplicate key");
+  // The same key in two objects is not a duplicate.
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a", "model": "viscous"}, {"id": "b", "model": "viscous"}]})"), "no error");
+  const std::string huge(10 * 1024 * 1024, 'x');
+  error = ErrorOf(R"({"fleet": [{"model": ")" + huge + R"("}]})");
+  EXPECT_LT(error.size(), 400u) << error.size();
+  EXPECT_EQ(error.rfind("fleet[0].model: unknown model 'xxx", 0), 0u) << error.substr(0, 100);
+  error = ErrorOf(R"({"time_mode": ")" + huge + R"("})");
+  EXPECT_LT(error.size(), 400u) << error.size();
+}
+
+// Issue 11, defect 6: `--config /dev/zero` read until memory ran out. A config is at most 1 MiB.
+TEST(ConfigJson, AConfigFileIsBoundedInSize) {
+  try {
+    LoadConfig("/dev/zero");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/zero: larger than 1 MiB; a config is a small JSON object");
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sleigh/control/goal.h"
+#include "sleigh/models/limits.h"
 #include "sleigh/models/params.h"
 #include "sleigh/protocol/codes.h"
 #include "sleigh/protocol/requests.h"
@@ -20,11 +21,20 @@ struct InstanceSpec : protocol::SpawnSpec {
   std::optional<long> max_steps;  // CVODE internal steps allowed per tick
 };
 
+// The integrator's options of an instance by default: CVODE's, with the work budget of
+// models/limits.h (kDefaultMaxSteps steps per tick; the integrator's own default of 100000 let
+// one instance hold up the fleet for seconds).
+inline sim::IntegratorOptions DefaultInstanceIntegrator() {
+  sim::IntegratorOptions o;
+  o.max_steps_per_call = models::kDefaultMaxSteps;
+  return o;
+}
+
 // What an instance gets when its spec leaves a field unset.
 struct InstanceDefaults {
   double torque_limit = 100.0;    // [N m]
   double command_timeout = 0.0;   // [s] 0 = off
-  sim::IntegratorOptions integrator;
+  sim::IntegratorOptions integrator = DefaultInstanceIntegrator();
 };
 
 struct ServerConfig {
@@ -46,7 +56,12 @@ struct ServerConfig {
   int status_decimation = 10;    // publish controller status every N ticks
   int capacity = 10000;          // most instances one server hosts
   InstanceDefaults defaults;
-  std::vector<InstanceSpec> fleet;  // spawned at start, in this order
+  std::vector<InstanceSpec> fleet;  // spawned at start, in this order (unless restored)
+  // Crash recovery (checkpoint.h): the directory of the fleet's checkpoint, written every
+  // checkpoint_period [s wall] (0 < period <= 1) and restored at start in place of `fleet`.
+  // Empty: no checkpoints (sleighd --state-dir sets it too).
+  std::string state_dir;
+  double checkpoint_period = 1.0;
   // DDS (used by main, not by the core).
   int domain = 0;
   std::string dds_config;        // Cyclone config URI or path; empty: CYCLONEDDS_URI or built-in loopback
