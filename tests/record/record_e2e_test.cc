@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <numeric>
 #include <regex>
 #include <set>
 #include <thread>
@@ -125,7 +126,12 @@ class RoundTrip : public ::testing::Test {
     {
       Sleighd server(kConfig);
       client::Client c(TestClientOptions());
-      c.List();  // connected before the recording: its requests during it are exactly ours
+      // Connected before the recording on both request topics (a client's first request on a
+      // topic is preceded by a LIST handshake, Session::Connect; spawn, kill and world control go
+      // on sleigh/admin), so its requests during the recording are exactly ours.
+      c.List();
+      c.Pause();
+      c.Resume();
       std::vector<std::unique_ptr<client::Subscription>> subs;
       subs.push_back(std::make_unique<client::Subscription>(c.SubscribeState("", 256), std::function<void(const client::State&)>([](const client::State& s) {
         std::lock_guard<std::mutex> lock(seen_->mu);
@@ -223,7 +229,7 @@ TEST_F(RoundTrip, TheOfficialReadersReadEveryMessageThroughTheIndexAndTheStream)
   EXPECT_EQ(o["indexed"]["message_count"].get<long>(), total);
   // Every default topic, and the kill as a catalogue entry leaving.
   for (const char* topic : {"sleigh/state", "sleigh/clock", "sleigh/instances", "sleigh/events", "sleigh/torque",
-                            "sleigh/goal", "sleigh/request", "sleigh/reply", "sleigh/instances/disposed"})
+                            "sleigh/goal", "sleigh/request", "sleigh/admin", "sleigh/reply", "sleigh/instances/disposed"})
     EXPECT_TRUE(o["stream"]["counts"].contains(topic)) << topic;
   // The recorder's own account of what it wrote, on its last line, is what the readers found.
   EXPECT_NE(recorder_err_->find("wrote " + path_ + ": " + std::to_string(total) + " messages"), std::string::npos)
@@ -242,7 +248,7 @@ TEST_F(RoundTrip, TheOfficialReadersReadEveryMessageThroughTheIndexAndTheStream)
   // with those errors; our own decoder checks them (CommandsRequestsAndReplies...).
   for (const auto& [topic, u] : o["undecoded"].items()) {
     EXPECT_TRUE(topic == "sleigh/instances" || topic == "sleigh/instances/disposed" || topic == "sleigh/reply" ||
-                topic == "sleigh/request")
+                topic == "sleigh/request" || topic == "sleigh/admin")
         << topic << ": " << u.dump();
     for (const json& m : Messages(topic))
       if (m.contains("error")) {
@@ -309,13 +315,23 @@ TEST_F(RoundTrip, StatesAndClocksAreWhatTheClientSawValueForValue) {
 }
 
 TEST_F(RoundTrip, CommandsRequestsAndRepliesAreEachRecordedOnce) {
-  // Requests and replies, each as many as sent, in order, as both decoders read them.
-  const auto requests = OwnDecoded<sleigh_Request>(path_, "sleigh/request", sleigh_Request_desc);
+  // Requests and replies, each as many as sent, in order, as both decoders read them. Requests
+  // come on two topics (wire::RequestTopic: spawn, kill and world control on sleigh/admin, the
+  // rest on sleigh/request); the one client's seq orders them as sent.
+  auto requests = OwnDecoded<sleigh_Request>(path_, "sleigh/request", sleigh_Request_desc);
+  for (auto& q : OwnDecoded<sleigh_Request>(path_, "sleigh/admin", sleigh_Request_desc))
+    requests.push_back(std::move(q));
   const auto replies = OwnDecoded<sleigh_Reply>(path_, "sleigh/reply", sleigh_Reply_desc);
   ASSERT_EQ(requests.size(), static_cast<size_t>(commands_->requests));
   ASSERT_EQ(replies.size(), static_cast<size_t>(commands_->requests));
-  const json& official = Messages("sleigh/request");
+  json official = json::array();  // the same two topics, concatenated in the same order
+  for (const char* topic : {"sleigh/request", "sleigh/admin"})
+    for (const json& m : Messages(topic)) official.push_back(m);
   ASSERT_EQ(official.size(), requests.size());
+  std::vector<size_t> sent(requests.size());  // sent[k]: the k-th request sent
+  std::iota(sent.begin(), sent.end(), size_t{0});
+  std::sort(sent.begin(), sent.end(),
+            [&](size_t a, size_t b) { return requests[a]->get().seq < requests[b]->get().seq; });
   const std::map<int, std::string> member{{static_cast<int>(protocol::Op::kSpawn), "spawn"},
                                           {static_cast<int>(protocol::Op::kSetGoal), "goal"},
                                           {static_cast<int>(protocol::Op::kTorque), "torque"},
@@ -323,7 +339,7 @@ TEST_F(RoundTrip, CommandsRequestsAndRepliesAreEachRecordedOnce) {
                                           {static_cast<int>(protocol::Op::kKill), "kill"}};
   int refused = 0, cross_checked = 0;
   for (size_t i = 0; i < requests.size(); ++i) {
-    const sleigh_Request& q = requests[i]->get();
+    const sleigh_Request& q = requests[sent[i]]->get();
     const sleigh_Reply& a = replies[i]->get();
     EXPECT_EQ(static_cast<int>(q.body._d), commands_->ops[i]) << i;
     EXPECT_EQ(a.seq, q.seq);
@@ -335,8 +351,8 @@ TEST_F(RoundTrip, CommandsRequestsAndRepliesAreEachRecordedOnce) {
       EXPECT_EQ(static_cast<int>(a.op), commands_->rejected_op);
       EXPECT_EQ(static_cast<int>(a.code), static_cast<int>(protocol::ErrorCode::kUnknownInstance));
     }
-    if (official[i].contains("value")) {  // what Foxglove's decoder read agrees
-      const json& v = official[i]["value"];
+    if (official[sent[i]].contains("value")) {  // what Foxglove's decoder read agrees
+      const json& v = official[sent[i]]["value"];
       EXPECT_EQ(v["seq"].get<uint64_t>(), q.seq);
       ASSERT_TRUE(member.count(commands_->ops[i])) << v.dump();
       EXPECT_TRUE(v["body"].contains(member.at(commands_->ops[i]))) << v.dump();
