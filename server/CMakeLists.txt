@@ -14,6 +14,7 @@ add_library(sleigh_server_core STATIC
   core/fleet.cc
   core/world.cc
   core/world_checkpoint.cc
+  core/world_plans.cc
   core/instance_record.cc
   core/barrier.cc
   core/foreign_ids.cc

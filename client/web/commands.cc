@@ -147,17 +147,19 @@ Answer RunCommand(client::Client& client, const std::string& name, const std::st
   }
   try {
     json ok = {{"ok", true}};
-    std::visit(protocol::Overloaded{
-                   [&](const WorldCommand& c) { c.pause ? client.Pause(c.server) : client.Resume(c.server); },
-                   [&](const StepCommand& c) { ok["tick"] = client.Step(c.ticks, c.server); },
-                   [&](const RateCommand& c) { client.SetRate(c.rate, c.server); },
-                   [&](const SpawnCommand& c) { ok["id"] = client.Spawn(c.spawn); },
-                   [&](const KillCommand& c) { client.Kill(c.id); },
-                   [&](const ResetCommand& c) { client.Reset(c.id); },
-                   [&](const GoalCommand& c) { client.SetGoal(c.id, c.goal); },
-                   [&](const TorqueCommand& c) { client.Torque(c.id, c.tau); },
-               },
-               command);
+    // clang-format off
+    const protocol::Overloaded run{
+        [&](const WorldCommand& c) { c.pause ? client.Pause(c.server) : client.Resume(c.server); },
+        [&](const StepCommand& c) { ok["tick"] = client.Step(c.ticks, c.server); },
+        [&](const RateCommand& c) { client.SetRate(c.rate, c.server); },
+        [&](const SpawnCommand& c) { ok["id"] = client.Spawn(c.spawn); },
+        [&](const KillCommand& c) { client.Kill(c.id); },
+        [&](const ResetCommand& c) { client.Reset(c.id); },
+        [&](const GoalCommand& c) { client.SetGoal(c.id, c.goal); },
+        [&](const TorqueCommand& c) { client.Torque(c.id, c.tau); },
+    };
+    // clang-format on
+    std::visit(run, command);
     return {200, ok.dump()};
   } catch (const RequestError& e) {
     return {e.code() == ErrorCode::kTimeout ? 504 : 422, ErrorJson(e.code(), e.message(), true)};

@@ -161,12 +161,14 @@ void ServerLoop::Run() {
 }
 
 void ServerLoop::Dispatch(const Envelope& envelope, double now) {
-  std::visit(protocol::Overloaded{
-                 [&](const FleetCommand& c) { world_.Handle(c, envelope.origin, now); },
-                 [&](const WorldControl& c) { Control(c, envelope.origin, now); },
-                 [&](const Notice& n) { world_.Handle(n, envelope.origin, now); },
-             },
-             envelope.command);
+  // clang-format off
+  const protocol::Overloaded dispatch{
+      [&](const FleetCommand& c) { world_.Handle(c, envelope.origin, now); },
+      [&](const WorldControl& c) { Control(c, envelope.origin, now); },
+      [&](const Notice& n) { world_.Handle(n, envelope.origin, now); },
+  };
+  // clang-format on
+  std::visit(dispatch, envelope.command);
 }
 
 void ServerLoop::Control(const WorldControl& control, const std::optional<RequestOrigin>& origin, double now) {
