@@ -3,9 +3,9 @@
 // See --help.
 #include <pthread.h>
 #include <signal.h>
-#include <unistd.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cstdio>
@@ -21,10 +21,10 @@
 #include <thread>
 
 #include "sleigh/server/config_json.h"
-#include "sleigh/server/state_dir.h"
-#include "sleigh/server/server_loop.h"
 #include "sleigh/server/dds/dds_inputs.h"
 #include "sleigh/server/dds/dds_transport.h"
+#include "sleigh/server/server_loop.h"
+#include "sleigh/server/state_dir.h"
 #include "sleigh/wire/participant.h"
 
 namespace {
@@ -67,8 +67,8 @@ struct Options {
   std::string config_path;
   int domain = -1;
   std::string name;
-  std::string time_mode;  // empty: the config's
-  std::string state_dir;  // empty: the config's
+  std::string time_mode;     // empty: the config's
+  std::string state_dir;     // empty: the config's
   std::string security_dir;  // empty: the config's
   std::string log_level = "info";
   bool print_config = false;
@@ -86,20 +86,29 @@ Options ParseArgs(int argc, char** argv) {
       if (i + 1 >= argc) throw UsageError(a + " needs a value");
       return argv[++i];
     };
-    if (a == "--config") o.config_path = value();
+    if (a == "--config")
+      o.config_path = value();
     else if (a == "--domain") {
       const std::string v = value();
       char* end = nullptr;
       const long d = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || d < 0 || d > 230) throw UsageError("--domain must be an integer in 0..230");
+      if (v.empty() || *end != '\0' || d < 0 || d > 230)
+        throw UsageError("--domain must be an integer in 0..230");
       o.domain = static_cast<int>(d);
-    } else if (a == "--name") o.name = value();
-    else if (a == "--time-mode") o.time_mode = value();
-    else if (a == "--state-dir") o.state_dir = value();
-    else if (a == "--security") o.security_dir = value();
-    else if (a == "--log-level") o.log_level = value();
-    else if (a == "--print-config") o.print_config = true;
-    else throw UsageError("unknown option '" + a + "' (try --help)");
+    } else if (a == "--name")
+      o.name = value();
+    else if (a == "--time-mode")
+      o.time_mode = value();
+    else if (a == "--state-dir")
+      o.state_dir = value();
+    else if (a == "--security")
+      o.security_dir = value();
+    else if (a == "--log-level")
+      o.log_level = value();
+    else if (a == "--print-config")
+      o.print_config = true;
+    else
+      throw UsageError("unknown option '" + a + "' (try --help)");
   }
   if (spdlog::level::from_str(o.log_level) == spdlog::level::off && o.log_level != "off")
     throw UsageError("--log-level must be trace, debug, info, warn, error or off");
@@ -119,7 +128,8 @@ std::string DefaultServerName() {
     if (*c == '.') *c = '\0';  // the short name
   std::random_device entropy;  // the kernel's or the CPU's generator: differs between containers
   char random_hex[8];
-  std::snprintf(random_hex, sizeof random_hex, "%06x", static_cast<unsigned>(entropy() & 0xffffffu));
+  std::snprintf(random_hex, sizeof random_hex, "%06x",
+                static_cast<unsigned>(entropy() & 0xffffffu));
   const std::string tail = "-" + std::to_string(getpid()) + "-" + random_hex;
   const size_t room = 31 - std::string("sleighd-").size() - tail.size();
   return "sleighd-" + std::string(host).substr(0, room) + tail;
@@ -137,14 +147,17 @@ void ApplyPace(const sleigh::server::FleetCheckpoint& c, sleigh::server::ServerC
 }
 
 void PrintConfig(const sleigh::server::ServerConfig& c) {
-  std::printf("name %s, domain %d, %g Hz, rtf %g, %s%s, state every %d ticks\n", c.name.c_str(), c.domain, c.rate_hz,
-              c.rtf, c.as_fast_as_possible ? "as fast as possible" : sleigh::protocol::ToString(c.time_mode),
-              c.start_paused ? ", paused" : "", c.state_decimation);
+  std::printf(
+      "name %s, domain %d, %g Hz, rtf %g, %s%s, state every %d ticks\n", c.name.c_str(), c.domain,
+      c.rate_hz, c.rtf,
+      c.as_fast_as_possible ? "as fast as possible" : sleigh::protocol::ToString(c.time_mode),
+      c.start_paused ? ", paused" : "", c.state_decimation);
   if (!c.state_dir.empty())
-    std::printf("state dir %s, checkpoint every %g s (a checkpoint there replaces this fleet)\n", c.state_dir.c_str(),
-                c.checkpoint_period);
+    std::printf("state dir %s, checkpoint every %g s (a checkpoint there replaces this fleet)\n",
+                c.state_dir.c_str(), c.checkpoint_period);
   for (const auto& s : c.fleet)
-    std::printf("  %-12s %-14s goal %s\n", s.id.c_str(), s.model.c_str(), sleigh::control::GoalKind(s.goal).c_str());
+    std::printf("  %-12s %-14s goal %s\n", s.id.c_str(), s.model.c_str(),
+                sleigh::control::GoalKind(s.goal).c_str());
 }
 
 // The thread that waits for SIGINT/SIGTERM (blocked in every thread) and stops the loop. Its
@@ -206,7 +219,8 @@ int Serve(int argc, char** argv) {
     }
     if (options.domain >= 0) config.domain = options.domain;
     if (!options.name.empty()) config.name = options.name;
-    if (!options.time_mode.empty()) config.time_mode = server::TimeModeOf(options.time_mode, "--time-mode");
+    if (!options.time_mode.empty())
+      config.time_mode = server::TimeModeOf(options.time_mode, "--time-mode");
     if (!options.state_dir.empty()) config.state_dir = options.state_dir;
     if (!options.security_dir.empty()) config.security_dir = options.security_dir;
     if (config.name.empty()) config.name = DefaultServerName();
@@ -238,7 +252,8 @@ int Serve(int argc, char** argv) {
         try {
           server::Validate(config);
         } catch (const models::ParameterError& e) {
-          throw server::CheckpointError(state->checkpoint_path() + ": pace." + e.name() + ": " + server::Reason(e));
+          throw server::CheckpointError(state->checkpoint_path() + ": pace." + e.name() + ": " +
+                                        server::Reason(e));
         }
       }
     } catch (const server::CheckpointError& e) {
@@ -256,8 +271,8 @@ int Serve(int argc, char** argv) {
       if (restored) {
         loop.world().Restore(*restored, loop.Now());
         spdlog::info("restored {} instances from {} at t = {} s, tick {} (written by '{}')",
-                     restored->instances.size(), state->checkpoint_path(), models::FormatValue(restored->sim_time),
-                     restored->tick, restored->server);
+                     restored->instances.size(), state->checkpoint_path(),
+                     models::FormatValue(restored->sim_time), restored->tick, restored->server);
       } else {
         loop.world().SpawnFleet(loop.Now());
       }
@@ -271,10 +286,13 @@ int Serve(int argc, char** argv) {
     // Checkpoints: captured on the simulation thread, encoded and written on the writer's.
     std::unique_ptr<server::CheckpointWriter> writer;
     if (state) {
-      writer = std::make_unique<server::CheckpointWriter>(*state, [](const std::string& m) { spdlog::error("{}", m); });
-      loop.SetCheckpointSink(config.checkpoint_period,
-                             [w = writer.get()](server::FleetCheckpoint c) { w->Offer(std::move(c)); });
-      spdlog::info("checkpoints every {} s into {}", config.checkpoint_period, state->checkpoint_path());
+      writer = std::make_unique<server::CheckpointWriter>(
+          *state, [](const std::string& m) { spdlog::error("{}", m); });
+      loop.SetCheckpointSink(
+          config.checkpoint_period,
+          [w = writer.get()](server::FleetCheckpoint c) { w->Offer(std::move(c)); });
+      spdlog::info("checkpoints every {} s into {}", config.checkpoint_period,
+                   state->checkpoint_path());
     }
     // A failed input thread stops the loop: a server that cannot read commands must not go on.
     std::mutex failure_mu;
@@ -293,17 +311,20 @@ int Serve(int argc, char** argv) {
       loop.Stop();
     });
     inputs.Start();
-    spdlog::info("{} serving {} instances at {} Hz, rtf {}", config.name, loop.world().fleet().size(), config.rate_hz,
-                 config.rtf);
+    spdlog::info("{} serving {} instances at {} Hz, rtf {}", config.name,
+                 loop.world().fleet().size(), config.rate_hz, config.rtf);
     loop.Run();
     inputs.Stop();
     if (writer) {
       writer->Stop();  // writes the last checkpoint, taken as the loop stopped
       const auto s = writer->stats();
-      spdlog::info("checkpoints: {} written ({} replaced before written, {} failed), longest write {:.1f} ms, {} bytes",
-                   s.written, s.dropped, s.failed, 1e3 * s.max_seconds, s.last_bytes);
+      spdlog::info(
+          "checkpoints: {} written ({} replaced before written, {} failed), longest write {:.1f} "
+          "ms, {} bytes",
+          s.written, s.dropped, s.failed, 1e3 * s.max_seconds, s.last_bytes);
     }
-    if (transport.write_failures() > 0) spdlog::warn("{} DDS writes failed during the run", transport.write_failures());
+    if (transport.write_failures() > 0)
+      spdlog::warn("{} DDS writes failed during the run", transport.write_failures());
     std::lock_guard<std::mutex> lock(failure_mu);
     if (!input_failure.empty()) {
       spdlog::error("stopped: {}", input_failure);

@@ -5,7 +5,9 @@
 
 namespace sleigh::analyze {
 
-nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json Number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 nlohmann::json StateJson(const models::Model& model, const std::vector<double>& x) {
   nlohmann::json out = nlohmann::json::object();
@@ -23,8 +25,11 @@ nlohmann::json EigenvaluesJson(const analysis::Spectrum& s) {
 nlohmann::json EquilibriumJson(const models::Model& model, const analysis::Equilibrium& eq) {
   return {{"state", StateJson(model, eq.x)},
           {"energy", Number(eq.energy)},
-          {"motion", {{"kind", eq.motion.kind}, {"speed", Number(eq.motion.speed)},
-                      {"turn_rate", Number(eq.motion.turn_rate)}, {"radius", Number(eq.motion.radius)}}},
+          {"motion",
+           {{"kind", eq.motion.kind},
+            {"speed", Number(eq.motion.speed)},
+            {"turn_rate", Number(eq.motion.turn_rate)},
+            {"radius", Number(eq.motion.radius)}}},
           {"eigenvalues", EigenvaluesJson(eq.spectrum)},
           {"restricted_to_energy_level", eq.restricted},
           {"sigma", Number(eq.spectrum.sigma)},
@@ -37,7 +42,8 @@ nlohmann::json EquilibriumJson(const models::Model& model, const analysis::Equil
 std::vector<std::string> EquilibriumColumns(const models::Model& model, int eigenvalues) {
   const std::vector<std::string> names = model.StateNames();
   std::vector<std::string> columns(names.begin() + analysis::kPoseSize, names.end());
-  for (const char* c : {"energy", "speed", "turn_rate", "radius", "sigma", "unstable", "complex_pairs"})
+  for (const char* c :
+       {"energy", "speed", "turn_rate", "radius", "sigma", "unstable", "complex_pairs"})
     columns.push_back(c);
   for (int i = 1; i <= eigenvalues; ++i) {
     columns.push_back("re" + std::to_string(i));
@@ -53,8 +59,10 @@ std::vector<double> EquilibriumRow(const analysis::Equilibrium& eq, int eigenval
                          static_cast<double>(eq.spectrum.complex_pairs)});
   for (int i = 0; i < eigenvalues; ++i) {
     const bool have = i < static_cast<int>(eq.spectrum.eigenvalues.size());
-    row.push_back(have ? eq.spectrum.eigenvalues[i].real() : std::numeric_limits<double>::quiet_NaN());
-    row.push_back(have ? eq.spectrum.eigenvalues[i].imag() : std::numeric_limits<double>::quiet_NaN());
+    row.push_back(have ? eq.spectrum.eigenvalues[i].real()
+                       : std::numeric_limits<double>::quiet_NaN());
+    row.push_back(have ? eq.spectrum.eigenvalues[i].imag()
+                       : std::numeric_limits<double>::quiet_NaN());
   }
   return row;
 }
@@ -66,12 +74,16 @@ std::vector<double> ParseValues(const std::string& what, const std::string& text
     const double a = cli::ParseNumber(what + " start", range[0]);
     const double b = cli::ParseNumber(what + " end", range[1]);
     const long n = cli::ParseCount(what + " count", range[2]);
-    if (n < 1 || n > 1000000) throw cli::UsageError(what + ": count must be 1 .. 1000000, got " + range[2]);
-    for (long i = 0; i < n; ++i) values.push_back(n == 1 ? a : a + (b - a) * static_cast<double>(i) / (n - 1));
+    if (n < 1 || n > 1000000)
+      throw cli::UsageError(what + ": count must be 1 .. 1000000, got " + range[2]);
+    for (long i = 0; i < n; ++i)
+      values.push_back(n == 1 ? a : a + (b - a) * static_cast<double>(i) / (n - 1));
     return values;
   }
-  if (range.size() != 1) throw cli::UsageError(what + ": '" + text + "' is neither START:END:COUNT nor a list");
-  for (const std::string& item : cli::Split(text, ',')) values.push_back(cli::ParseNumber(what, item));
+  if (range.size() != 1)
+    throw cli::UsageError(what + ": '" + text + "' is neither START:END:COUNT nor a list");
+  for (const std::string& item : cli::Split(text, ','))
+    values.push_back(cli::ParseNumber(what, item));
   if (values.empty()) throw cli::UsageError(what + ": no values");
   return values;
 }

@@ -13,7 +13,8 @@ std::string SimulateCommand(cli::ArgScanner& args);
 std::string HbCommand(cli::ArgScanner& args);
 std::string TrackCommand(cli::ArgScanner& args);
 std::string FitCommand(cli::ArgScanner& args);
-std::string ExportCommand(cli::ArgScanner& args);  // export_command.cc: a sleigh-record recording's states
+std::string ExportCommand(
+    cli::ArgScanner& args);  // export_command.cc: a sleigh-record recording's states
 std::string PoincareCommand(cli::ArgScanner& args);
 std::string LyapunovCommand(cli::ArgScanner& args);
 std::string PsdCommand(cli::ArgScanner& args);

@@ -14,7 +14,7 @@ namespace {
 struct EquilibriaArgs {
   std::string model;
   models::ParamMap params;
-  std::vector<models::ParamMap> seeds;                          // --seed, one each
+  std::vector<models::ParamMap> seeds;                            // --seed, one each
   std::vector<std::pair<std::string, std::vector<double>>> grid;  // --grid NAME=a:b:n
   analysis::EquilibriumProblem problem;
   models::EvalPath path = models::EvalPath::kClosedForm;
@@ -36,8 +36,10 @@ EquilibriaArgs ParseEquilibriaArgs(cli::ArgScanner& args) {
     } else if (arg == "--grid") {
       const std::string spec = args.Value(arg);
       const size_t eq = spec.find('=');
-      if (eq == std::string::npos || eq == 0) throw cli::UsageError("--grid: '" + spec + "' is not NAME=START:END:COUNT");
-      a.grid.emplace_back(spec.substr(0, eq), ParseValues("--grid " + spec.substr(0, eq), spec.substr(eq + 1)));
+      if (eq == std::string::npos || eq == 0)
+        throw cli::UsageError("--grid: '" + spec + "' is not NAME=START:END:COUNT");
+      a.grid.emplace_back(spec.substr(0, eq),
+                          ParseValues("--grid " + spec.substr(0, eq), spec.substr(eq + 1)));
     } else if (arg == "--energy") {
       a.problem.energy = cli::ParseNumber(arg, args.Value(arg));
     } else if (arg == "--tau") {
@@ -60,7 +62,8 @@ EquilibriaArgs ParseEquilibriaArgs(cli::ArgScanner& args) {
 
 // Every --seed (or one empty seed) combined with every grid point; entries not named are 0.
 std::vector<std::vector<double>> Seeds(const models::Model& model, const EquilibriaArgs& a) {
-  std::vector<models::ParamMap> seeds = a.seeds.empty() ? std::vector<models::ParamMap>{{}} : a.seeds;
+  std::vector<models::ParamMap> seeds =
+      a.seeds.empty() ? std::vector<models::ParamMap>{{}} : a.seeds;
   for (const auto& [name, values] : a.grid) {
     std::vector<models::ParamMap> next;
     for (const auto& seed : seeds)
@@ -76,7 +79,8 @@ std::vector<std::vector<double>> Seeds(const models::Model& model, const Equilib
     std::vector<double> x(model.nx(), 0.0);
     for (const auto& [name, value] : s) {
       const int i = model.IndexOf(name);
-      if (i < 0) throw models::ParameterError(name, "not a state of model '" + model.info().id + "'");
+      if (i < 0)
+        throw models::ParameterError(name, "not a state of model '" + model.info().id + "'");
       x[i] = value;
     }
     out.push_back(x);
@@ -118,9 +122,11 @@ std::string EquilibriaCommand(cli::ArgScanner& args) {
     if (!set.equilibria[i].message.empty()) e["message"] = set.equilibria[i].message;
     list.push_back(e);
   }
-  nlohmann::json problem{{"tau", a.problem.tau}, {"energy", a.problem.energy ? Number(*a.problem.energy) : nullptr}};
-  const nlohmann::json out{{"model", a.model}, {"params", model->Params()}, {"problem", problem},
-                           {"seeds", seeds.size()}, {"failed", set.failed}, {"equilibria", list}};
+  nlohmann::json problem{{"tau", a.problem.tau},
+                         {"energy", a.problem.energy ? Number(*a.problem.energy) : nullptr}};
+  const nlohmann::json out{{"model", a.model},     {"params", model->Params()},
+                           {"problem", problem},   {"seeds", seeds.size()},
+                           {"failed", set.failed}, {"equilibria", list}};
   return out.dump(2) + "\n";
 }
 

@@ -34,12 +34,14 @@ std::string Quoted(const std::string& s) {
 }
 
 // The recording's channel `topic`, checked to carry CDR samples of `type`; nullptr if absent.
-const record::McapChannel* Channel(const record::McapReader& r, const std::string& topic, const std::string& type) {
+const record::McapChannel* Channel(const record::McapReader& r, const std::string& topic,
+                                   const std::string& type) {
   const record::McapChannel* c = r.ChannelOf(topic);
   if (c == nullptr) return nullptr;
   const auto s = r.schemas().find(c->schema_id);
   if (c->message_encoding != "cdr" || s == r.schemas().end() || s->second.name != type)
-    throw std::runtime_error("'" + r.path() + "': channel " + topic + " does not carry CDR " + type + " samples");
+    throw std::runtime_error("'" + r.path() + "': channel " + topic + " does not carry CDR " +
+                             type + " samples");
   return c;
 }
 
@@ -52,17 +54,22 @@ std::string ExportCommand(cli::ArgScanner& args) {
   cli::Format format = cli::Format::kCsv;
   while (!args.done()) {
     const std::string arg = args.Next();
-    if (arg == "--id") id = args.Value(arg);
-    else if (arg == "--format") format = cli::ParseFormat(args.Value(arg));
-    else throw cli::UsageError("export: unknown option '" + arg + "'");
+    if (arg == "--id")
+      id = args.Value(arg);
+    else if (arg == "--format")
+      format = cli::ParseFormat(args.Value(arg));
+    else
+      throw cli::UsageError("export: unknown option '" + arg + "'");
   }
-  if (id.empty() && format == cli::Format::kTable) throw cli::UsageError("export: --format table needs --id");
+  if (id.empty() && format == cli::Format::kTable)
+    throw cli::UsageError("export: --format table needs --id");
 
   record::McapReader reader(path);
   // First pass: the catalogue entries (names of each instance's state, its model and server).
   std::map<std::string, protocol::InstanceInfo> infos;
   while (auto m = reader.Next()) {
-    const record::McapChannel* c = Channel(reader, protocol::InstanceInfo::kTopic, "sleigh::InstanceInfo");
+    const record::McapChannel* c =
+        Channel(reader, protocol::InstanceInfo::kTopic, "sleigh::InstanceInfo");
     if (c == nullptr || m->channel_id != c->id) continue;
     auto info = record::Decode<protocol::InstanceInfo>(m->data, m->size);
     infos[info.id] = std::move(info);
@@ -70,11 +77,15 @@ std::string ExportCommand(cli::ArgScanner& args) {
   if (!id.empty() && infos.count(id) == 0) {
     std::string ids;
     for (const auto& [known, info] : infos) ids += (ids.empty() ? "" : ", ") + known;
-    throw cli::UsageError("export: no instance '" + id + "' in '" + path + "' (" + (ids.empty() ? "no catalogue" : ids) + ")");
+    throw cli::UsageError("export: no instance '" + id + "' in '" + path + "' (" +
+                          (ids.empty() ? "no catalogue" : ids) + ")");
   }
   if (!reader.complete())
-    std::fprintf(stderr, "sleigh-analyze: warning: '%s' was cut short (its recorder did not close it); read up to "
-                 "its last complete chunk\n", path.c_str());
+    std::fprintf(
+        stderr,
+        "sleigh-analyze: warning: '%s' was cut short (its recorder did not close it); read up to "
+        "its last complete chunk\n",
+        path.c_str());
 
   reader.Rewind();
   std::string text;
@@ -112,11 +123,15 @@ std::string ExportCommand(cli::ArgScanner& args) {
     if (format == cli::Format::kCsv) {
       text += s.id + "," + server + "," + std::to_string(s.seq);
       for (double v : values) text += "," + cli::FormatNumber(v, format);
-      text += std::string(",") + protocol::ToString(s.mode) + "," + protocol::ToString(s.status) + "\n";
+      text +=
+          std::string(",") + protocol::ToString(s.mode) + "," + protocol::ToString(s.status) + "\n";
     } else {
-      text += "{\"id\":" + Quoted(s.id) + ",\"server\":" + Quoted(server) + ",\"seq\":" + std::to_string(s.seq);
-      for (size_t i = 0; i < 7; ++i) text += std::string(",\"") + names[i] + "\":" + cli::FormatNumber(values[i], format);
-      text += std::string(",\"mode\":\"") + protocol::ToString(s.mode) + "\",\"status\":\"" + protocol::ToString(s.status) + "\"}\n";
+      text += "{\"id\":" + Quoted(s.id) + ",\"server\":" + Quoted(server) +
+              ",\"seq\":" + std::to_string(s.seq);
+      for (size_t i = 0; i < 7; ++i)
+        text += std::string(",\"") + names[i] + "\":" + cli::FormatNumber(values[i], format);
+      text += std::string(",\"mode\":\"") + protocol::ToString(s.mode) + "\",\"status\":\"" +
+              protocol::ToString(s.status) + "\"}\n";
     }
   }
   return table ? table->text() : text;

@@ -103,19 +103,32 @@ int main(int argc, char** argv) {
   cli::ArgScanner args(argc, argv, 2);
   try {
     std::string out;
-    if (command == "models") out = cli::ModelsCommand(args);
-    else if (command == "simulate") out = analyze::SimulateCommand(args);
-    else if (command == "hb") out = analyze::HbCommand(args);
-    else if (command == "track") out = analyze::TrackCommand(args);
-    else if (command == "fit") out = analyze::FitCommand(args);
-    else if (command == "export") out = analyze::ExportCommand(args);
-    else if (command == "poincare") out = analyze::PoincareCommand(args);
-    else if (command == "lyapunov") out = analyze::LyapunovCommand(args);
-    else if (command == "psd") out = analyze::PsdCommand(args);
-    else if (command == "equilibria") out = analyze::EquilibriaCommand(args);
-    else if (command == "continue") out = analyze::ContinueCommand(args);
-    else if (command == "sweep") out = analyze::SweepCommand(args);
-    else throw cli::UsageError("unknown command '" + command + "' (try --help)");
+    if (command == "models")
+      out = cli::ModelsCommand(args);
+    else if (command == "simulate")
+      out = analyze::SimulateCommand(args);
+    else if (command == "hb")
+      out = analyze::HbCommand(args);
+    else if (command == "track")
+      out = analyze::TrackCommand(args);
+    else if (command == "fit")
+      out = analyze::FitCommand(args);
+    else if (command == "export")
+      out = analyze::ExportCommand(args);
+    else if (command == "poincare")
+      out = analyze::PoincareCommand(args);
+    else if (command == "lyapunov")
+      out = analyze::LyapunovCommand(args);
+    else if (command == "psd")
+      out = analyze::PsdCommand(args);
+    else if (command == "equilibria")
+      out = analyze::EquilibriaCommand(args);
+    else if (command == "continue")
+      out = analyze::ContinueCommand(args);
+    else if (command == "sweep")
+      out = analyze::SweepCommand(args);
+    else
+      throw cli::UsageError("unknown command '" + command + "' (try --help)");
     std::fwrite(out.data(), 1, out.size(), stdout);
     return 0;
   } catch (const cli::UsageError& e) {

@@ -5,13 +5,17 @@
 namespace sleigh::analyze {
 
 bool ParseModelOption(const std::string& arg, cli::ArgScanner& args, ModelSetup* setup) {
-  if (arg == "--param") cli::ParseAssignments(arg, args.Value(arg), &setup->params);
-  else if (arg == "--init") cli::ParseAssignments(arg, args.Value(arg), &setup->init);
+  if (arg == "--param")
+    cli::ParseAssignments(arg, args.Value(arg), &setup->params);
+  else if (arg == "--init")
+    cli::ParseAssignments(arg, args.Value(arg), &setup->init);
   else if (arg == "--energy") {
     setup->energy = cli::ParseNumber(arg, args.Value(arg));
     setup->energy_given = true;
-  } else if (arg == "--engine") setup->path = models::EvalPath::kEngine;
-  else return false;
+  } else if (arg == "--engine")
+    setup->path = models::EvalPath::kEngine;
+  else
+    return false;
   return true;
 }
 

@@ -28,8 +28,10 @@ double ParseAngle(const std::string& what, const std::string& text) {
   if (pi == std::string::npos) return cli::ParseNumber(what, text);
   const std::string head = text.substr(0, pi), tail = text.substr(pi + 2);
   double factor = 1.0;
-  if (head == "-") factor = -1.0;
-  else if (!head.empty()) factor = cli::ParseNumber(what, head);
+  if (head == "-")
+    factor = -1.0;
+  else if (!head.empty())
+    factor = cli::ParseNumber(what, head);
   double divisor = 1.0;
   if (!tail.empty()) {
     if (tail[0] != '/') throw cli::UsageError(what + ": '" + text + "', expected e.g. 2pi or pi/2");
@@ -55,22 +57,33 @@ PoincareArgs ParsePoincare(cli::ArgScanner& args) {
       a.section_name = v.substr(0, eq);
       a.section_value = ParseAngle(arg, v.substr(eq + 1));
       section_given = true;
-    } else if (arg == "--period") a.period = ParseAngle(arg, args.Value(arg));
+    } else if (arg == "--period")
+      a.period = ParseAngle(arg, args.Value(arg));
     else if (arg == "--direction") {
       const std::string d = args.Value(arg);
-      if (d == "up") a.crossing = analysis::Crossing::kIncreasing;
-      else if (d == "down") a.crossing = analysis::Crossing::kDecreasing;
-      else if (d == "both") a.crossing = analysis::Crossing::kBoth;
-      else throw cli::UsageError("--direction: '" + d + "', expected up, down or both");
-    } else if (arg == "--transient") a.options.transient = cli::ParseNumber(arg, args.Value(arg));
+      if (d == "up")
+        a.crossing = analysis::Crossing::kIncreasing;
+      else if (d == "down")
+        a.crossing = analysis::Crossing::kDecreasing;
+      else if (d == "both")
+        a.crossing = analysis::Crossing::kBoth;
+      else
+        throw cli::UsageError("--direction: '" + d + "', expected up, down or both");
+    } else if (arg == "--transient")
+      a.options.transient = cli::ParseNumber(arg, args.Value(arg));
     else if (arg == "--t-end") {
       a.options.t_end = cli::ParseNumber(arg, args.Value(arg));
       t_end_given = true;
-    } else if (arg == "--max-points") a.options.max_points = cli::ParseCount(arg, args.Value(arg));
-    else if (arg == "--rtol") a.options.integrator.rtol = cli::ParseNumber(arg, args.Value(arg));
-    else if (arg == "--atol") a.options.integrator.atol = cli::ParseNumber(arg, args.Value(arg));
-    else if (arg == "--format") a.format = cli::ParseFormat(args.Value(arg));
-    else throw cli::UsageError("poincare: unknown option '" + arg + "'");
+    } else if (arg == "--max-points")
+      a.options.max_points = cli::ParseCount(arg, args.Value(arg));
+    else if (arg == "--rtol")
+      a.options.integrator.rtol = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--atol")
+      a.options.integrator.atol = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--format")
+      a.format = cli::ParseFormat(args.Value(arg));
+    else
+      throw cli::UsageError("poincare: unknown option '" + arg + "'");
   }
   if (!section_given) throw cli::UsageError("poincare needs --section NAME=VALUE");
   if (!(a.period >= 0.0)) throw cli::UsageError("--period must be >= 0 (0 = a single value)");

@@ -29,15 +29,24 @@ PsdArgs ParsePsd(cli::ArgScanner& args) {
   PsdArgs a;
   while (!args.done()) {
     const std::string arg = args.Next();
-    if (arg == "--csv") a.csv = args.Value(arg);
-    else if (arg == "--column") a.column = args.Value(arg);
-    else if (arg == "--t-column") a.t_column = args.Value(arg);
-    else if (arg == "--from") a.from = cli::ParseNumber(arg, args.Value(arg));
-    else if (arg == "--to") a.to = cli::ParseNumber(arg, args.Value(arg));
-    else if (arg == "--segment") a.options.segment = cli::ParseCount(arg, args.Value(arg));
-    else if (arg == "--overlap") a.options.overlap = cli::ParseNumber(arg, args.Value(arg));
-    else if (arg == "--format") a.format = cli::ParseFormat(args.Value(arg));
-    else throw cli::UsageError("psd: unknown option '" + arg + "'");
+    if (arg == "--csv")
+      a.csv = args.Value(arg);
+    else if (arg == "--column")
+      a.column = args.Value(arg);
+    else if (arg == "--t-column")
+      a.t_column = args.Value(arg);
+    else if (arg == "--from")
+      a.from = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--to")
+      a.to = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--segment")
+      a.options.segment = cli::ParseCount(arg, args.Value(arg));
+    else if (arg == "--overlap")
+      a.options.overlap = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--format")
+      a.format = cli::ParseFormat(args.Value(arg));
+    else
+      throw cli::UsageError("psd: unknown option '" + arg + "'");
   }
   if (a.column.empty()) throw cli::UsageError("psd needs --column NAME");
   if (a.options.segment < 8) throw cli::UsageError("--segment must be >= 8 samples");
@@ -106,12 +115,19 @@ std::string PsdCommand(cli::ArgScanner& args) {
 
   cli::TableWriter writer(a.format, {"f", "psd"});
   for (size_t j = 0; j < s.frequency.size(); ++j) writer.Row({s.frequency[j], s.density[j]});
-  const nlohmann::json summary{{"summary", {{"column", a.column}, {"dt", mean_dt},
-                                            {"samples", x.size()}, {"t_first", t.front()},
-                                            {"t_last", t.back()}, {"segment", s.segment},
-                                            {"segments", s.segments}, {"df", s.df},
-                                            {"window", "hann"}, {"overlap", a.options.overlap},
-                                            {"integral", s.integral}, {"variance", s.variance}}}};
+  const nlohmann::json summary{{"summary",
+                                {{"column", a.column},
+                                 {"dt", mean_dt},
+                                 {"samples", x.size()},
+                                 {"t_first", t.front()},
+                                 {"t_last", t.back()},
+                                 {"segment", s.segment},
+                                 {"segments", s.segments},
+                                 {"df", s.df},
+                                 {"window", "hann"},
+                                 {"overlap", a.options.overlap},
+                                 {"integral", s.integral},
+                                 {"variance", s.variance}}}};
   std::string out = writer.text();
   out += (a.format == cli::Format::kJsonl ? "" : "# ") + summary.dump() + "\n";
   return out;

@@ -7,11 +7,11 @@
 #include <stdexcept>
 
 #include "commands.h"
-#include "trajectory.h"
 #include "sleigh/analysis/forced_response.h"
 #include "sleigh/control/goal_grammar.h"
 #include "sleigh/models/model.h"
 #include "sleigh/sim/integrator.h"
+#include "trajectory.h"
 
 namespace sleigh::analyze {
 
@@ -27,19 +27,33 @@ std::string SimulateCommand(cli::ArgScanner& args) {
   models::EvalPath path = models::EvalPath::kClosedForm;
   while (!args.done()) {
     const std::string arg = args.Next();
-    if (arg == "--param") cli::ParseAssignments("--param", args.Value(arg), &params);
-    else if (arg == "--init") cli::ParseAssignments("--init", args.Value(arg), &init);
-    else if (arg == "--torque") { torque = control::ParseTorque(args.Value(arg)); torque_given = true; }
-    else if (arg == "--t-end") t_end = cli::ParseNumber(arg, args.Value(arg));
-    else if (arg == "--dt") dt = cli::ParseNumber(arg, args.Value(arg));
-    else if (arg == "--rtol") options.rtol = cli::ParseNumber(arg, args.Value(arg));
-    else if (arg == "--atol") options.atol = cli::ParseNumber(arg, args.Value(arg));
-    else if (arg == "--max-steps") options.max_steps_per_call = cli::ParseCount(arg, args.Value(arg));
-    else if (arg == "--format") format = cli::ParseFormat(args.Value(arg));
-    else if (arg == "--engine") path = models::EvalPath::kEngine;
-    else if (arg == "--bdf") options.method = sim::Method::kBdf;
-    else if (arg == "--efficiency") efficiency = true;
-    else throw cli::UsageError("simulate: unknown option '" + arg + "'");
+    if (arg == "--param")
+      cli::ParseAssignments("--param", args.Value(arg), &params);
+    else if (arg == "--init")
+      cli::ParseAssignments("--init", args.Value(arg), &init);
+    else if (arg == "--torque") {
+      torque = control::ParseTorque(args.Value(arg));
+      torque_given = true;
+    } else if (arg == "--t-end")
+      t_end = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--dt")
+      dt = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--rtol")
+      options.rtol = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--atol")
+      options.atol = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--max-steps")
+      options.max_steps_per_call = cli::ParseCount(arg, args.Value(arg));
+    else if (arg == "--format")
+      format = cli::ParseFormat(args.Value(arg));
+    else if (arg == "--engine")
+      path = models::EvalPath::kEngine;
+    else if (arg == "--bdf")
+      options.method = sim::Method::kBdf;
+    else if (arg == "--efficiency")
+      efficiency = true;
+    else
+      throw cli::UsageError("simulate: unknown option '" + arg + "'");
   }
   if (!(t_end > 0.0)) throw cli::UsageError("--t-end must be > 0");
   if (!(dt > 0.0)) throw cli::UsageError("--dt must be > 0");
@@ -62,14 +76,17 @@ std::string SimulateCommand(cli::ArgScanner& args) {
   const double period = 2.0 * M_PI / torque.Omega;
   std::unique_ptr<analysis::EfficiencyMeter> meter;
   if (efficiency) meter = std::make_unique<analysis::EfficiencyMeter>(*quadrature, 0.0, period);
-  TrajectoryRecorder recorder(*model, format,
-                              efficiency ? std::vector<std::string>{"v_net", "E_in", "mu", "E_pos", "mu_pos"}
-                                         : std::vector<std::string>{});
+  TrajectoryRecorder recorder(
+      *model, format,
+      efficiency ? std::vector<std::string>{"v_net", "E_in", "mu", "E_pos", "mu_pos"}
+                 : std::vector<std::string>{});
   auto record = [&](double t, const double* x) {
     if (efficiency)
-      recorder.Record(t, x, torque(t), {meter->Speed(), meter->InputEnergy(), meter->Efficiency(),
-                                        meter->PositiveInputEnergy(), meter->PositiveEfficiency()});
-    else recorder.Record(t, x, torque(t));
+      recorder.Record(t, x, torque(t),
+                      {meter->Speed(), meter->InputEnergy(), meter->Efficiency(),
+                       meter->PositiveInputEnergy(), meter->PositiveEfficiency()});
+    else
+      recorder.Record(t, x, torque(t));
   };
 
   sim::Integrator integrator(integrated, options);
@@ -88,7 +105,8 @@ std::string SimulateCommand(cli::ArgScanner& args) {
   long boundary = 1;
   for (long k = 1; k <= steps; ++k) {
     const double t = std::min(t_end, k * dt);
-    for (; efficiency && boundary * period < t - 1e-9 * period; ++boundary) advance(boundary * period);
+    for (; efficiency && boundary * period < t - 1e-9 * period; ++boundary)
+      advance(boundary * period);
     advance(t);
     record(t, integrator.state());
   }

@@ -1,5 +1,6 @@
 #include "sweep_runner.h"
 
+#include <sys/resource.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -11,7 +12,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
-#include <sys/resource.h>
 #include <thread>
 #include <vector>
 
@@ -38,7 +38,8 @@ std::string HeaderLine(const std::vector<std::string>& columns) {
 
 std::string RowLine(const std::vector<double>& row) {
   std::string s;
-  for (size_t i = 0; i < row.size(); ++i) s += (i ? "," : "") + cli::FormatNumber(row[i], cli::Format::kCsv);
+  for (size_t i = 0; i < row.size(); ++i)
+    s += (i ? "," : "") + cli::FormatNumber(row[i], cli::Format::kCsv);
   return s + "\n";
 }
 
@@ -69,7 +70,8 @@ bool ReadExisting(const std::string& path, const std::string& signature_line,
       char* end = nullptr;
       const unsigned long long index = std::strtoull(fields[0].c_str(), &end, 10);
       if (fields.size() != columns || fields[0].empty() || *end != '\0' || index >= points)
-        throw std::runtime_error("--out " + path + ": line " + std::to_string(line_no + 1) + " is not a row of this sweep");
+        throw std::runtime_error("--out " + path + ": line " + std::to_string(line_no + 1) +
+                                 " is not a row of this sweep");
       (*rows)[index] = line + "\n";
     }
     ++line_no;
@@ -84,8 +86,8 @@ bool ReadExisting(const std::string& path, const std::string& signature_line,
   return true;
 }
 
-void WriteSorted(const std::string& path, const std::string& signature_line, const std::string& header,
-                 const Rows& rows) {
+void WriteSorted(const std::string& path, const std::string& signature_line,
+                 const std::string& header, const Rows& rows) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -93,7 +95,8 @@ void WriteSorted(const std::string& path, const std::string& signature_line, con
     for (const auto& [index, line] : rows) out << line;
     if (!out) throw std::runtime_error("--out " + path + ": write failed");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("--out " + path + ": rename failed");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("--out " + path + ": rename failed");
 }
 
 }  // namespace
@@ -108,10 +111,12 @@ std::string RunSweep(const analysis::SweepSpec& spec, const SweepRunOptions& opt
   std::FILE* file = nullptr;
   size_t resumed = 0;
   if (!options.out.empty()) {
-    const bool existing = ReadExisting(options.out, signature_line, header, columns.size(), points, &rows);
+    const bool existing =
+        ReadExisting(options.out, signature_line, header, columns.size(), points, &rows);
     resumed = rows.size();
     file = std::fopen(options.out.c_str(), existing ? "ab" : "wb");
-    if (file == nullptr) throw std::runtime_error("--out " + options.out + ": cannot open for writing");
+    if (file == nullptr)
+      throw std::runtime_error("--out " + options.out + ": cannot open for writing");
     if (!existing) {
       const std::string head = signature_line + "\n" + header + "\n";
       std::fwrite(head.data(), 1, head.size(), file);
@@ -157,19 +162,22 @@ std::string RunSweep(const analysis::SweepSpec& spec, const SweepRunOptions& opt
       finished.notify_all();
     }
   };
-  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(std::max<size_t>(1, pending.size()))));
+  const int threads = std::max(
+      1, std::min<int>(options.threads, static_cast<int>(std::max<size_t>(1, pending.size()))));
   std::vector<std::thread> pool;
   for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
   {
     std::unique_lock<std::mutex> lock(mutex);
-    const auto interval = std::chrono::duration<double>(options.progress_interval > 0.0 ? options.progress_interval : 3600.0);
+    const auto interval = std::chrono::duration<double>(
+        options.progress_interval > 0.0 ? options.progress_interval : 3600.0);
     while (done < pending.size() && error.empty()) {
       finished.wait_for(lock, interval);
       if (options.progress_interval <= 0.0) continue;
       const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
       const double rate = done / std::max(seconds, 1e-9);
-      std::fprintf(stderr, "sweep: %zu/%zu points (%.1f %%), %.1f points/s, eta %.0f s\n", resumed + done, points,
-                   100.0 * (resumed + done) / points, rate, rate > 0.0 ? (pending.size() - done) / rate : 0.0);
+      std::fprintf(stderr, "sweep: %zu/%zu points (%.1f %%), %.1f points/s, eta %.0f s\n",
+                   resumed + done, points, 100.0 * (resumed + done) / points, rate,
+                   rate > 0.0 ? (pending.size() - done) / rate : 0.0);
     }
   }
   for (auto& t : pool) t.join();
@@ -187,11 +195,15 @@ std::string RunSweep(const analysis::SweepSpec& spec, const SweepRunOptions& opt
   failed_points = 0;  // over every row, resumed ones too
   for (const auto& [index, line] : rows)
     if (cli::Split(line, ',')[1 + spec.axes.size()] != "1") ++failed_points;
-  const nlohmann::json summary{{"points", points}, {"computed", done}, {"resumed", resumed},
-                               {"failed_points", failed_points}, {"seconds", seconds},
+  const nlohmann::json summary{{"points", points},
+                               {"computed", done},
+                               {"resumed", resumed},
+                               {"failed_points", failed_points},
+                               {"seconds", seconds},
                                {"cpu_seconds", cpu_seconds},
                                {"points_per_second", done / std::max(seconds, 1e-9)},
-                               {"threads", threads}, {"out", options.out}};
+                               {"threads", threads},
+                               {"out", options.out}};
   return summary.dump() + "\n";
 }
 

@@ -20,9 +20,9 @@ namespace sleigh::analyze {
 
 struct SweepRunOptions {
   int threads = 1;
-  std::string out;                // output file; empty: rows to stdout at the end (no resume)
-  std::string signature;          // canonical text of the sweep's options
-  double progress_interval = 2.0; // [s] between progress lines on stderr; 0: none
+  std::string out;                 // output file; empty: rows to stdout at the end (no resume)
+  std::string signature;           // canonical text of the sweep's options
+  double progress_interval = 2.0;  // [s] between progress lines on stderr; 0: none
 };
 
 // Returns what goes to stdout: the sorted CSV without --out, else a one-line JSON summary

@@ -4,16 +4,18 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "sleigh/analysis/forced_response.h"
-#include "sleigh/control/goal_grammar.h"
 #include "commands.h"
+#include "sleigh/analysis/forced_response.h"
 #include "sleigh/control/controller.h"
+#include "sleigh/control/goal_grammar.h"
 #include "sleigh/sim/closed_loop.h"
 #include "trajectory.h"
 
 namespace sleigh::analyze {
 namespace {
-nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json NumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 }  // namespace
 
 std::string TrackCommand(cli::ArgScanner& args) {
@@ -27,15 +29,24 @@ std::string TrackCommand(cli::ArgScanner& args) {
   bool efficiency = false;
   while (!args.done()) {
     const std::string arg = args.Next();
-    if (arg == "--param") cli::ParseAssignments(arg, args.Value(arg), &params);
-    else if (arg == "--init") cli::ParseAssignments(arg, args.Value(arg), &init);
-    else if (arg == "--goal") goal_text = args.Value(arg);
-    else if (arg == "--t-end") t_end = cli::ParseNumber(arg, args.Value(arg));
-    else if (arg == "--dt") dt = cli::ParseNumber(arg, args.Value(arg));
-    else if (arg == "--update") options.update_interval = cli::ParseNumber(arg, args.Value(arg));
-    else if (arg == "--format") format = cli::ParseFormat(args.Value(arg));
-    else if (arg == "--efficiency") efficiency = true;
-    else throw cli::UsageError("track: unknown option '" + arg + "'");
+    if (arg == "--param")
+      cli::ParseAssignments(arg, args.Value(arg), &params);
+    else if (arg == "--init")
+      cli::ParseAssignments(arg, args.Value(arg), &init);
+    else if (arg == "--goal")
+      goal_text = args.Value(arg);
+    else if (arg == "--t-end")
+      t_end = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--dt")
+      dt = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--update")
+      options.update_interval = cli::ParseNumber(arg, args.Value(arg));
+    else if (arg == "--format")
+      format = cli::ParseFormat(args.Value(arg));
+    else if (arg == "--efficiency")
+      efficiency = true;
+    else
+      throw cli::UsageError("track: unknown option '" + arg + "'");
   }
   if (goal_text.empty()) throw cli::UsageError("track needs --goal (see --help for the grammar)");
   if (!(t_end > 0.0) || !(dt > 0.0)) throw cli::UsageError("--t-end and --dt must be > 0");
@@ -50,7 +61,8 @@ std::string TrackCommand(cli::ArgScanner& args) {
   // --efficiency: the integrated model carries the work and position quadratures; the meter
   // closes a window every forcing period of the controller's plan (interpolating between updates).
   const double Omega = controller->Status().Omega;
-  if (efficiency && !(Omega > 0.0)) throw cli::UsageError("--efficiency needs a periodic goal (the plan has no Omega)");
+  if (efficiency && !(Omega > 0.0))
+    throw cli::UsageError("--efficiency needs a periodic goal (the plan has no Omega)");
   std::unique_ptr<analysis::QuadratureModel> quadrature;
   std::unique_ptr<analysis::EfficiencyMeter> meter;
   if (efficiency) {
@@ -64,31 +76,44 @@ std::string TrackCommand(cli::ArgScanner& args) {
   long k = 0;
   double max_tau = 0.0;
   const models::Model& integrated = efficiency ? *quadrature : *model;
-  const auto r = sim::RunClosedLoop(integrated, *controller, efficiency ? quadrature->Augment(x0) : x0, 0.0,
-                                    t_end, options, [&](double t, const double* x, double tau) {
-    max_tau = std::max(max_tau, std::abs(tau));
-    if (meter) meter->Add(t, x);
-    if (k++ % every != 0) return;
-    const control::ControllerStatus s = controller->Status();
-    std::vector<double> values{s.measured_speed, s.mean_heading, s.speed_error, s.heading_error, s.cross_track};
-    if (meter)
-      values.insert(values.end(), {meter->Speed(), meter->InputEnergy(), meter->Efficiency(),
-                                   meter->PositiveInputEnergy(), meter->PositiveEfficiency()});
-    recorder.Record(t, x, tau, values);
-  });
+  const auto r = sim::RunClosedLoop(
+      integrated, *controller, efficiency ? quadrature->Augment(x0) : x0, 0.0, t_end, options,
+      [&](double t, const double* x, double tau) {
+        max_tau = std::max(max_tau, std::abs(tau));
+        if (meter) meter->Add(t, x);
+        if (k++ % every != 0) return;
+        const control::ControllerStatus s = controller->Status();
+        std::vector<double> values{s.measured_speed, s.mean_heading, s.speed_error, s.heading_error,
+                                   s.cross_track};
+        if (meter)
+          values.insert(values.end(), {meter->Speed(), meter->InputEnergy(), meter->Efficiency(),
+                                       meter->PositiveInputEnergy(), meter->PositiveEfficiency()});
+        recorder.Record(t, x, tau, values);
+      });
   if (!r.ok()) throw std::runtime_error("integration failed: " + r.reason);
 
   const control::ControllerStatus s = controller->Status();
   nlohmann::json plan = nlohmann::json::object();
   for (const auto& [name, value] : s.plan) plan[name] = NumberOrNull(value);
-  const nlohmann::json summary{
-      {"summary",
-       {{"model", id}, {"goal", s.kind}, {"method", s.method}, {"solved", s.solved},
-        {"converged", s.converged}, {"finished", s.finished}, {"t_end", t_end},
-        {"A", s.A}, {"Omega", s.Omega}, {"tau0", s.tau0}, {"max_abs_tau", max_tau},
-        {"measured_speed", NumberOrNull(s.measured_speed)}, {"speed_error", NumberOrNull(s.speed_error)},
-        {"mean_heading", NumberOrNull(s.mean_heading)}, {"heading_error", NumberOrNull(s.heading_error)},
-        {"cross_track", NumberOrNull(s.cross_track)}, {"message", s.message}, {"plan", plan}}}};
+  const nlohmann::json summary{{"summary",
+                                {{"model", id},
+                                 {"goal", s.kind},
+                                 {"method", s.method},
+                                 {"solved", s.solved},
+                                 {"converged", s.converged},
+                                 {"finished", s.finished},
+                                 {"t_end", t_end},
+                                 {"A", s.A},
+                                 {"Omega", s.Omega},
+                                 {"tau0", s.tau0},
+                                 {"max_abs_tau", max_tau},
+                                 {"measured_speed", NumberOrNull(s.measured_speed)},
+                                 {"speed_error", NumberOrNull(s.speed_error)},
+                                 {"mean_heading", NumberOrNull(s.mean_heading)},
+                                 {"heading_error", NumberOrNull(s.heading_error)},
+                                 {"cross_track", NumberOrNull(s.cross_track)},
+                                 {"message", s.message},
+                                 {"plan", plan}}}};
   // JSON lines: the summary is the last object. CSV and tables: a final '#' comment line.
   return recorder.text() + (format == cli::Format::kJsonl ? "" : "# ") + summary.dump() + "\n";
 }

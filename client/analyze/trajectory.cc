@@ -2,7 +2,8 @@
 
 namespace sleigh::analyze {
 namespace {
-std::vector<std::string> Columns(const models::Model& model, const std::vector<std::string>& extra) {
+std::vector<std::string> Columns(const models::Model& model,
+                                 const std::vector<std::string>& extra) {
   std::vector<std::string> columns{"t"};
   for (const auto& name : model.StateNames()) columns.push_back(name);
   for (const char* c : {"tau", "lambda", "energy"}) columns.push_back(c);
@@ -19,7 +20,8 @@ TrajectoryRecorder::TrajectoryRecorder(const models::Model& model, cli::Format f
   row_.resize(4 + model.nx() + extra.size());
 }
 
-void TrajectoryRecorder::Record(double t, const double* x, double tau, const std::vector<double>& extra) {
+void TrajectoryRecorder::Record(double t, const double* x, double tau,
+                                const std::vector<double>& extra) {
   const int nx = model_.nx();
   row_[0] = t;
   for (int i = 0; i < nx; ++i) row_[1 + i] = periodic_[i] ? models::WrapAngle(x[i]) : x[i];

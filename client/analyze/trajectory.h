@@ -12,7 +12,8 @@ namespace sleigh::analyze {
 
 class TrajectoryRecorder {
  public:
-  TrajectoryRecorder(const models::Model& model, cli::Format format, std::vector<std::string> extra = {});
+  TrajectoryRecorder(const models::Model& model, cli::Format format,
+                     std::vector<std::string> extra = {});
   void Record(double t, const double* x, double tau, const std::vector<double>& extra = {});
   const std::string& text() const { return writer_.text(); }
 

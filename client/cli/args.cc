@@ -25,7 +25,9 @@ long ParseCount(const std::string& what, const std::string& text) {
   return v;
 }
 
-std::vector<std::string> Split(const std::string& text, char separator) { return control::Split(text, separator); }
+std::vector<std::string> Split(const std::string& text, char separator) {
+  return control::Split(text, separator);
+}
 
 void ParseAssignments(const std::string& what, const std::string& text, models::ParamMap* out) {
   for (const std::string& item : Split(text, ',')) {

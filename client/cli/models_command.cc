@@ -13,7 +13,10 @@ namespace {
 nlohmann::json CoordinatesJson(const std::vector<models::Coordinate>& coords, const char* kind) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& c : coords)
-    out.push_back({{"name", c.name}, {"unit", c.unit}, {"kind", kind}, {"periodic", c.periodic},
+    out.push_back({{"name", c.name},
+                   {"unit", c.unit},
+                   {"kind", kind},
+                   {"periodic", c.periodic},
                    {"description", c.description}});
   return out;
 }
@@ -27,22 +30,25 @@ std::string ModelsCommand(ArgScanner& args) {
     auto specs_json = [](const std::vector<models::ParamSpec>& specs) {
       nlohmann::json out = nlohmann::json::array();
       for (const auto& p : specs)
-        out.push_back({{"name", p.name}, {"unit", p.unit}, {"default", p.default_value},
+        out.push_back({{"name", p.name},
+                       {"unit", p.unit},
+                       {"default", p.default_value},
                        {"description", p.description}});
       return out;
     };
     nlohmann::json state = CoordinatesJson(info.q, "coordinate");
     for (auto& v : CoordinatesJson(info.v, "velocity")) state.push_back(v);
-    models.push_back({{"id", info.id},
-                      {"summary", info.summary},
-                      {"reference", info.reference},
-                      {"closed_form", info.has_closed_form},
-                      {"input", info.input.empty() ? nlohmann::json(nullptr) : nlohmann::json(info.input)},
-                      {"params", specs_json(info.params)},
-                      {"scaled_params", specs_json(info.scaled_params)},
-                      {"scaled_note", info.scaled_note.empty() ? nlohmann::json(nullptr)
-                                                               : nlohmann::json(info.scaled_note)},
-                      {"state", state}});
+    models.push_back(
+        {{"id", info.id},
+         {"summary", info.summary},
+         {"reference", info.reference},
+         {"closed_form", info.has_closed_form},
+         {"input", info.input.empty() ? nlohmann::json(nullptr) : nlohmann::json(info.input)},
+         {"params", specs_json(info.params)},
+         {"scaled_params", specs_json(info.scaled_params)},
+         {"scaled_note",
+          info.scaled_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(info.scaled_note)},
+         {"state", state}});
   }
   return nlohmann::json{{"models", models}}.dump(2) + "\n";
 }

@@ -1,7 +1,7 @@
 #include "sleigh/cli/table_writer.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace sleigh::cli {
@@ -43,7 +43,8 @@ TableWriter::TableWriter(Format format, std::vector<std::string> columns)
 void TableWriter::Row(const std::vector<double>& values) {
   switch (format_) {
     case Format::kCsv:
-      for (size_t i = 0; i < values.size(); ++i) text_ += (i ? "," : "") + FormatNumber(values[i], format_);
+      for (size_t i = 0; i < values.size(); ++i)
+        text_ += (i ? "," : "") + FormatNumber(values[i], format_);
       break;
     case Format::kJsonl:
       text_ += '{';

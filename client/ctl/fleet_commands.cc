@@ -1,19 +1,21 @@
-// sleighctl spawn / kill / list / reset / set / torque / goal / pause / resume / step / rate / server.
+// sleighctl spawn / kill / list / reset / set / torque / goal / pause / resume / step / rate /
+// server.
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 
-#include "sleigh/control/goal_grammar.h"
 #include "commands.h"
+#include "sleigh/control/goal_grammar.h"
 #include "sleigh/ctl/output.h"
 
 namespace sleigh::ctl {
 namespace {
 
 void NoMoreArgs(const char* command, cli::ArgScanner& args) {
-  if (!args.done()) throw cli::UsageError(std::string(command) + ": unexpected argument '" + args.Next() + "'");
+  if (!args.done())
+    throw cli::UsageError(std::string(command) + ": unexpected argument '" + args.Next() + "'");
 }
 
 std::string Required(const char* command, const char* what, cli::ArgScanner& args) {
@@ -37,16 +39,26 @@ void Spawn(Context& c, cli::ArgScanner& args) {
   o.model = Required("spawn", "a MODEL (see 'sleighctl models')", args);
   while (!args.done()) {
     const std::string a = args.Next();
-    if (a == "--id") o.id = args.Value(a);
-    else if (a == "--on") o.server = args.Value(a);
-    else if (a == "--param") cli::ParseAssignments(a, args.Value(a), &o.params);
-    else if (a == "--init") cli::ParseAssignments(a, args.Value(a), &o.init);
-    else if (a == "--torque-limit") o.torque_limit = ParseAnyNumber(a, args.Value(a));
-    else if (a == "--command-timeout") o.command_timeout = ParseAnyNumber(a, args.Value(a));
-    else if (a == "--rtol") o.rtol = ParseAnyNumber(a, args.Value(a));
-    else if (a == "--atol") o.atol = ParseAnyNumber(a, args.Value(a));
-    else if (a == "--goal") o.goal = control::ParseGoal(args.Value(a));
-    else throw cli::UsageError("spawn: unknown option '" + a + "'");
+    if (a == "--id")
+      o.id = args.Value(a);
+    else if (a == "--on")
+      o.server = args.Value(a);
+    else if (a == "--param")
+      cli::ParseAssignments(a, args.Value(a), &o.params);
+    else if (a == "--init")
+      cli::ParseAssignments(a, args.Value(a), &o.init);
+    else if (a == "--torque-limit")
+      o.torque_limit = ParseAnyNumber(a, args.Value(a));
+    else if (a == "--command-timeout")
+      o.command_timeout = ParseAnyNumber(a, args.Value(a));
+    else if (a == "--rtol")
+      o.rtol = ParseAnyNumber(a, args.Value(a));
+    else if (a == "--atol")
+      o.atol = ParseAnyNumber(a, args.Value(a));
+    else if (a == "--goal")
+      o.goal = control::ParseGoal(args.Value(a));
+    else
+      throw cli::UsageError("spawn: unknown option '" + a + "'");
   }
   CheckArgs([&] { client::CheckSpawn(o); });
   std::printf("%s\n", c.Client().Spawn(o).c_str());
@@ -63,10 +75,13 @@ void List(Context& c, cli::ArgScanner& args) {
   std::string format = "table";
   while (!args.done()) {
     const std::string a = args.Next();
-    if (a == "--format") format = args.Value(a);
-    else throw cli::UsageError("list: unknown option '" + a + "'");
+    if (a == "--format")
+      format = args.Value(a);
+    else
+      throw cli::UsageError("list: unknown option '" + a + "'");
   }
-  if (format != "table" && format != "jsonl") throw cli::UsageError("list: --format must be table or jsonl");
+  if (format != "table" && format != "jsonl")
+    throw cli::UsageError("list: --format must be table or jsonl");
   const auto fleet = c.Client().Catalogue();
   std::string out;
   if (format == "jsonl") {
@@ -82,8 +97,10 @@ void Reset(Context& c, cli::ArgScanner& args) {
   models::ParamMap init;
   while (!args.done()) {
     const std::string a = args.Next();
-    if (a == "--init") cli::ParseAssignments(a, args.Value(a), &init);
-    else throw cli::UsageError("reset: unknown option '" + a + "'");
+    if (a == "--init")
+      cli::ParseAssignments(a, args.Value(a), &init);
+    else
+      throw cli::UsageError("reset: unknown option '" + a + "'");
   }
   CheckArgs([&] {
     client::CheckId(id);
@@ -97,8 +114,10 @@ void Set(Context& c, cli::ArgScanner& args) {
   models::ParamMap params;
   while (!args.done()) {
     const std::string a = args.Next();
-    if (a == "--param") cli::ParseAssignments(a, args.Value(a), &params);
-    else throw cli::UsageError("set: unknown option '" + a + "'");
+    if (a == "--param")
+      cli::ParseAssignments(a, args.Value(a), &params);
+    else
+      throw cli::UsageError("set: unknown option '" + a + "'");
   }
   if (params.empty()) throw cli::UsageError("set: needs at least one --param k=v");
   CheckArgs([&] {
@@ -118,7 +137,8 @@ void Torque(Context& c, cli::ArgScanner& args) {
 
 void Goal(Context& c, cli::ArgScanner& args) {
   const std::string id = Required("goal", "an ID", args);
-  const control::Goal goal = control::ParseGoal(Required("goal", "a goal (e.g. speed:v=0.3)", args));
+  const control::Goal goal =
+      control::ParseGoal(Required("goal", "a goal (e.g. speed:v=0.3)", args));
   NoMoreArgs("goal", args);
   CheckArgs([&] {
     client::CheckId(id);
@@ -149,22 +169,32 @@ void Rate(Context& c, cli::ArgScanner& args) {
   while (!args.done()) {
     const std::string a = args.Next();
     any = true;
-    if (a == "--hz") r.rate_hz = ParseAnyNumber(a, args.Value(a));
-    else if (a == "--rtf") r.rtf = ParseAnyNumber(a, args.Value(a));
-    else if (a == "--realtime") r.mode = client::TimeMode::kRealtime;
-    else if (a == "--afap") r.mode = client::TimeMode::kAsFastAsPossible;
-    else if (a == "--lockstep") r.mode = client::TimeMode::kLockstep;
-    else if (a == "--synchronous") r.mode = client::TimeMode::kSynchronous;
-    else throw cli::UsageError("rate: unknown option '" + a + "'");
+    if (a == "--hz")
+      r.rate_hz = ParseAnyNumber(a, args.Value(a));
+    else if (a == "--rtf")
+      r.rtf = ParseAnyNumber(a, args.Value(a));
+    else if (a == "--realtime")
+      r.mode = client::TimeMode::kRealtime;
+    else if (a == "--afap")
+      r.mode = client::TimeMode::kAsFastAsPossible;
+    else if (a == "--lockstep")
+      r.mode = client::TimeMode::kLockstep;
+    else if (a == "--synchronous")
+      r.mode = client::TimeMode::kSynchronous;
+    else
+      throw cli::UsageError("rate: unknown option '" + a + "'");
   }
-  if (!any) throw cli::UsageError("rate needs --hz HZ, --rtf R, --realtime, --afap, --lockstep or --synchronous");
+  if (!any)
+    throw cli::UsageError(
+        "rate needs --hz HZ, --rtf R, --realtime, --afap, --lockstep or --synchronous");
   c.Client().SetRate(r);
 }
 
 void Server(Context& c, cli::ArgScanner& args) {
   NoMoreArgs("server", args);
   const auto servers = c.Client().Servers(c.options.timeout);
-  if (servers.empty()) throw client::RequestError(client::ErrorCode::kTimeout, "no ServerInfo on sleigh/servers");
+  if (servers.empty())
+    throw client::RequestError(client::ErrorCode::kTimeout, "no ServerInfo on sleigh/servers");
   for (const auto& info : servers) std::printf("%s\n", ServerJson(info).c_str());
 }
 

@@ -14,7 +14,8 @@
 
 namespace {
 
-const char* kUsage = R"(usage: sleighctl [--domain N] [--server NAME] [--timeout S] [--security DIR] COMMAND [args]
+const char* kUsage =
+    R"(usage: sleighctl [--domain N] [--server NAME] [--timeout S] [--security DIR] COMMAND [args]
 
 --security DIR joins with DDS Security, as the identity in DIR (security/sleigh-security.sh);
 what the commands may do is then its role's (observer, operator, admin).
@@ -117,24 +118,42 @@ int main(int argc, char** argv) {
     if (command == "models") {
       const std::string out = cli::ModelsCommand(args);
       std::fwrite(out.data(), 1, out.size(), stdout);
-    } else if (command == "spawn") ctl::Spawn(context, args);
-    else if (command == "kill") ctl::Kill(context, args);
-    else if (command == "list") ctl::List(context, args);
-    else if (command == "reset") ctl::Reset(context, args);
-    else if (command == "set") ctl::Set(context, args);
-    else if (command == "torque") ctl::Torque(context, args);
-    else if (command == "goal") ctl::Goal(context, args);
-    else if (command == "pause") ctl::Pause(context, args);
-    else if (command == "resume") ctl::Resume(context, args);
-    else if (command == "step") ctl::Step(context, args);
-    else if (command == "rate") ctl::Rate(context, args);
-    else if (command == "server") ctl::Server(context, args);
-    else if (command == "echo") ctl::Echo(context, args);
-    else if (command == "events") ctl::Events(context, args);
-    else if (command == "controller") ctl::Controller(context, args);
-    else if (command == "watch") ctl::Watch(context, args);
-    else if (command == "topic") ctl::Topic(context, args);
-    else throw cli::UsageError("unknown command '" + command + "' (try --help)");
+    } else if (command == "spawn")
+      ctl::Spawn(context, args);
+    else if (command == "kill")
+      ctl::Kill(context, args);
+    else if (command == "list")
+      ctl::List(context, args);
+    else if (command == "reset")
+      ctl::Reset(context, args);
+    else if (command == "set")
+      ctl::Set(context, args);
+    else if (command == "torque")
+      ctl::Torque(context, args);
+    else if (command == "goal")
+      ctl::Goal(context, args);
+    else if (command == "pause")
+      ctl::Pause(context, args);
+    else if (command == "resume")
+      ctl::Resume(context, args);
+    else if (command == "step")
+      ctl::Step(context, args);
+    else if (command == "rate")
+      ctl::Rate(context, args);
+    else if (command == "server")
+      ctl::Server(context, args);
+    else if (command == "echo")
+      ctl::Echo(context, args);
+    else if (command == "events")
+      ctl::Events(context, args);
+    else if (command == "controller")
+      ctl::Controller(context, args);
+    else if (command == "watch")
+      ctl::Watch(context, args);
+    else if (command == "topic")
+      ctl::Topic(context, args);
+    else
+      throw cli::UsageError("unknown command '" + command + "' (try --help)");
     return 0;
   } catch (const cli::UsageError& e) {
     std::fprintf(stderr, "sleighctl: error: %s\n", e.what());

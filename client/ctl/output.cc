@@ -82,9 +82,12 @@ std::string CommonCsvRow(const client::State& s, const std::string& server) {
 std::string InstanceJson(const client::InstanceInfo& i) {
   ordered_json j;
   client::InstanceInfo::VisitFields(i, [&](const std::string& name, const auto& field) {
-    if (name == "shape_names") j["state"] = i.StateNames();
-    else if (name == "velocity_names" || (name == "status_reason" && i.status_reason.empty())) return;
-    else j[name] = FieldJson(field);
+    if (name == "shape_names")
+      j["state"] = i.StateNames();
+    else if (name == "velocity_names" || (name == "status_reason" && i.status_reason.empty()))
+      return;
+    else
+      j[name] = FieldJson(field);
   });
   return Dump(j);
 }
@@ -92,14 +95,16 @@ std::string InstanceJson(const client::InstanceInfo& i) {
 std::string InstanceTable(const std::vector<client::InstanceInfo>& fleet) {
   char line[512];
   std::string out;
-  std::snprintf(line, sizeof line, "%-16s %-14s %-16s %-14s %-8s %s\n", "ID", "MODEL", "SERVER", "MODE", "STATUS",
-                "PARAMS");
+  std::snprintf(line, sizeof line, "%-16s %-14s %-16s %-14s %-8s %s\n", "ID", "MODEL", "SERVER",
+                "MODE", "STATUS", "PARAMS");
   out += line;
   for (const auto& i : fleet) {
     std::string params;
-    for (const auto& [name, value] : i.params) params += (params.empty() ? "" : ",") + name + "=" + Num(value);
-    std::snprintf(line, sizeof line, "%-16s %-14s %-16s %-14s %-8s %s\n", i.id.c_str(), i.model.c_str(),
-                  i.server.c_str(), protocol::ToString(i.mode), protocol::ToString(i.status), params.c_str());
+    for (const auto& [name, value] : i.params)
+      params += (params.empty() ? "" : ",") + name + "=" + Num(value);
+    std::snprintf(line, sizeof line, "%-16s %-14s %-16s %-14s %-8s %s\n", i.id.c_str(),
+                  i.model.c_str(), i.server.c_str(), protocol::ToString(i.mode),
+                  protocol::ToString(i.status), params.c_str());
     out += line;
   }
   return out;
@@ -122,8 +127,8 @@ std::string ControllerJson(const client::ControllerReport& r) { return Dump(Fiel
 
 std::string WatchHeader() {
   char line[256];
-  std::snprintf(line, sizeof line, "%-12s %-14s %-13s %9s %9s %9s %7s %9s %8s %9s", "ID", "MODEL", "MODE", "t [s]", "x [m]",
-                "y [m]", "theta", "v1", "tau", "energy");
+  std::snprintf(line, sizeof line, "%-12s %-14s %-13s %9s %9s %9s %7s %9s %8s %9s", "ID", "MODEL",
+                "MODE", "t [s]", "x [m]", "y [m]", "theta", "v1", "tau", "energy");
   return line;
 }
 
@@ -131,9 +136,9 @@ std::string WatchHeader() {
 std::string WatchRow(const client::State& s, const client::InstanceInfo& info) {
   char line[256];
   const double v1 = s.x.size() > s.nq ? s.x[s.nq] : 0.0;
-  std::snprintf(line, sizeof line, "%-12s %-14s %-13s %9.2f %9.3f %9.3f %7.3f %9.4f %8.3f %9.4f\n", s.id.c_str(),
-                info.model.c_str(), protocol::ToString(s.mode), s.t, s.x[0], s.x[1], models::WrapAngle(s.x[2]), v1, s.tau,
-                s.energy);
+  std::snprintf(line, sizeof line, "%-12s %-14s %-13s %9.2f %9.3f %9.3f %7.3f %9.4f %8.3f %9.4f\n",
+                s.id.c_str(), info.model.c_str(), protocol::ToString(s.mode), s.t, s.x[0], s.x[1],
+                models::WrapAngle(s.x[2]), v1, s.tau, s.energy);
   return line;
 }
 

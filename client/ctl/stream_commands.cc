@@ -19,9 +19,12 @@ struct StreamLimits {
 
 // Reads --count N and --duration S; returns false for other options (left to the caller).
 bool LimitOption(const std::string& a, cli::ArgScanner& args, StreamLimits* l) {
-  if (a == "--count") l->count = cli::ParseCount(a, args.Value(a));
-  else if (a == "--duration") l->duration = cli::ParseNumber(a, args.Value(a));
-  else return false;
+  if (a == "--count")
+    l->count = cli::ParseCount(a, args.Value(a));
+  else if (a == "--duration")
+    l->duration = cli::ParseNumber(a, args.Value(a));
+  else
+    return false;
   return true;
 }
 
@@ -37,7 +40,9 @@ void PrintStream(Context& c, client::Stream<T>& stream, const StreamLimits& limi
   const auto start = Clock::now();
   long printed = 0;
   while (!*c.interrupted && (limits.count < 0 || printed < limits.count)) {
-    if (limits.duration >= 0.0 && Clock::now() - start >= std::chrono::duration<double>(limits.duration)) break;
+    if (limits.duration >= 0.0 &&
+        Clock::now() - start >= std::chrono::duration<double>(limits.duration))
+      break;
     if (auto v = stream.Next(milliseconds(100))) {
       PrintLine(print(*v));
       ++printed;
@@ -49,7 +54,8 @@ StreamLimits Limits(const char* command, cli::ArgScanner& args) {
   StreamLimits limits;
   while (!args.done()) {
     const std::string a = args.Next();
-    if (!LimitOption(a, args, &limits)) throw cli::UsageError(std::string(command) + ": unknown option '" + a + "'");
+    if (!LimitOption(a, args, &limits))
+      throw cli::UsageError(std::string(command) + ": unknown option '" + a + "'");
   }
   return limits;
 }
@@ -66,10 +72,13 @@ void Echo(Context& c, cli::ArgScanner& args) {
   while (!args.done()) {
     const std::string a = args.Next();
     if (LimitOption(a, args, &limits)) continue;
-    if (a == "--format") format = args.Value(a);
-    else throw cli::UsageError("echo: unknown option '" + a + "'");
+    if (a == "--format")
+      format = args.Value(a);
+    else
+      throw cli::UsageError("echo: unknown option '" + a + "'");
   }
-  if (format != "jsonl" && format != "csv") throw cli::UsageError("echo: --format must be jsonl or csv");
+  if (format != "jsonl" && format != "csv")
+    throw cli::UsageError("echo: --format must be jsonl or csv");
   CheckArgs([&] { client::CheckId(id); });
 
   client::Client& client = c.Client();
@@ -77,12 +86,15 @@ void Echo(Context& c, cli::ArgScanner& args) {
   if (!all) {
     client.List();  // a server must answer (typed timeout otherwise)
     auto info = client.Info(id, c.options.timeout);
-    if (!info) throw client::RequestError(client::ErrorCode::kUnknownInstance, "id: no instance '" + id + "'");
+    if (!info)
+      throw client::RequestError(client::ErrorCode::kUnknownInstance,
+                                 "id: no instance '" + id + "'");
     infos[id] = *info;
   }
   auto states = client.SubscribeState(id, 64);
   if (format == "csv") {
-    if (all) PrintLine(CommonCsvHeader());
+    if (all)
+      PrintLine(CommonCsvHeader());
     else {
       std::string header;
       for (const auto& col : StateColumns(infos[id])) header += (header.empty() ? "" : ",") + col;
@@ -93,7 +105,9 @@ void Echo(Context& c, cli::ArgScanner& args) {
   auto last_sample = start;
   long printed = 0;
   while (!*c.interrupted && (limits.count < 0 || printed < limits.count)) {
-    if (limits.duration >= 0.0 && Clock::now() - start >= std::chrono::duration<double>(limits.duration)) break;
+    if (limits.duration >= 0.0 &&
+        Clock::now() - start >= std::chrono::duration<double>(limits.duration))
+      break;
     auto s = states->Next(milliseconds(100));
     if (!s) {
       // No state: a paused world and a faulted instance publish none, so silence alone ends
@@ -103,7 +117,8 @@ void Echo(Context& c, cli::ArgScanner& args) {
       if (gone || Clock::now() - last_sample > c.options.timeout) {
         const auto ids = client.List();
         if (!all && std::find(ids.begin(), ids.end(), id) == ids.end())
-          throw client::RequestError(client::ErrorCode::kUnknownInstance, "id: instance '" + id + "' is gone (killed)");
+          throw client::RequestError(client::ErrorCode::kUnknownInstance,
+                                     "id: instance '" + id + "' is gone (killed)");
         last_sample = Clock::now();
       }
       continue;
@@ -115,8 +130,10 @@ void Echo(Context& c, cli::ArgScanner& args) {
       if (!info) continue;  // killed meanwhile
       it = infos.emplace(s->id, *info).first;
     }
-    if (format == "csv" && all) PrintLine(CommonCsvRow(*s, it->second.server));
-    else PrintLine(format == "csv" ? StateCsvRow(*s, it->second) : StateJson(*s, it->second));
+    if (format == "csv" && all)
+      PrintLine(CommonCsvRow(*s, it->second.server));
+    else
+      PrintLine(format == "csv" ? StateCsvRow(*s, it->second) : StateJson(*s, it->second));
     ++printed;
   }
 }
@@ -147,7 +164,8 @@ void Topic(Context& c, cli::ArgScanner& args) {
           using T = std::decay_t<decltype(t)>;
           if (known || name != std::string(T::kTopic).substr(std::string("sleigh/").size())) return;
           known = true;
-          PrintStream(c, *c.Client().Subscribe<T>(), limits, [](const T& v) { return TopicJson(v); });
+          PrintStream(c, *c.Client().Subscribe<T>(), limits,
+                      [](const T& v) { return TopicJson(v); });
         };
         (one(tag), ...);
       },
@@ -159,8 +177,9 @@ std::string TopicNames() {
   std::string names;
   std::apply(
       [&](const auto&... tag) {
-        ((names += (names.empty() ? "" : ", ") +
-                   std::string(std::decay_t<decltype(tag)>::kTopic).substr(std::string("sleigh/").size())),
+        ((names +=
+          (names.empty() ? "" : ", ") +
+          std::string(std::decay_t<decltype(tag)>::kTopic).substr(std::string("sleigh/").size())),
          ...);
       },
       protocol::Streams{});
@@ -174,8 +193,10 @@ void Watch(Context& c, cli::ArgScanner& args) {
   while (!args.done()) {
     const std::string a = args.Next();
     if (LimitOption(a, args, &limits)) continue;
-    if (a == "--period") period = cli::ParseNumber(a, args.Value(a));
-    else throw cli::UsageError("watch: unknown option '" + a + "'");
+    if (a == "--period")
+      period = cli::ParseNumber(a, args.Value(a));
+    else
+      throw cli::UsageError("watch: unknown option '" + a + "'");
   }
   if (!(period > 0.0)) throw cli::UsageError("watch: --period must be > 0");
   client::Client& client = c.Client();
@@ -183,10 +204,13 @@ void Watch(Context& c, cli::ArgScanner& args) {
   auto states = client.SubscribeState("", 1);
   std::map<std::string, client::State> latest;
   const auto start = Clock::now();
-  auto next = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+  auto next =
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
   long printed = 0;
   while (!*c.interrupted && (limits.count < 0 || printed < limits.count)) {
-    if (limits.duration >= 0.0 && Clock::now() - start >= std::chrono::duration<double>(limits.duration)) break;
+    if (limits.duration >= 0.0 &&
+        Clock::now() - start >= std::chrono::duration<double>(limits.duration))
+      break;
     if (auto s = states->Next(milliseconds(50))) latest[s->id] = *s;
     if (Clock::now() < next) continue;
     next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));

@@ -2,8 +2,10 @@
 // speed + heading law, computed here with the same library code the server uses
 // (control::MakeController), and commands the torque over sleigh/torque.
 //
-//   sleigh-speed-controller --id ID [--goal speed:v=0.2[,heading=0]] [--domain N] [--security DIR] [--lease S]
-//                           [--duration S] [--report S] [--lockstep] [--record FILE] [--until-seq N]
+//   sleigh-speed-controller --id ID [--goal speed:v=0.2[,heading=0]] [--domain N] [--security DIR]
+//   [--lease S]
+//                           [--duration S] [--report S] [--lockstep] [--record FILE] [--until-seq
+//                           N]
 //
 // Loop: every State sample of the instance (one per server tick) -> Update(t, x) at the tick
 // boundary -> tau = Torque(t + dt/2, x) -> TorqueCommand answering that sample. The server holds
@@ -18,8 +20,8 @@
 // on the way out. A state seen again (the server re-publishes unanswered states) is answered
 // again with the same torque, without feeding the law twice. --record FILE writes every new
 // state it answered as one line of hexadecimal floats (%a: exact, so two runs can be compared
-// byte for byte): seq t x = [q; v] tau lambda energy, then the torque it answered with. --until-seq N: stop after answering
-// the state with seq N.
+// byte for byte): seq t x = [q; v] tau lambda energy, then the torque it answered with. --until-seq
+// N: stop after answering the state with seq N.
 #include <signal.h>
 
 #include <atomic>
@@ -31,9 +33,9 @@
 #include <string>
 
 #include "sleigh/cli/args.h"
-#include "sleigh/control/goal_grammar.h"
 #include "sleigh/client/client.h"
 #include "sleigh/control/controller.h"
+#include "sleigh/control/goal_grammar.h"
 #include "sleigh/models/model.h"
 
 namespace {
@@ -64,7 +66,8 @@ std::string Record(const sleigh::client::State& s, double answer) {
 }
 
 std::chrono::steady_clock::duration Seconds(double s) {
-  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(s));
 }
 
 }  // namespace
@@ -82,17 +85,28 @@ int main(int argc, char** argv) {
     cli::ArgScanner args(argc, argv, 1);
     while (!args.done()) {
       const std::string a = args.Next();
-      if (a == "--id") id = args.Value(a);
-      else if (a == "--goal") goal_text = args.Value(a);
-      else if (a == "--domain") options.domain = static_cast<int>(cli::ParseCount(a, args.Value(a)));
-      else if (a == "--security") options.security_dir = args.Value(a);
-      else if (a == "--lease") lease = cli::ParseNumber(a, args.Value(a));
-      else if (a == "--duration") duration_s = cli::ParseNumber(a, args.Value(a));
-      else if (a == "--report") report = cli::ParseNumber(a, args.Value(a));
-      else if (a == "--lockstep") lockstep = true;
-      else if (a == "--record") record_path = args.Value(a);
-      else if (a == "--until-seq") until_seq = cli::ParseCount(a, args.Value(a));
-      else throw cli::UsageError("unknown option '" + a + "'");
+      if (a == "--id")
+        id = args.Value(a);
+      else if (a == "--goal")
+        goal_text = args.Value(a);
+      else if (a == "--domain")
+        options.domain = static_cast<int>(cli::ParseCount(a, args.Value(a)));
+      else if (a == "--security")
+        options.security_dir = args.Value(a);
+      else if (a == "--lease")
+        lease = cli::ParseNumber(a, args.Value(a));
+      else if (a == "--duration")
+        duration_s = cli::ParseNumber(a, args.Value(a));
+      else if (a == "--report")
+        report = cli::ParseNumber(a, args.Value(a));
+      else if (a == "--lockstep")
+        lockstep = true;
+      else if (a == "--record")
+        record_path = args.Value(a);
+      else if (a == "--until-seq")
+        until_seq = cli::ParseCount(a, args.Value(a));
+      else
+        throw cli::UsageError("unknown option '" + a + "'");
     }
     if (id.empty()) throw cli::UsageError("--id ID is required");
   } catch (const std::exception& e) {
@@ -110,7 +124,9 @@ int main(int argc, char** argv) {
     client::Client c(options);
     c.List();  // a server answers
     const auto info = c.Info(id, options.timeout);
-    if (!info) throw client::RequestError(client::ErrorCode::kUnknownInstance, "id: no instance '" + id + "'");
+    if (!info)
+      throw client::RequestError(client::ErrorCode::kUnknownInstance,
+                                 "id: no instance '" + id + "'");
     // The same model and controller the server would build for this goal.
     const auto model = models::MakeModel(info->model, info->params);
     auto states = c.SubscribeState(id);
@@ -149,8 +165,10 @@ int main(int argc, char** argv) {
         torque->AssertAlive();  // paused world: no states, still here
         continue;
       }
-      if (s->status != client::InstanceStatus::kRunning) throw std::runtime_error("instance '" + id + "' is in FAULT");
-      if (answered_any && s->seq == last_seq) {  // re-published: the barrier lost our answer or the state
+      if (s->status != client::InstanceStatus::kRunning)
+        throw std::runtime_error("instance '" + id + "' is in FAULT");
+      if (answered_any &&
+          s->seq == last_seq) {  // re-published: the barrier lost our answer or the state
         torque->Send(last_tau, s->seq);
         continue;
       }
@@ -168,9 +186,11 @@ int main(int argc, char** argv) {
       if (report > 0.0 && steady_clock::now() >= next_report) {
         next_report += Seconds(report);
         const control::ControllerStatus st = controller->Status();
-        std::printf("{\"t\":%.6f,\"measured_speed\":%s,\"speed_error\":%s,\"heading_error\":%s,\"A\":%s,\"converged\":%s}\n",
-                    s->t, Json(st.measured_speed).c_str(), Json(st.speed_error).c_str(),
-                    Json(st.heading_error).c_str(), Json(st.A).c_str(), st.converged ? "true" : "false");
+        std::printf(
+            "{\"t\":%.6f,\"measured_speed\":%s,\"speed_error\":%s,\"heading_error\":%s,\"A\":%s,"
+            "\"converged\":%s}\n",
+            s->t, Json(st.measured_speed).c_str(), Json(st.speed_error).c_str(),
+            Json(st.heading_error).c_str(), Json(st.A).c_str(), st.converged ? "true" : "false");
         std::fflush(stdout);
       }
     }

@@ -20,25 +20,28 @@ ordered_json TorqueJson(const control::PeriodicTorque& p) {
 }
 
 ordered_json PathJson(const control::Path& path) {
-  return std::visit(
-      protocol::Overloaded{
-          [](const control::LinePath& l) -> ordered_json {
-            return {{"kind", "line"}, {"x0", JsonNum(l.x0)}, {"y0", JsonNum(l.y0)}, {"direction", JsonNum(l.direction)}};
-          },
-          [](const control::CirclePath& c) -> ordered_json {
-            return {{"kind", "circle"},
-                    {"cx", JsonNum(c.cx)},
-                    {"cy", JsonNum(c.cy)},
-                    {"radius", JsonNum(c.radius)},
-                    {"clockwise", c.clockwise}};
-          },
-          [](const control::WaypointPath& w) -> ordered_json {
-            ordered_json points = ordered_json::array();
-            for (const auto& p : w.points) points.push_back({JsonNum(p[0]), JsonNum(p[1])});
-            return {{"kind", "waypoints"}, {"points", points}};
-          },
-      },
-      path);
+  return std::visit(protocol::Overloaded{
+                        [](const control::LinePath& l) -> ordered_json {
+                          return {{"kind", "line"},
+                                  {"x0", JsonNum(l.x0)},
+                                  {"y0", JsonNum(l.y0)},
+                                  {"direction", JsonNum(l.direction)}};
+                        },
+                        [](const control::CirclePath& c) -> ordered_json {
+                          return {{"kind", "circle"},
+                                  {"cx", JsonNum(c.cx)},
+                                  {"cy", JsonNum(c.cy)},
+                                  {"radius", JsonNum(c.radius)},
+                                  {"clockwise", c.clockwise}};
+                        },
+                        [](const control::WaypointPath& w) -> ordered_json {
+                          ordered_json points = ordered_json::array();
+                          for (const auto& p : w.points)
+                            points.push_back({JsonNum(p[0]), JsonNum(p[1])});
+                          return {{"kind", "waypoints"}, {"points", points}};
+                        },
+                    },
+                    path);
 }
 
 }  // namespace
@@ -50,10 +53,13 @@ std::string Num(double v) {
 }
 
 ordered_json JsonNum(double v) {
-  return std::isfinite(v) ? ordered_json(std::strtod(Num(v).c_str(), nullptr)) : ordered_json(nullptr);
+  return std::isfinite(v) ? ordered_json(std::strtod(Num(v).c_str(), nullptr))
+                          : ordered_json(nullptr);
 }
 
-std::string Dump(const ordered_json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+std::string Dump(const ordered_json& j) {
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 ordered_json GoalJson(const control::Goal& goal) {
   ordered_json j = {{"kind", control::GoalKind(goal)}};
@@ -64,7 +70,8 @@ ordered_json GoalJson(const control::Goal& goal) {
                    j["speed"] = JsonNum(g.speed);
                    j["heading"] = JsonNum(g.heading);
                    j["Omega"] = JsonNum(g.Omega);
-                   j["law"] = g.law == control::HeadingLaw::kProportional ? "proportional" : "integral";
+                   j["law"] =
+                       g.law == control::HeadingLaw::kProportional ? "proportional" : "integral";
                    j["gain"] = JsonNum(g.gain);
                  },
                  [&](const control::PathGoal& g) {
@@ -99,9 +106,8 @@ void AppendJson(std::string* out, double v) {
 }
 
 void AppendJson(std::string* out, const std::string& v) {
-  const bool plain = std::all_of(v.begin(), v.end(), [](char c) {
-    return c >= 0x20 && c < 0x7f && c != '"' && c != '\\';
-  });
+  const bool plain = std::all_of(
+      v.begin(), v.end(), [](char c) { return c >= 0x20 && c < 0x7f && c != '"' && c != '\\'; });
   if (!plain) {  // escapes, non-ASCII, invalid UTF-8: as Dump does it
     *out += Dump(ordered_json(v));
     return;

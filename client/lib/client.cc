@@ -23,7 +23,8 @@ using std::chrono::milliseconds;
 // Checks that a string fits its IDL bound, so that nothing is cut silently.
 void Fits(const std::string& field, const std::string& text, size_t bound) {
   if (text.size() > bound)
-    throw RequestError(ErrorCode::kInvalidParameter, field + ": longer than " + std::to_string(bound) + " characters");
+    throw RequestError(ErrorCode::kInvalidParameter,
+                       field + ": longer than " + std::to_string(bound) + " characters");
 }
 
 }  // namespace
@@ -31,7 +32,8 @@ void Fits(const std::string& field, const std::string& text, size_t bound) {
 void CheckId(const std::string& id) { Fits("id", id, 63); }
 
 void CheckValues(const std::string& field, const models::ParamMap& values) {
-  if (values.size() > 32) throw RequestError(ErrorCode::kInvalidParameter, field + ": at most 32 entries");
+  if (values.size() > 32)
+    throw RequestError(ErrorCode::kInvalidParameter, field + ": at most 32 entries");
   for (const auto& [name, value] : values) Fits(field + "." + name, name, 31);
 }
 
@@ -67,14 +69,22 @@ struct Client::Impl {
     view.domain = session.options().domain;
     view.only_server = session.options().server;
     for (int asked = 0;; ++asked) {
-      if (asked > 3) throw std::logic_error("routing: a rule asked for one snapshot twice");  // routing.h: at most once
+      if (asked > 3)
+        throw std::logic_error(
+            "routing: a rule asked for one snapshot twice");  // routing.h: at most once
       routing::Decision decision = rule(view);
       if (const auto* server = std::get_if<std::string>(&decision)) return *server;
       if (const auto* refusal = std::get_if<RequestError>(&decision)) throw *refusal;
       switch (std::get<routing::Need>(decision)) {
-        case routing::Need::kFleet: view.fleet = FleetNow(); break;
-        case routing::Need::kServers: view.servers = session.SettledServers(deadline); break;
-        case routing::Need::kLists: view.lists = ListEach(deadline); break;
+        case routing::Need::kFleet:
+          view.fleet = FleetNow();
+          break;
+        case routing::Need::kServers:
+          view.servers = session.SettledServers(deadline);
+          break;
+        case routing::Need::kLists:
+          view.lists = ListEach(deadline);
+          break;
       }
     }
   }
@@ -110,14 +120,15 @@ struct Client::Impl {
   protocol::Reply CallInstance(const R& request) {
     CheckId(request.id);
     const auto deadline = session.Deadline();
-    const std::string target =
-        Route([&](const routing::View& v) { return routing::InstanceTarget(request.id, v); }, deadline);
+    const std::string target = Route(
+        [&](const routing::View& v) { return routing::InstanceTarget(request.id, v); }, deadline);
     return session.Call(request, target, deadline);
   }
   // World control, to one server.
   protocol::Reply CallWorld(const protocol::Request& request, const std::string& server) {
     const auto deadline = session.Deadline();
-    const std::string target = Route([&](const routing::View& v) { return routing::WorldTarget(server, v); }, deadline);
+    const std::string target =
+        Route([&](const routing::View& v) { return routing::WorldTarget(server, v); }, deadline);
     return session.Call(request, target, deadline);
   }
 
@@ -140,8 +151,9 @@ struct Client::Impl {
         deadline, kSamplePoll);
     std::vector<InstanceInfo> out;
     for (auto& [id, info] : now) out.push_back(std::move(info));
-    std::stable_sort(out.begin(), out.end(),
-                     [](const InstanceInfo& a, const InstanceInfo& b) { return a.server < b.server; });
+    std::stable_sort(out.begin(), out.end(), [](const InstanceInfo& a, const InstanceInfo& b) {
+      return a.server < b.server;
+    });
     return out;
   }
 
@@ -167,8 +179,8 @@ std::string Client::server() const {
 std::string Client::Spawn(const SpawnOptions& o) {
   CheckSpawn(o);
   const auto deadline = impl_->session.Deadline();
-  const std::string target =
-      impl_->Route([&](const routing::View& v) { return routing::SpawnTarget(o.server, v); }, deadline);
+  const std::string target = impl_->Route(
+      [&](const routing::View& v) { return routing::SpawnTarget(o.server, v); }, deadline);
   const std::string id = impl_->session.Call(protocol::SpawnRequest{o}, target, deadline).id;
   std::lock_guard<std::mutex> lock(impl_->spawns_mu);
   impl_->spawns[id] = {target, SteadyClock::now()};
@@ -201,7 +213,9 @@ void Client::SendGoal(const std::string& id, const control::Goal& goal) {
   impl_->streams.SendGoal(protocol::GoalRequest{id, goal});
 }
 
-void Client::Torque(const std::string& id, double tau) { impl_->CallInstance(protocol::TorqueRequest{id, tau}); }
+void Client::Torque(const std::string& id, double tau) {
+  impl_->CallInstance(protocol::TorqueRequest{id, tau});
+}
 
 void Client::RegisterController(const std::string& id) {
   impl_->CallInstance(protocol::RegisterControllerRequest{id});
@@ -221,19 +235,26 @@ std::vector<std::string> Client::List() {
   if (!session.options().server.empty())
     return session.Call(protocol::ListRequest{}, session.options().server, session.Deadline()).ids;
   std::vector<std::string> ids;
-  for (const auto& [name, more] : impl_->ListEach(session.Deadline())) ids.insert(ids.end(), more.begin(), more.end());
+  for (const auto& [name, more] : impl_->ListEach(session.Deadline()))
+    ids.insert(ids.end(), more.begin(), more.end());
   return ids;
 }
 
-void Client::Pause(const std::string& server) { impl_->CallWorld(protocol::PauseRequest{}, server); }
-void Client::Resume(const std::string& server) { impl_->CallWorld(protocol::ResumeRequest{}, server); }
+void Client::Pause(const std::string& server) {
+  impl_->CallWorld(protocol::PauseRequest{}, server);
+}
+void Client::Resume(const std::string& server) {
+  impl_->CallWorld(protocol::ResumeRequest{}, server);
+}
 
 uint64_t Client::Step(uint64_t ticks, const std::string& server) {
   if (ticks > 0xffffffffu) throw RequestError(ErrorCode::kBadRequest, "step: too many ticks");
   return impl_->CallWorld(protocol::StepRequest{ticks}, server).tick;
 }
 
-void Client::SetRate(const RateOptions& rate, const std::string& server) { impl_->CallWorld(rate, server); }
+void Client::SetRate(const RateOptions& rate, const std::string& server) {
+  impl_->CallWorld(rate, server);
+}
 
 std::vector<InstanceInfo> Client::Catalogue() {
   Session& session = impl_->session;
@@ -253,8 +274,8 @@ std::vector<InstanceInfo> Client::Catalogue() {
   if (!complete) {
     std::string list;
     for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-    throw RequestError(ErrorCode::kTimeout,
-                       "sleigh/instances lacks " + list + " after " + Seconds(session.options().timeout));
+    throw RequestError(ErrorCode::kTimeout, "sleigh/instances lacks " + list + " after " +
+                                                Seconds(session.options().timeout));
   }
   std::vector<InstanceInfo> out;
   for (const auto& id : ids) {
@@ -312,7 +333,8 @@ std::optional<ServerInfo> Client::Server(milliseconds wait) {
         const std::string want = server();
         auto servers = impl_->session.ServersNow();
         if (!want.empty()) {
-          if (const auto it = servers.find(want); it != servers.end()) found = std::move(it->second);
+          if (const auto it = servers.find(want); it != servers.end())
+            found = std::move(it->second);
         } else if (!servers.empty()) {
           found = std::move(servers.begin()->second);
         }

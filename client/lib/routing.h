@@ -52,8 +52,8 @@ inline constexpr std::chrono::milliseconds kDiscoverySettle{300};
 
 // What the client has looked at so far. The snapshots start empty; a rule asks for them.
 struct View {
-  int domain = 0;           // the DDS domain, for messages
-  std::string only_server;  // ClientOptions::server; empty: every server on the domain
+  int domain = 0;                  // the DDS domain, for messages
+  std::string only_server;         // ClientOptions::server; empty: every server on the domain
   std::optional<Fleet> fleet;      // Need::kFleet
   std::optional<Servers> servers;  // Need::kServers: a settled view (Settled), at least one server
   std::optional<Lists> lists;      // Need::kLists
@@ -94,6 +94,7 @@ std::vector<ServerLoad> SpawnLoads(const Fleet& fleet, const Servers& servers);
 // Whether the client may decide among the servers it sees: it has been on the domain for
 // kDiscoverySettle, and every alive ServerInfo writer its reader matched has delivered its
 // sample (a server discovered but not yet heard from would be left out of the choice).
-bool Settled(std::chrono::steady_clock::duration on_domain, size_t servers_seen, uint32_t alive_writers);
+bool Settled(std::chrono::steady_clock::duration on_domain, size_t servers_seen,
+             uint32_t alive_writers);
 
 }  // namespace sleigh::client::routing

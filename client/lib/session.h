@@ -35,7 +35,8 @@ dds_duration_t Nanos(SteadyClock::duration d);
 
 // A reader of `topic` (entity `topic_entity`) with the topic's QoS, keeping `depth` samples per
 // instance (<= 1: the topic's own history). Throws std::runtime_error naming the topic.
-dds_entity_t MakeReader(dds_entity_t participant, dds_entity_t topic_entity, wire::Topic topic, int depth = 0);
+dds_entity_t MakeReader(dds_entity_t participant, dds_entity_t topic_entity, wire::Topic topic,
+                        int depth = 0);
 
 // How many readers a writer matches / writers a reader matches now. Throws std::runtime_error
 // when DDS cannot tell (the status would otherwise be read uninitialised).
@@ -64,7 +65,8 @@ class Session {
   // Sends `request` to the server `target` (handshaking first if it has not answered us yet) and
   // waits for its reply. One request at a time. Throws RequestError: the server's error reply,
   // kTimeout without one, kBadRequest for a request the wire cannot carry.
-  protocol::Reply Call(const protocol::Request& request, const std::string& target, SteadyClock::time_point deadline);
+  protocol::Reply Call(const protocol::Request& request, const std::string& target,
+                       SteadyClock::time_point deadline);
   // False for an identity DDS Security does not let send requests (the observer role).
   bool CanRequest() const { return request_writer_ != 0; }
   // The server the latest Call went to; empty before the first.
@@ -96,9 +98,12 @@ class Session {
   // A request writer on `topic` (sleigh/request or sleigh/admin); 0 when DDS Security does not
   // permit it (then denied_[topic] says why).
   dds_entity_t MakeRequestWriter(wire::Topic topic);
-  dds_entity_t WriterFor(wire::Topic topic) const { return topic == wire::Topic::kAdmin ? admin_writer_ : request_writer_; }
+  dds_entity_t WriterFor(wire::Topic topic) const {
+    return topic == wire::Topic::kAdmin ? admin_writer_ : request_writer_;
+  }
   uint64_t Send(dds_entity_t writer, const sleigh_RequestBody& body, const std::string& target);
-  std::optional<protocol::Reply> Await(uint64_t want, const std::string& target, SteadyClock::time_point deadline);
+  std::optional<protocol::Reply> Await(uint64_t want, const std::string& target,
+                                       SteadyClock::time_point deadline);
   void Connect(wire::Topic topic, const std::string& target, SteadyClock::time_point deadline);
   uint32_t AliveServerWriters();
 
@@ -115,9 +120,10 @@ class Session {
   std::array<uint8_t, 16> guid_{};  // of the request writer: how the servers address our replies
   std::mutex call_mu_;              // one request at a time: seq_, connected_
   uint64_t seq_ = 0;
-  std::set<std::pair<wire::Topic, std::string>> connected_;  // (topic, server) that answered our handshake
-  mutable std::mutex last_mu_;       // not call_mu_: a request may hold that for seconds
-  std::string last_server_;          // (last_mu_)
+  std::set<std::pair<wire::Topic, std::string>>
+      connected_;               // (topic, server) that answered our handshake
+  mutable std::mutex last_mu_;  // not call_mu_: a request may hold that for seconds
+  std::string last_server_;     // (last_mu_)
 };
 
 }  // namespace sleigh::client

@@ -23,7 +23,8 @@ template <class T, class Sample>
 class DdsSource final : public Stream<T>::Source {
  public:
   using Convert = std::function<std::optional<T>(const Sample&, const dds_sample_info_t&)>;
-  DdsSource(dds_entity_t pp, dds_entity_t reader, Convert convert) : reader_(reader), convert_(std::move(convert)) {
+  DdsSource(dds_entity_t pp, dds_entity_t reader, Convert convert)
+      : reader_(reader), convert_(std::move(convert)) {
     waitset_ = dds_create_waitset(pp);
     const dds_entity_t cond = dds_create_readcondition(reader_, DDS_ANY_STATE);
     if (waitset_ < 0 || cond < 0 || dds_waitset_attach(waitset_, cond, 0) < 0)
@@ -57,7 +58,8 @@ class DdsSource final : public Stream<T>::Source {
     const int n = dds_take(reader_, buf, info, kBatch, kBatch);
     const wire::Loan loan(reader_, buf, n);
     for (int i = 0; i < n; ++i)
-      if (auto v = convert_(*static_cast<const Sample*>(buf[i]), info[i])) queue_.push_back(std::move(*v));
+      if (auto v = convert_(*static_cast<const Sample*>(buf[i]), info[i]))
+        queue_.push_back(std::move(*v));
   }
 
   dds_entity_t reader_;
@@ -86,9 +88,11 @@ typename DdsSource<T, SampleOf<T>>::Convert DataOf(const std::string& id) {
 template <class T>
 std::unique_ptr<Stream<T>> Streams::Subscribe(int depth, const std::string& id) {
   const dds_entity_t pp = session_.participant();
-  const dds_entity_t topic = session_.Topic(wire::TopicOf<T>::kTopic, wire::TopicOf<T>::Descriptor());
+  const dds_entity_t topic =
+      session_.Topic(wire::TopicOf<T>::kTopic, wire::TopicOf<T>::Descriptor());
   const dds_entity_t r = MakeReader(pp, topic, wire::TopicOf<T>::kTopic, depth);
-  return std::make_unique<Stream<T>>(std::make_unique<DdsSource<T, SampleOf<T>>>(pp, r, DataOf<T>(id)));
+  return std::make_unique<Stream<T>>(
+      std::make_unique<DdsSource<T, SampleOf<T>>>(pp, r, DataOf<T>(id)));
 }
 // Subscribe<T> for every type of protocol::Streams, instantiated and emitted here where it is
 // defined (an object with external linkage holds their addresses): a new stream type needs
@@ -110,7 +114,8 @@ TorqueWriter::TorqueWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) 
 TorqueWriter::~TorqueWriter() { dds_delete(impl_->writer); }
 
 void TorqueWriter::Send(double tau, uint64_t answers) {
-  const sleigh_TorqueCommand c = wire::ToWire(protocol::TorqueSample{impl_->id, tau, ++impl_->seq, answers});
+  const sleigh_TorqueCommand c =
+      wire::ToWire(protocol::TorqueSample{impl_->id, tau, ++impl_->seq, answers});
   const dds_return_t rc = dds_write(impl_->writer, &c);
   if (rc != DDS_RETCODE_OK) throw std::runtime_error("torque write failed: " + wire::DdsError(rc));
   dds_write_flush(impl_->writer);  // in case the process turned write batching on
@@ -127,12 +132,15 @@ std::unique_ptr<TorqueWriter> Streams::MakeTorqueWriter(const std::string& id, d
   auto qos = wire::MakeQos(wire::Topic::kTorque, Endpoint::kWriter, lease_s);
   const dds_entity_t topic = session_.Topic(wire::Topic::kTorque, &sleigh_TorqueCommand_desc);
   impl->writer = dds_create_writer(session_.participant(), topic, qos.get(), nullptr);
-  if (impl->writer < 0) throw std::runtime_error("cannot create the torque writer: " + wire::DdsError(impl->writer));
+  if (impl->writer < 0)
+    throw std::runtime_error("cannot create the torque writer: " + wire::DdsError(impl->writer));
   const dds_entity_t handle = impl->writer;
   auto writer = std::make_unique<TorqueWriter>(std::move(impl));
   const auto& o = session_.options();
-  if (!session_.WaitUntil([&] { return MatchedReaders(handle) > 0; }, SteadyClock::now() + o.timeout, kStatusPoll))
-    throw RequestError(ErrorCode::kTimeout, "no sleighd torque reader matched within " + Seconds(o.timeout));
+  if (!session_.WaitUntil([&] { return MatchedReaders(handle) > 0; },
+                          SteadyClock::now() + o.timeout, kStatusPoll))
+    throw RequestError(ErrorCode::kTimeout,
+                       "no sleighd torque reader matched within " + Seconds(o.timeout));
   return writer;
 }
 
@@ -147,13 +155,17 @@ void Streams::SendGoal(const protocol::GoalRequest& goal) {
   if (goal_writer_ == 0) {
     auto qos = wire::MakeQos(wire::Topic::kGoal, Endpoint::kWriter);
     const dds_entity_t topic = session_.Topic(wire::Topic::kGoal, &sleigh_Goal_desc);
-    const dds_entity_t writer = dds_create_writer(session_.participant(), topic, qos.get(), nullptr);
-    if (writer < 0) throw std::runtime_error("cannot create the goal writer: " + wire::DdsError(writer));
+    const dds_entity_t writer =
+        dds_create_writer(session_.participant(), topic, qos.get(), nullptr);
+    if (writer < 0)
+      throw std::runtime_error("cannot create the goal writer: " + wire::DdsError(writer));
     goal_writer_ = writer;
     // Volatile: wait (within the timeout) for the server's goal reader, or the first goal is lost.
     const auto& o = session_.options();
-    if (!session_.WaitUntil([&] { return MatchedReaders(writer) > 0; }, SteadyClock::now() + o.timeout, kStatusPoll))
-      throw RequestError(ErrorCode::kTimeout, "no sleighd goal reader matched within " + Seconds(o.timeout));
+    if (!session_.WaitUntil([&] { return MatchedReaders(writer) > 0; },
+                            SteadyClock::now() + o.timeout, kStatusPoll))
+      throw RequestError(ErrorCode::kTimeout,
+                         "no sleighd goal reader matched within " + Seconds(o.timeout));
   }
   const dds_return_t rc = dds_write(goal_writer_, &w.sample);
   if (rc != DDS_RETCODE_OK) throw std::runtime_error("goal write failed: " + wire::DdsError(rc));

@@ -53,7 +53,8 @@ class ByteWriter {
 // `what` (the record being parsed).
 class ByteReader {
  public:
-  ByteReader(const uint8_t* data, size_t size, const char* what) : p_(data), end_(data + size), what_(what) {}
+  ByteReader(const uint8_t* data, size_t size, const char* what)
+      : p_(data), end_(data + size), what_(what) {}
   uint8_t U8() { return static_cast<uint8_t>(Le(1)); }
   uint16_t U16() { return static_cast<uint16_t>(Le(2)); }
   uint32_t U32() { return static_cast<uint32_t>(Le(4)); }
@@ -65,7 +66,8 @@ class ByteReader {
   }
   // `n` bytes, pointing into the range.
   const uint8_t* Take(uint64_t n) {
-    if (n > static_cast<uint64_t>(end_ - p_)) throw std::runtime_error(std::string(what_) + " record is cut short");
+    if (n > static_cast<uint64_t>(end_ - p_))
+      throw std::runtime_error(std::string(what_) + " record is cut short");
     const uint8_t* at = p_;
     p_ += n;
     return at;
@@ -87,9 +89,9 @@ class ByteReader {
 
 // MCAP opcodes (specification, "Records").
 namespace op {
-inline constexpr uint8_t kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05,
-                         kChunk = 0x06, kMessageIndex = 0x07, kChunkIndex = 0x08, kStatistics = 0x0B,
-                         kSummaryOffset = 0x0E, kDataEnd = 0x0F;
+inline constexpr uint8_t kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04,
+                         kMessage = 0x05, kChunk = 0x06, kMessageIndex = 0x07, kChunkIndex = 0x08,
+                         kStatistics = 0x0B, kSummaryOffset = 0x0E, kDataEnd = 0x0F;
 }  // namespace op
 
 // 0x89 "MCAP" '0' "\r\n": the first and last 8 bytes of a file; '0' is the major version.

@@ -46,7 +46,9 @@ Encapsulation EncapsulationOf(uint16_t id, const char* type) {
 
 void ReadCdr(const uint8_t* data, size_t size, const dds_topic_descriptor_t& desc, void* sample) {
   const char* type = desc.m_typename;
-  if (size < 4) throw CdrError(std::string(type) + ": " + std::to_string(size) + " bytes, no encapsulation header");
+  if (size < 4)
+    throw CdrError(std::string(type) + ": " + std::to_string(size) +
+                   " bytes, no encapsulation header");
   const Encapsulation e = EncapsulationOf(static_cast<uint16_t>(data[0] << 8 | data[1]), type);
   // The two low bits of the (big-endian) options: padding bytes at the end, not part of the data.
   const uint32_t padding = data[3] & 3u;
@@ -58,14 +60,18 @@ void ReadCdr(const uint8_t* data, size_t size, const dds_topic_descriptor_t& des
   char* bytes = reinterpret_cast<char*>(buffer.data());
   uint32_t offset = 0;
   const bool swap = e.big_endian != (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__);
-  if (dds_stream_normalize_data(bytes, &offset, payload, swap, e.xcdr_version, desc.m_ops) == nullptr)
-    throw CdrError(std::string(type) + ": " + std::to_string(size) + " bytes that are not a valid sample");
+  if (dds_stream_normalize_data(bytes, &offset, payload, swap, e.xcdr_version, desc.m_ops) ==
+      nullptr)
+    throw CdrError(std::string(type) + ": " + std::to_string(size) +
+                   " bytes that are not a valid sample");
   dds_istream_t in;
   dds_istream_init(&in, payload, bytes, e.xcdr_version);
   dds_stream_read(&in, static_cast<char*>(sample), desc.m_ops);
   dds_istream_fini(&in);
 }
 
-void FreeCdrSample(void* sample, const dds_topic_descriptor_t& desc) { dds_stream_free_sample(sample, desc.m_ops); }
+void FreeCdrSample(void* sample, const dds_topic_descriptor_t& desc) {
+  dds_stream_free_sample(sample, desc.m_ops);
+}
 
 }  // namespace sleigh::record

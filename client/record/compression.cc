@@ -16,7 +16,8 @@ constexpr int kZstdLevel = 1;
 std::vector<uint8_t> Zstd(const uint8_t* in, size_t size) {
   std::vector<uint8_t> out(ZSTD_compressBound(size));
   const size_t n = ZSTD_compress(out.data(), out.size(), in, size, kZstdLevel);
-  if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
+  if (ZSTD_isError(n))
+    throw std::runtime_error(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
   out.resize(n);
   return out;
 }
@@ -26,7 +27,8 @@ std::vector<uint8_t> Lz4(const uint8_t* in, size_t size) {
   prefs.frameInfo.contentSize = size;  // lets a reader size its buffer from the frame alone
   std::vector<uint8_t> out(LZ4F_compressFrameBound(size, &prefs));
   const size_t n = LZ4F_compressFrame(out.data(), out.size(), in, size, &prefs);
-  if (LZ4F_isError(n)) throw std::runtime_error(std::string("lz4 compression failed: ") + LZ4F_getErrorName(n));
+  if (LZ4F_isError(n))
+    throw std::runtime_error(std::string("lz4 compression failed: ") + LZ4F_getErrorName(n));
   out.resize(n);
   return out;
 }
@@ -46,22 +48,28 @@ std::vector<uint8_t> Unlz4(const uint8_t* in, size_t size, uint64_t uncompressed
   size_t in_at = 0, out_at = 0;
   for (;;) {
     size_t in_n = size - in_at, out_n = out.size() - out_at;
-    const size_t hint = LZ4F_decompress(d.ctx, out.data() + out_at, &out_n, in + in_at, &in_n, nullptr);
-    if (LZ4F_isError(hint)) throw std::runtime_error(std::string("lz4 chunk is corrupt: ") + LZ4F_getErrorName(hint));
+    const size_t hint =
+        LZ4F_decompress(d.ctx, out.data() + out_at, &out_n, in + in_at, &in_n, nullptr);
+    if (LZ4F_isError(hint))
+      throw std::runtime_error(std::string("lz4 chunk is corrupt: ") + LZ4F_getErrorName(hint));
     in_at += in_n;
     out_at += out_n;
     if (hint == 0) break;  // the frame is complete
-    if (in_n == 0 && out_n == 0) throw std::runtime_error("lz4 chunk is cut short or larger than its stated size");
+    if (in_n == 0 && out_n == 0)
+      throw std::runtime_error("lz4 chunk is cut short or larger than its stated size");
   }
-  if (out_at != out.size()) throw std::runtime_error("lz4 chunk decompressed to a size other than stated");
+  if (out_at != out.size())
+    throw std::runtime_error("lz4 chunk decompressed to a size other than stated");
   return out;
 }
 
 std::vector<uint8_t> Unzstd(const uint8_t* in, size_t size, uint64_t uncompressed_size) {
   std::vector<uint8_t> out(uncompressed_size);
   const size_t n = ZSTD_decompress(out.data(), out.size(), in, size);
-  if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd chunk is corrupt: ") + ZSTD_getErrorName(n));
-  if (n != out.size()) throw std::runtime_error("zstd chunk decompressed to a size other than stated");
+  if (ZSTD_isError(n))
+    throw std::runtime_error(std::string("zstd chunk is corrupt: ") + ZSTD_getErrorName(n));
+  if (n != out.size())
+    throw std::runtime_error("zstd chunk decompressed to a size other than stated");
   return out;
 }
 
@@ -79,9 +87,11 @@ std::vector<uint8_t> Compress(Compression c, const uint8_t* in, size_t size) {
   throw std::logic_error("unknown compression");
 }
 
-std::vector<uint8_t> Decompress(const std::string& name, const uint8_t* in, size_t size, uint64_t uncompressed_size) {
+std::vector<uint8_t> Decompress(const std::string& name, const uint8_t* in, size_t size,
+                                uint64_t uncompressed_size) {
   if (name.empty()) {
-    if (size != uncompressed_size) throw std::runtime_error("uncompressed chunk with two different sizes");
+    if (size != uncompressed_size)
+      throw std::runtime_error("uncompressed chunk with two different sizes");
     return std::vector<uint8_t>(in, in + size);
   }
   if (name == "zstd") return Unzstd(in, size, uncompressed_size);

@@ -14,6 +14,7 @@ namespace sleigh::record {
 std::vector<uint8_t> Compress(Compression c, const uint8_t* in, size_t size);
 // `in` decompressed by the chunk's compression name ("", "zstd", "lz4") to exactly
 // `uncompressed_size` bytes; throws std::runtime_error for an unknown name or corrupt data.
-std::vector<uint8_t> Decompress(const std::string& name, const uint8_t* in, size_t size, uint64_t uncompressed_size);
+std::vector<uint8_t> Decompress(const std::string& name, const uint8_t* in, size_t size,
+                                uint64_t uncompressed_size);
 
 }  // namespace sleigh::record

@@ -101,7 +101,8 @@ bool McapReader::NextRecord(uint8_t* opcode, std::vector<uint8_t>* content) {
     return false;
   }
   uint8_t prefix[kPrefix];
-  if (std::fread(prefix, 1, kPrefix, file_) != kPrefix) throw std::runtime_error("cannot read " + At(path_, offset_));
+  if (std::fread(prefix, 1, kPrefix, file_) != kPrefix)
+    throw std::runtime_error("cannot read " + At(path_, offset_));
   ByteReader r(prefix, kPrefix, "record");
   *opcode = r.U8();
   const uint64_t len = r.U64();
@@ -134,10 +135,13 @@ void McapReader::Record(uint8_t opcode, const uint8_t* content, size_t size) {
 bool McapReader::NextInChunk(McapMessage* out) {
   while (chunk_at_ < chunk_.size()) {
     ByteReader r(chunk_.data() + chunk_at_, chunk_.size() - chunk_at_, "chunk");
-    if (r.left() < kPrefix) throw std::runtime_error("chunk " + At(path_, chunk_offset_) + ": a record is cut short");
+    if (r.left() < kPrefix)
+      throw std::runtime_error("chunk " + At(path_, chunk_offset_) + ": a record is cut short");
     const uint8_t opcode = r.U8();
     const uint64_t len = r.U64();
-    if (len > r.left()) throw std::runtime_error("chunk " + At(path_, chunk_offset_) + ": a record runs past its end");
+    if (len > r.left())
+      throw std::runtime_error("chunk " + At(path_, chunk_offset_) +
+                               ": a record runs past its end");
     const uint8_t* content = r.Take(len);
     chunk_at_ += kPrefix + len;
     if (opcode == op::kMessage) {
@@ -175,7 +179,8 @@ std::optional<McapMessage> McapReader::Next() {
         const uint8_t* records = r.Take(n);
         chunk_ = Decompress(compression, records, n, uncompressed_size);
         if (crc != 0 && Crc32(0, chunk_.data(), chunk_.size()) != crc)
-          throw std::runtime_error("chunk " + At(path_, at) + ": CRC mismatch (the file is corrupt)");
+          throw std::runtime_error("chunk " + At(path_, at) +
+                                   ": CRC mismatch (the file is corrupt)");
         chunk_at_ = 0;
         chunk_offset_ = at;
         break;
@@ -204,7 +209,8 @@ std::optional<McapSummary> ReadSummary(const std::string& path) {
   if (size < 2 * sizeof kMagic + kFooter) return std::nullopt;
   uint8_t tail[kFooter + sizeof kMagic];
   ReadAt(f, path, size - sizeof tail, tail, sizeof tail);
-  if (std::memcmp(tail + kFooter, kMagic, sizeof kMagic) != 0 || tail[0] != op::kFooter) return std::nullopt;
+  if (std::memcmp(tail + kFooter, kMagic, sizeof kMagic) != 0 || tail[0] != op::kFooter)
+    return std::nullopt;
   ByteReader footer(tail + 1, kFooter - 1, "footer");
   if (footer.U64() != 20) return std::nullopt;
   const uint64_t summary_start = footer.U64();
@@ -212,7 +218,8 @@ std::optional<McapSummary> ReadSummary(const std::string& path) {
   const uint32_t crc = footer.U32();
   const uint64_t footer_at = size - sizeof tail;
   if (summary_start == 0) return std::nullopt;
-  if (summary_start >= footer_at) throw std::runtime_error("footer of '" + path + "' points past itself");
+  if (summary_start >= footer_at)
+    throw std::runtime_error("footer of '" + path + "' points past itself");
 
   std::vector<uint8_t> s(footer_at + kPrefix + 16 - summary_start);  // through summary_offset_start
   ReadAt(f, path, summary_start, s.data(), s.size());

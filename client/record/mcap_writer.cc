@@ -80,7 +80,8 @@ constexpr size_t kRecordPrefix = 1 + 8;  // opcode, content length
 
 }  // namespace
 
-McapWriter::McapWriter(Sink& sink, WriterOptions options) : sink_(sink), options_(std::move(options)) {
+McapWriter::McapWriter(Sink& sink, WriterOptions options)
+    : sink_(sink), options_(std::move(options)) {
   std::vector<uint8_t> b(std::begin(kMagic), std::end(kMagic));
   ByteWriter w(&b);
   w.U8(op::kHeader);
@@ -103,7 +104,8 @@ void McapWriter::Emit(const std::vector<uint8_t>& bytes) {
   stats_.bytes += bytes.size();
 }
 
-uint16_t McapWriter::AddSchema(const std::string& name, const std::string& encoding, const std::string& data) {
+uint16_t McapWriter::AddSchema(const std::string& name, const std::string& encoding,
+                               const std::string& data) {
   if (schemas_.size() >= 0xFFFF) throw std::length_error("too many MCAP schemas");
   const auto id = static_cast<uint16_t>(schemas_.size() + 1);
   std::vector<uint8_t> b;
@@ -120,9 +122,10 @@ uint16_t McapWriter::AddSchema(const std::string& name, const std::string& encod
   return id;
 }
 
-uint16_t McapWriter::AddChannel(uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
-                                const Metadata& metadata) {
-  if (schema_id > schemas_.size()) throw std::invalid_argument("MCAP channel '" + topic + "': unknown schema id");
+uint16_t McapWriter::AddChannel(uint16_t schema_id, const std::string& topic,
+                                const std::string& message_encoding, const Metadata& metadata) {
+  if (schema_id > schemas_.size())
+    throw std::invalid_argument("MCAP channel '" + topic + "': unknown schema id");
   if (channels_.size() >= 0xFFFF) throw std::length_error("too many MCAP channels");
   const auto id = static_cast<uint16_t>(channels_.size() + 1);
   std::vector<uint8_t> b;
@@ -145,13 +148,14 @@ uint16_t McapWriter::AddChannel(uint16_t schema_id, const std::string& topic, co
   return id;
 }
 
-void McapWriter::Write(uint16_t channel_id, uint64_t log_time, uint64_t publish_time, const uint8_t* data,
-                       size_t size, uint32_t sequence) {
+void McapWriter::Write(uint16_t channel_id, uint64_t log_time, uint64_t publish_time,
+                       const uint8_t* data, size_t size, uint32_t sequence) {
   if (closed_) throw std::logic_error("MCAP writer used after Close or after a failed write");
-  if (channel_id == 0 || channel_id > channels_.size()) throw std::invalid_argument("MCAP message on an unknown channel");
+  if (channel_id == 0 || channel_id > channels_.size())
+    throw std::invalid_argument("MCAP message on an unknown channel");
   const size_t record = kRecordPrefix + kMessageFields + size;
-  if (chunk_messages_ > 0 &&
-      (log_time >= chunk_start_ + options_.chunk_period_ns || records_.size() + record > options_.chunk_bytes))
+  if (chunk_messages_ > 0 && (log_time >= chunk_start_ + options_.chunk_period_ns ||
+                              records_.size() + record > options_.chunk_bytes))
     FlushChunk();
   if (chunk_messages_ == 0) chunk_start_ = chunk_end_ = log_time;
   const uint64_t offset = records_.size();
@@ -179,8 +183,10 @@ void McapWriter::FlushChunk() {
   if (chunk_messages_ == 0) return;
   const uint32_t crc = Crc32(0, records_.data(), records_.size());
   std::vector<uint8_t> compressed;
-  if (options_.compression != Compression::kNone) compressed = Compress(options_.compression, records_.data(), records_.size());
-  const std::vector<uint8_t>& payload = options_.compression == Compression::kNone ? records_ : compressed;
+  if (options_.compression != Compression::kNone)
+    compressed = Compress(options_.compression, records_.data(), records_.size());
+  const std::vector<uint8_t>& payload =
+      options_.compression == Compression::kNone ? records_ : compressed;
 
   ChunkIndex ci{};
   ci.start_time = chunk_start_;

@@ -14,7 +14,9 @@ namespace {
 extern "C" void OnStopSignal(int) { g_stop = true; }
 }  // namespace
 
-void AddVersion(CLI::App& app) { app.set_version_flag("--version", app.get_name() + " " + protocol::kVersion); }
+void AddVersion(CLI::App& app) {
+  app.set_version_flag("--version", app.get_name() + " " + protocol::kVersion);
+}
 
 std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
   try {
@@ -42,10 +44,14 @@ void InstallStopSignals() {
 
 std::string Bytes(double n) {
   char buf[32];
-  if (n >= 1e9) std::snprintf(buf, sizeof buf, "%.2f GB", n / 1e9);
-  else if (n >= 1e6) std::snprintf(buf, sizeof buf, "%.1f MB", n / 1e6);
-  else if (n >= 1e3) std::snprintf(buf, sizeof buf, "%.0f kB", n / 1e3);
-  else std::snprintf(buf, sizeof buf, "%.0f B", n);
+  if (n >= 1e9)
+    std::snprintf(buf, sizeof buf, "%.2f GB", n / 1e9);
+  else if (n >= 1e6)
+    std::snprintf(buf, sizeof buf, "%.1f MB", n / 1e6);
+  else if (n >= 1e3)
+    std::snprintf(buf, sizeof buf, "%.0f kB", n / 1e3);
+  else
+    std::snprintf(buf, sizeof buf, "%.0f B", n);
   return buf;
 }
 

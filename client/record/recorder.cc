@@ -25,7 +25,9 @@ std::string QosText(wire::Topic topic) {
   if (dds_qget_reliability(qos.get(), &reliability, &blocking))
     out += reliability == DDS_RELIABILITY_RELIABLE ? "reliable" : "best-effort";
   if (dds_qget_durability(qos.get(), &durability))
-    out += durability == DDS_DURABILITY_TRANSIENT_LOCAL ? " transient-local" : durability == DDS_DURABILITY_VOLATILE ? " volatile" : " durable";
+    out += durability == DDS_DURABILITY_TRANSIENT_LOCAL ? " transient-local"
+           : durability == DDS_DURABILITY_VOLATILE      ? " volatile"
+                                                        : " durable";
   if (dds_qget_history(qos.get(), &history, &depth))
     out += history == DDS_HISTORY_KEEP_ALL ? " keep-all" : " keep-last " + std::to_string(depth);
   return out;
@@ -63,7 +65,8 @@ void WriteSerdata(McapWriter& writer, uint16_t channel, uint64_t log_time, uint6
     ddsrt_iovec_t* iov;
     ~Unref() { ddsi_serdata_to_ser_unref(ref, iov); }
   } unref{ref, &iov};
-  writer.Write(channel, log_time, publish_time, static_cast<const uint8_t*>(iov.iov_base), iov.iov_len);
+  writer.Write(channel, log_time, publish_time, static_cast<const uint8_t*>(iov.iov_base),
+               iov.iov_len);
 }
 
 // Serdata taken by dds_takecdr, unreferenced however the batch is left.
@@ -96,7 +99,8 @@ Recorder::Recorder(int domain, const std::vector<const RecordedTopic*>& topics, 
     : writer_(writer), participant_(domain) {
   const dds_entity_t pp = participant_.handle();
   waitset_ = dds_create_waitset(pp);
-  if (waitset_ < 0) throw std::runtime_error("cannot create a waitset: " + wire::DdsError(waitset_));
+  if (waitset_ < 0)
+    throw std::runtime_error("cannot create a waitset: " + wire::DdsError(waitset_));
   std::map<std::string, uint16_t> schemas;  // one per IDL type
   auto schema = [&](const dds_topic_descriptor_t* d) {
     auto [it, fresh] = schemas.emplace(d->m_typename, 0);
@@ -107,16 +111,24 @@ Recorder::Recorder(int domain, const std::vector<const RecordedTopic*>& topics, 
     const dds_entity_t topic = wire::MakeTopic(pp, t->topic, t->descriptor);
     const wire::QosPtr qos = ReaderQos(t->topic);
     const dds_entity_t reader = dds_create_reader(pp, topic, qos.get(), nullptr);
-    if (reader < 0) throw std::runtime_error("cannot create a reader of " + t->name + ": " + wire::DdsError(reader));
+    if (reader < 0)
+      throw std::runtime_error("cannot create a reader of " + t->name + ": " +
+                               wire::DdsError(reader));
     const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
     if (cond < 0 || dds_waitset_attach(waitset_, cond, reader) < 0)
       throw std::runtime_error("cannot wait for " + t->name);
-    const Metadata meta{{"dds_topic", t->name}, {"dds_type", t->descriptor->m_typename}, {"qos", QosText(t->topic)}};
-    readers_.push_back({t, reader, writer_.AddChannel(schema(t->descriptor), t->name, "cdr", meta)});
+    const Metadata meta{{"dds_topic", t->name},
+                        {"dds_type", t->descriptor->m_typename},
+                        {"qos", QosText(t->topic)}};
+    readers_.push_back(
+        {t, reader, writer_.AddChannel(schema(t->descriptor), t->name, "cdr", meta)});
     if (t->topic == wire::Topic::kInstances) {
       const uint16_t s = schema(t->descriptor);
-      disposed_channel_ = writer_.AddChannel(s, kInstancesDisposed, "cdr", {{"dds_topic", t->name}, {"instance_state", "disposed"}});
-      no_writers_channel_ = writer_.AddChannel(s, kInstancesNoWriters, "cdr", {{"dds_topic", t->name}, {"instance_state", "no_writers"}});
+      disposed_channel_ = writer_.AddChannel(
+          s, kInstancesDisposed, "cdr", {{"dds_topic", t->name}, {"instance_state", "disposed"}});
+      no_writers_channel_ =
+          writer_.AddChannel(s, kInstancesNoWriters, "cdr",
+                             {{"dds_topic", t->name}, {"instance_state", "no_writers"}});
       totals_.per_topic[kInstancesDisposed] = totals_.per_topic[kInstancesNoWriters] = 0;
     }
   }
@@ -125,7 +137,8 @@ Recorder::Recorder(int domain, const std::vector<const RecordedTopic*>& topics, 
 Recorder::~Recorder() = default;  // deleting the participant deletes its readers and waitset
 
 uint64_t Recorder::Now() {
-  const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch());
+  const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::system_clock::now().time_since_epoch());
   last_time_ = std::max(last_time_, static_cast<uint64_t>(now.count()));
   return last_time_;
 }
@@ -167,14 +180,17 @@ void Recorder::TakeCatalogue(Reader& r) {
         last_entry_[info.instance_handle].assign(p, p + iov.iov_len);
         ddsi_serdata_to_ser_unref(ref, &iov);
       }
-      if (info.instance_state == DDS_IST_ALIVE) leaving.erase(info.instance_handle);
-      else leaving[info.instance_handle] = info.instance_state;
+      if (info.instance_state == DDS_IST_ALIVE)
+        leaving.erase(info.instance_handle);
+      else
+        leaving[info.instance_handle] = info.instance_state;
     }
     for (const auto& [handle, state] : leaving) {
       const auto last = last_entry_.find(handle);
       if (last == last_entry_.end()) continue;  // it left before we saw it
       const bool disposed = state == DDS_IST_NOT_ALIVE_DISPOSED;
-      writer_.Write(disposed ? disposed_channel_ : no_writers_channel_, now, now, last->second.data(), last->second.size());
+      writer_.Write(disposed ? disposed_channel_ : no_writers_channel_, now, now,
+                    last->second.data(), last->second.size());
       ++totals_.per_topic[disposed ? kInstancesDisposed : kInstancesNoWriters];
       last_entry_.erase(last);
     }
@@ -196,9 +212,12 @@ uint64_t Recorder::Lost() const {
 void Recorder::Run(const std::atomic<bool>& stop, double duration, double progress_period,
                    const std::function<void(const RecorderProgress&)>& progress) {
   started_ = SteadyClock::now();
-  const auto seconds = [](double s) { return std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(s)); };
+  const auto seconds = [](double s) {
+    return std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(s));
+  };
   const auto end = duration >= 0.0 ? started_ + seconds(duration) : SteadyClock::time_point::max();
-  auto next_progress = progress_period > 0.0 ? started_ + seconds(progress_period) : SteadyClock::time_point::max();
+  auto next_progress =
+      progress_period > 0.0 ? started_ + seconds(progress_period) : SteadyClock::time_point::max();
   auto update = [&] {
     totals_.elapsed = std::chrono::duration<double>(SteadyClock::now() - started_).count();
     totals_.received = 0;
@@ -206,8 +225,10 @@ void Recorder::Run(const std::atomic<bool>& stop, double duration, double progre
       totals_.per_topic[r.topic->name] = r.received;
       totals_.received += r.received;
     }
-    for (const char* leaving : {kInstancesDisposed, kInstancesNoWriters})  // only with the catalogue
-      if (const auto it = totals_.per_topic.find(leaving); it != totals_.per_topic.end()) totals_.received += it->second;
+    for (const char* leaving :
+         {kInstancesDisposed, kInstancesNoWriters})  // only with the catalogue
+      if (const auto it = totals_.per_topic.find(leaving); it != totals_.per_topic.end())
+        totals_.received += it->second;
     totals_.written = writer_.stats();
     totals_.lost = Lost();
   };
@@ -215,7 +236,8 @@ void Recorder::Run(const std::atomic<bool>& stop, double duration, double progre
     const auto now = SteadyClock::now();
     if (now >= end) break;
     const auto wake = std::min({now + kWake, end, next_progress});
-    dds_waitset_wait(waitset_, nullptr, 0, std::chrono::duration_cast<std::chrono::nanoseconds>(wake - now).count());
+    dds_waitset_wait(waitset_, nullptr, 0,
+                     std::chrono::duration_cast<std::chrono::nanoseconds>(wake - now).count());
     for (Reader& r : readers_) Take(r);
     writer_.Tick(Now());
     if (SteadyClock::now() >= next_progress) {

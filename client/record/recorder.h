@@ -35,10 +35,10 @@ inline constexpr int kCommandDepth = 16;
 inline constexpr std::chrono::milliseconds kWake{50};
 
 struct RecorderProgress {
-  double elapsed = 0.0;  // [s] since recording began
-  uint64_t received = 0;  // messages handed to the writer
-  McapWriter::Stats written;  // what is in the file
-  uint64_t lost = 0;          // samples DDS reported lost or rejected (all readers)
+  double elapsed = 0.0;                       // [s] since recording began
+  uint64_t received = 0;                      // messages handed to the writer
+  McapWriter::Stats written;                  // what is in the file
+  uint64_t lost = 0;                          // samples DDS reported lost or rejected (all readers)
   std::map<std::string, uint64_t> per_topic;  // received, by channel topic
 };
 

@@ -18,7 +18,8 @@ std::vector<std::string> RecordableTopics() {
 std::vector<std::string> DefaultTopics() {
   std::vector<std::string> out;
   for (const RecordedTopic& t : RecordedTopics())
-    if (t.topic != wire::Topic::kController && t.topic != wire::Topic::kServers) out.push_back(t.short_name);
+    if (t.topic != wire::Topic::kController && t.topic != wire::Topic::kServers)
+      out.push_back(t.short_name);
   return out;
 }
 

@@ -24,12 +24,15 @@ dds_entity_t MakeWriter(dds_entity_t pp, Topic t, const dds_topic_descriptor_t* 
   const dds_entity_t topic = wire::MakeTopic(pp, t, desc);
   const wire::QosPtr qos = wire::MakeQos(t, Endpoint::kWriter);
   const dds_entity_t w = dds_create_writer(pp, topic, qos.get(), nullptr);
-  if (w < 0) throw std::runtime_error(std::string("cannot create a writer of ") + wire::TopicName(t) + ": " + wire::DdsError(w));
+  if (w < 0)
+    throw std::runtime_error(std::string("cannot create a writer of ") + wire::TopicName(t) + ": " +
+                             wire::DdsError(w));
   return w;
 }
 
 void Check(dds_return_t rc, const char* what) {
-  if (rc != DDS_RETCODE_OK) throw std::runtime_error(std::string("cannot ") + what + ": " + wire::DdsError(rc));
+  if (rc != DDS_RETCODE_OK)
+    throw std::runtime_error(std::string("cannot ") + what + ": " + wire::DdsError(rc));
 }
 
 // The channel topic, and the IDL type its schema must name, of each replayed kind.
@@ -38,7 +41,8 @@ struct Replayed {
   const char* type;
 };
 
-constexpr const char* kReadOnly = "sleigh-replay: this server is a replay of a recording and takes no commands";
+constexpr const char* kReadOnly =
+    "sleigh-replay: this server is a replay of a recording and takes no commands";
 
 }  // namespace
 
@@ -58,10 +62,12 @@ Replayer::Replayer(const std::string& path, int domain, double rtf)
     const wire::QosPtr rq = wire::MakeQos(t, Endpoint::kReader);
     dds_entity_t& reader = t == Topic::kRequest ? request_ : admin_;
     reader = dds_create_reader(pp, request_topic, rq.get(), nullptr);
-    if (reader < 0) throw std::runtime_error("cannot create the request reader: " + wire::DdsError(reader));
+    if (reader < 0)
+      throw std::runtime_error("cannot create the request reader: " + wire::DdsError(reader));
   }
   wake_ = dds_create_guardcondition(pp);
-  if (wake_ < 0) throw std::runtime_error("cannot create a guard condition: " + wire::DdsError(wake_));
+  if (wake_ < 0)
+    throw std::runtime_error("cannot create a guard condition: " + wire::DdsError(wake_));
   responder_ = std::thread([this] { Respond(); });
 }
 
@@ -86,8 +92,8 @@ Replayer::Kind Replayer::KindOf(uint16_t channel_id) {
     kind = Kind::kSkip;
     const auto s = reader_.schemas().find(c->second.schema_id);
     for (const auto& [k, r] : kReplayed)
-      if (c->second.topic == r.topic && c->second.message_encoding == "cdr" && s != reader_.schemas().end() &&
-          s->second.name == r.type)
+      if (c->second.topic == r.topic && c->second.message_encoding == "cdr" &&
+          s != reader_.schemas().end() && s->second.name == r.type)
         kind = k;
   }
   kinds_[channel_id] = kind;
@@ -106,8 +112,10 @@ void Replayer::Catalogue(const protocol::InstanceInfo& entry, bool alive) {
   const auto it = std::find(s.ids.begin(), s.ids.end(), entry.id);
   if (alive && it == s.ids.end()) s.ids.push_back(entry.id);
   if (!alive && it != s.ids.end()) s.ids.erase(it);
-  if (alive) s.models[entry.id] = entry.model;
-  else s.models.erase(entry.id);
+  if (alive)
+    s.models[entry.id] = entry.model;
+  else
+    s.models.erase(entry.id);
 }
 
 void Replayer::Publish(Kind kind, const McapMessage& m) {
@@ -133,9 +141,12 @@ void Replayer::Publish(Kind kind, const McapMessage& m) {
     case Kind::kDisposed:
     case Kind::kNoWriters: {
       CdrSample<sleigh_InstanceInfo> s(sleigh_InstanceInfo_desc, m.data, m.size);
-      if (kind == Kind::kInstances) Check(dds_write(instances_, &s.get()), "write a catalogue entry");
-      else if (kind == Kind::kDisposed) Check(dds_dispose(instances_, &s.get()), "dispose a catalogue entry");
-      else Check(dds_unregister_instance(instances_, &s.get()), "unregister a catalogue entry");
+      if (kind == Kind::kInstances)
+        Check(dds_write(instances_, &s.get()), "write a catalogue entry");
+      else if (kind == Kind::kDisposed)
+        Check(dds_dispose(instances_, &s.get()), "dispose a catalogue entry");
+      else
+        Check(dds_unregister_instance(instances_, &s.get()), "unregister a catalogue entry");
       Catalogue(wire::FromWire(s.get()), kind == Kind::kInstances);
       break;
     }
@@ -166,7 +177,8 @@ void Replayer::DisposeAll() {
 void Replayer::Run(const std::atomic<bool>& stop, bool loop) {
   auto sleep_until = [&](SteadyClock::time_point t) {
     while (!stop && SteadyClock::now() < t)
-      std::this_thread::sleep_for(std::min<SteadyClock::duration>(t - SteadyClock::now(), std::chrono::milliseconds(100)));
+      std::this_thread::sleep_for(
+          std::min<SteadyClock::duration>(t - SteadyClock::now(), std::chrono::milliseconds(100)));
   };
   do {
     if (totals_.passes > 0) {
@@ -182,14 +194,18 @@ void Replayer::Run(const std::atomic<bool>& stop, bool loop) {
       if (!any) first = m->log_time;
       any = true;
       last = std::max(last, m->log_time);
-      const double offset = static_cast<double>(m->log_time > first ? m->log_time - first : 0) * 1e-9 / rtf_;
-      sleep_until(start + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(offset)));
+      const double offset =
+          static_cast<double>(m->log_time > first ? m->log_time - first : 0) * 1e-9 / rtf_;
+      sleep_until(start + std::chrono::duration_cast<SteadyClock::duration>(
+                              std::chrono::duration<double>(offset)));
       if (stop) break;
       try {
         Publish(KindOf(m->channel_id), *m);
       } catch (const CdrError& e) {
         ++totals_.undecodable;
-        if (!warned_) std::fprintf(stderr, "sleigh-replay: warning: skipping undecodable messages: %s\n", e.what());
+        if (!warned_)
+          std::fprintf(stderr, "sleigh-replay: warning: skipping undecodable messages: %s\n",
+                       e.what());
         warned_ = true;
       }
     }
@@ -205,9 +221,11 @@ void Replayer::Run(const std::atomic<bool>& stop, bool loop) {
 void Replayer::Respond() {
   const dds_entity_t pp = participant_.handle();
   const dds_entity_t ws = dds_create_waitset(pp);
-  for (dds_entity_t reader : {request_, admin_}) dds_waitset_attach(ws, dds_create_readcondition(reader, DDS_ANY_STATE), 0);
+  for (dds_entity_t reader : {request_, admin_})
+    dds_waitset_attach(ws, dds_create_readcondition(reader, DDS_ANY_STATE), 0);
   dds_waitset_attach(ws, wake_, 0);
-  const auto assert_period = std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(wire::kCatalogueAssertPeriod));
+  const auto assert_period = std::chrono::duration_cast<SteadyClock::duration>(
+      std::chrono::duration<double>(wire::kCatalogueAssertPeriod));
   auto next_assert = SteadyClock::now(), next_info = SteadyClock::now();
   while (!stopping_) {
     dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(50));
@@ -222,7 +240,8 @@ void Replayer::Respond() {
       }
     const auto now = SteadyClock::now();
     if (now >= next_assert) {
-      dds_assert_liveliness(pp);  // the catalogue and ServerInfo writers' MANUAL_BY_PARTICIPANT lease
+      dds_assert_liveliness(
+          pp);  // the catalogue and ServerInfo writers' MANUAL_BY_PARTICIPANT lease
       next_assert = now + assert_period;
     }
     bool announce;
@@ -285,7 +304,8 @@ void Replayer::Announce() {
       s.as_fast_as_possible = server.clock.as_fast_as_possible;
       s.ticks = server.clock.tick;
       s.missed_ticks = server.clock.missed_ticks;
-      s.time_mode = s.as_fast_as_possible ? protocol::TimeMode::kAsFastAsPossible : protocol::TimeMode::kRealtime;
+      s.time_mode = s.as_fast_as_possible ? protocol::TimeMode::kAsFastAsPossible
+                                          : protocol::TimeMode::kRealtime;
       std::set<std::string> models;
       for (const auto& [id, model] : server.models) models.insert(model);
       s.models.assign(models.begin(), models.end());

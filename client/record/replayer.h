@@ -70,7 +70,8 @@ class Replayer {
   McapReader reader_;
   double rtf_;
   wire::Participant participant_;
-  dds_entity_t state_ = 0, clock_ = 0, instances_ = 0, events_ = 0, servers_ = 0, reply_ = 0, request_ = 0, admin_ = 0;
+  dds_entity_t state_ = 0, clock_ = 0, instances_ = 0, events_ = 0, servers_ = 0, reply_ = 0,
+               request_ = 0, admin_ = 0;
   std::map<uint16_t, Kind> kinds_;
   ReplayTotals totals_;
   bool warned_ = false;

@@ -17,7 +17,9 @@ using client::ErrorCode;
 using client::RequestError;
 using nlohmann::json;
 
-[[noreturn]] void Bad(const std::string& message) { throw RequestError(ErrorCode::kBadRequest, message); }
+[[noreturn]] void Bad(const std::string& message) {
+  throw RequestError(ErrorCode::kBadRequest, message);
+}
 
 // The members of a command's body, each checked for its type.
 class Body {
@@ -89,7 +91,8 @@ Command ParseCommand(const std::string& name, const std::string& text) {
   if (name == "pause" || name == "resume") return WorldCommand{name == "pause", b.Text("server")};
   if (name == "step") {
     const double ticks = b.Has("ticks") ? b.Number("ticks") : 1.0;
-    if (!(ticks >= 1.0 && ticks <= 1e9) || ticks != static_cast<double>(static_cast<uint64_t>(ticks)))
+    if (!(ticks >= 1.0 && ticks <= 1e9) ||
+        ticks != static_cast<double>(static_cast<uint64_t>(ticks)))
       Bad("step: \"ticks\" must be a whole number from 1 to 1e9");
     return StepCommand{static_cast<uint64_t>(ticks), b.Text("server")};
   }
@@ -114,7 +117,8 @@ Command ParseCommand(const std::string& name, const std::string& text) {
     client::CheckSpawn(c.spawn);  // the library's bounds, before anything is sent
     return c;
   }
-  if (name != "kill" && name != "reset" && name != "goal" && name != "torque") Bad("no command '" + name + "'");
+  if (name != "kill" && name != "reset" && name != "goal" && name != "torque")
+    Bad("no command '" + name + "'");
   // The instance commands: the library's checks of the id and goal too, so every error of
   // this side is known here and everything RunCommand reports after this was the server's.
   const std::string id = b.Text("id", true);

@@ -2,10 +2,10 @@
 // is one client library call, so each rejection is the server's typed error (RequestError):
 //   pause, resume        {"server"?}
 //   step                 {"ticks": N, "server"?}
-//   rate                 {"hz"?, "rtf"?, "mode"?: "realtime"|"afap"|"lockstep"|"synchronous", "server"?}
-//   spawn                {"model", "id"?, "goal"?: grammar text, "params"?: "k=v,..", "init"?, "server"?}
-//   kill, reset          {"id"}
-//   goal                 {"id", "goal": grammar text (sleigh/control/goal_grammar.h), e.g.
+//   rate                 {"hz"?, "rtf"?, "mode"?: "realtime"|"afap"|"lockstep"|"synchronous",
+//   "server"?} spawn                {"model", "id"?, "goal"?: grammar text, "params"?: "k=v,..",
+//   "init"?, "server"?} kill, reset          {"id"} goal                 {"id", "goal": grammar
+//   text (sleigh/control/goal_grammar.h), e.g.
 //                         "path:waypoints:0,0;5,2;9,-1"}
 //   torque               {"id", "tau": a number, or the text typed in the box ("nan" is sent
 //                         as NaN: the server answers INVALID_TORQUE)}
@@ -54,8 +54,8 @@ struct TorqueCommand {
   std::string id;
   double tau = 0.0;
 };
-using Command = std::variant<WorldCommand, StepCommand, RateCommand, SpawnCommand, KillCommand, ResetCommand,
-                             GoalCommand, TorqueCommand>;
+using Command = std::variant<WorldCommand, StepCommand, RateCommand, SpawnCommand, KillCommand,
+                             ResetCommand, GoalCommand, TorqueCommand>;
 
 // Throws client::RequestError (nothing sent) for an unknown name, a body that is not a JSON
 // object, a missing or mistyped field, or a value that does not parse.

@@ -21,7 +21,8 @@ PlotColumns PlotColumnsOf(const std::vector<std::string>& velocity_names) {
 }
 
 Decimator::Decimator(Options options)
-    : options_(options), capacity_(static_cast<size_t>(std::ceil(options.window / options.spacing)) + 1) {}
+    : options_(options),
+      capacity_(static_cast<size_t>(std::ceil(options.window / options.spacing)) + 1) {}
 
 void Decimator::SetVelocityNames(const std::string& id, const std::vector<std::string>& names) {
   tracks_[id].columns = PlotColumnsOf(names);
@@ -29,7 +30,9 @@ void Decimator::SetVelocityNames(const std::string& id, const std::vector<std::s
 
 PlotSample Decimator::Sample(const Track& track, const protocol::State& s) const {
   const PlotColumns c = track.columns.value_or(PlotColumns{0, 1});
-  auto velocity = [&](std::optional<size_t> i) { return i && s.nq + *i < s.x.size() ? s.x[s.nq + *i] : kNaN; };
+  auto velocity = [&](std::optional<size_t> i) {
+    return i && s.nq + *i < s.x.size() ? s.x[s.nq + *i] : kNaN;
+  };
   PlotSample p;
   p.t = s.t;
   p.u = velocity(c.u);
@@ -72,8 +75,10 @@ void Decimator::Offer(const protocol::ControllerReport& r) { tracks_[r.id].contr
 
 void Decimator::Retain(const std::set<std::string>& alive) {
   for (auto it = tracks_.begin(); it != tracks_.end();) {
-    if (alive.count(it->first)) ++it;
-    else it = tracks_.erase(it);
+    if (alive.count(it->first))
+      ++it;
+    else
+      it = tracks_.erase(it);
   }
 }
 

@@ -50,7 +50,8 @@ uint64_t FleetFeed::frames() const {
 }
 
 void FleetFeed::Run() {
-  const auto period = std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(1.0 / options_.display_hz));
+  const auto period = std::chrono::duration_cast<SteadyClock::duration>(
+      std::chrono::duration<double>(1.0 / options_.display_hz));
   auto next = SteadyClock::now();
   for (;;) {
     {
@@ -95,7 +96,8 @@ void FleetFeed::ReadStreams() {
   Drain(*clocks_, [&](protocol::Clock c) { clocks.push_back(std::move(c)); });
   Drain(*events_, [&](const protocol::Event& e) { events.push_back(EventJson(e)); });
   std::lock_guard<std::mutex> lock(mu_);
-  for (auto& r : reports) decimator_.Offer(r);  // first: a state's plot sample takes the newest errors
+  for (auto& r : reports)
+    decimator_.Offer(r);  // first: a state's plot sample takes the newest errors
   for (const auto& s : states) decimator_.Offer(s);
   for (auto& c : clocks) clock_by_server_[c.server] = std::move(c);
   for (auto& e : events) {
@@ -129,7 +131,8 @@ Update FleetFeed::Collect(Cursor& cursor, bool whole) {
   Update u;
   if (whole || cursor.frame != frame_seq_) u.frame = frame_;
   cursor.frame = frame_seq_;
-  if (whole || cursor.catalogue != catalogue_seq_) u.catalogue = catalogue_.empty() ? "[]" : catalogue_;
+  if (whole || cursor.catalogue != catalogue_seq_)
+    u.catalogue = catalogue_.empty() ? "[]" : catalogue_;
   cursor.catalogue = catalogue_seq_;
   if (whole || cursor.events != events_seq_) {
     const uint64_t first_kept = events_seq_ - events_kept_.size() + 1;
@@ -156,7 +159,8 @@ Update FleetFeed::Hello(Cursor& cursor) {
 std::optional<Update> FleetFeed::Next(Cursor& cursor, milliseconds timeout) {
   const auto deadline = SteadyClock::now() + timeout;
   std::unique_lock<std::mutex> lock(mu_);
-  if (!cv_.wait_until(lock, deadline, [&] { return closing_ || frame_seq_ != cursor.frame; })) return Update{};
+  if (!cv_.wait_until(lock, deadline, [&] { return closing_ || frame_seq_ != cursor.frame; }))
+    return Update{};
   if (closing_) return std::nullopt;
   if (cursor.pacer) {
     // Not due yet: wait for the pacer, then send the newest frame of that moment (a frame that

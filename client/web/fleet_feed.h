@@ -28,10 +28,10 @@
 namespace sleigh::web {
 
 struct FeedOptions {
-  double display_hz = 20.0;      // frames per second of wall time
-  double catalogue_period = 0.5; // [s] between reads of the catalogue and the servers
-  size_t events_kept = 200;      // the event log's length
-  Decimator::Options plots;      // plot samples: spacing and window in simulated time
+  double display_hz = 20.0;       // frames per second of wall time
+  double catalogue_period = 0.5;  // [s] between reads of the catalogue and the servers
+  size_t events_kept = 200;       // the event log's length
+  Decimator::Options plots;       // plot samples: spacing and window in simulated time
 };
 
 // What one browser has seen: the frame, catalogue version and event it got last, the instance
@@ -47,7 +47,8 @@ struct Cursor {
 
 // What to send to one browser now; each part is JSON, empty when there is nothing new.
 struct Update {
-  std::string frame;      // {"seq":..,"wall":..,"sent":..,"states":[State..],"clocks":[Clock..],"servers":[ServerInfo..]}
+  std::string
+      frame;  // {"seq":..,"wall":..,"sent":..,"states":[State..],"clocks":[Clock..],"servers":[ServerInfo..]}
   std::string catalogue;  // [InstanceInfo..]
   std::string events;     // [Event..], the ones after the cursor's
   std::string focus;      // {"id":..,"controller":ControllerReport|null,"samples":[PlotSample..]}
@@ -77,7 +78,7 @@ class FleetFeed {
   void ReadStreams();
   void ReadCatalogue();
   void Publish(double wall);
-  Update Collect(Cursor& cursor, bool whole);  // mu_ held
+  Update Collect(Cursor& cursor, bool whole);                     // mu_ held
   double Seconds(std::chrono::steady_clock::time_point t) const;  // since start_
 
   client::Client& client_;
@@ -92,16 +93,16 @@ class FleetFeed {
   mutable std::mutex mu_;
   std::condition_variable cv_;
   bool closing_ = false;
-  Decimator decimator_;                        // mu_
+  Decimator decimator_;                                     // mu_
   std::map<std::string, protocol::Clock> clock_by_server_;  // mu_
-  std::vector<protocol::ServerInfo> servers_;  // mu_
-  std::string frame_;                          // mu_: the newest frame's JSON
-  std::string frame_body_;                     // mu_: the same without its number and time
-  uint64_t frame_seq_ = 0;                     // mu_
-  std::string catalogue_;                      // mu_: JSON
-  uint64_t catalogue_seq_ = 0;                 // mu_
-  std::deque<std::string> events_kept_;        // mu_: JSON each, the newest last
-  uint64_t events_seq_ = 0;                    // mu_: number of the newest event
+  std::vector<protocol::ServerInfo> servers_;               // mu_
+  std::string frame_;                                       // mu_: the newest frame's JSON
+  std::string frame_body_;               // mu_: the same without its number and time
+  uint64_t frame_seq_ = 0;               // mu_
+  std::string catalogue_;                // mu_: JSON
+  uint64_t catalogue_seq_ = 0;           // mu_
+  std::deque<std::string> events_kept_;  // mu_: JSON each, the newest last
+  uint64_t events_seq_ = 0;              // mu_: number of the newest event
 
   std::thread thread_;  // last: starts after everything above exists
 };

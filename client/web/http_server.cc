@@ -40,8 +40,9 @@ std::string EventsOf(const Update& u) {
 
 std::string SnapshotJson(const Update& u, const std::string& hello) {
   auto or_null = [](const std::string& s) { return s.empty() ? std::string("null") : s; };
-  return "{\"hello\":" + hello + ",\"catalogue\":" + or_null(u.catalogue) + ",\"events\":" + or_null(u.events) +
-         ",\"frame\":" + or_null(u.frame) + ",\"focus\":" + or_null(u.focus) + "}";
+  return "{\"hello\":" + hello + ",\"catalogue\":" + or_null(u.catalogue) +
+         ",\"events\":" + or_null(u.events) + ",\"frame\":" + or_null(u.frame) +
+         ",\"focus\":" + or_null(u.focus) + "}";
 }
 
 bool ReadFile(const std::string& path, std::string* out) {
@@ -64,8 +65,9 @@ struct WebServer::Impl {
   Impl(client::Client& c, FleetFeed& f, WebOptions o) : client(c), feed(f), options(std::move(o)) {}
 
   std::string Hello() const {
-    const nlohmann::ordered_json j = {
-        {"version", protocol::kVersion}, {"domain", options.domain}, {"display_hz", feed.display_hz()}};
+    const nlohmann::ordered_json j = {{"version", protocol::kVersion},
+                                      {"domain", options.domain},
+                                      {"display_hz", feed.display_hz()}};
     return j.dump();
   }
 
@@ -104,24 +106,25 @@ struct WebServer::Impl {
     auto cursor = std::make_shared<Cursor>(CursorOf(req));
     auto first = std::make_shared<bool>(true);
     res.set_header("Cache-Control", "no-store");
-    res.set_chunked_content_provider("text/event-stream", [this, cursor, first](size_t, httplib::DataSink& sink) {
-      std::string text;
-      if (*first) {
-        *first = false;
-        text = "retry: 1000\n\n";  // the browser reconnects after 1 s when sleigh-web restarts
-        AppendEvent(&text, "hello", Hello());
-        text += EventsOf(feed.Hello(*cursor));
-      } else {
-        const std::optional<Update> u = feed.Next(*cursor, milliseconds(1000));
-        if (!u) {  // stopping
-          sink.done();
-          return true;
-        }
-        text = EventsOf(*u);
-        if (text.empty()) text = ": idle\n\n";  // a comment: keeps proxies and the socket alive
-      }
-      return sink.write(text.data(), text.size());
-    });
+    res.set_chunked_content_provider(
+        "text/event-stream", [this, cursor, first](size_t, httplib::DataSink& sink) {
+          std::string text;
+          if (*first) {
+            *first = false;
+            text = "retry: 1000\n\n";  // the browser reconnects after 1 s when sleigh-web restarts
+            AppendEvent(&text, "hello", Hello());
+            text += EventsOf(feed.Hello(*cursor));
+          } else {
+            const std::optional<Update> u = feed.Next(*cursor, milliseconds(1000));
+            if (!u) {  // stopping
+              sink.done();
+              return true;
+            }
+            text = EventsOf(*u);
+            if (text.empty()) text = ": idle\n\n";  // a comment: keeps proxies and the socket alive
+          }
+          return sink.write(text.data(), text.size());
+        });
   }
 
   // Commands only from this page: JSON (a cross-origin JSON POST needs a CORS preflight, which
@@ -142,12 +145,18 @@ struct WebServer::Impl {
   }
 
   void Routes() {
-    http.Get("/", [this](const httplib::Request&, httplib::Response& res) { ServeFile("index.html", res); });
-    http.Get("/favicon.ico", [](const httplib::Request&, httplib::Response& res) { res.status = 204; });
+    http.Get("/", [this](const httplib::Request&, httplib::Response& res) {
+      ServeFile("index.html", res);
+    });
+    http.Get("/favicon.ico",
+             [](const httplib::Request&, httplib::Response& res) { res.status = 204; });
     http.Get(R"(/static/([A-Za-z0-9_.-]+))",
-             [this](const httplib::Request& req, httplib::Response& res) { ServeFile(req.matches[1], res); });
+             [this](const httplib::Request& req, httplib::Response& res) {
+               ServeFile(req.matches[1], res);
+             });
     http.set_mount_point("/lib/dygraphs", options.dygraphs_dir);
-    http.Get("/api/stream", [this](const httplib::Request& req, httplib::Response& res) { Stream(req, res); });
+    http.Get("/api/stream",
+             [this](const httplib::Request& req, httplib::Response& res) { Stream(req, res); });
     http.Get("/api/snapshot", [this](const httplib::Request& req, httplib::Response& res) {
       Cursor cursor = CursorOf(req);
       res.set_content(SnapshotJson(feed.Hello(cursor), Hello()), "application/json");

@@ -35,21 +35,27 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App app{
       "sleigh-web: the fleet of every sleighd on a DDS domain, live in a browser: a map, plots of\n"
-      "one instance, the clock, the event log and the controls. Serves http://BIND:PORT/ (loopback\n"
+      "one instance, the clock, the event log and the controls. Serves http://BIND:PORT/ "
+      "(loopback\n"
       "unless --bind says otherwise); DDS stays on the loopback-only configuration\n"
       "(CYCLONEDDS_URI, else the built-in one).",
       "sleigh-web"};
   app.set_version_flag("--version", protocol::kVersion);
-  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
+  app.add_option("--domain", o.domain, "DDS domain id")
+      ->check(CLI::Range(0, 230))
+      ->capture_default_str();
   app.add_option("--bind", o.bind, "address to serve on")->capture_default_str();
-  app.add_option("--port", o.port, "TCP port (0: any free port, printed)")->check(CLI::Range(0, 65535))->capture_default_str();
+  app.add_option("--port", o.port, "TCP port (0: any free port, printed)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
   app.add_option("--display-hz", o.display_hz, "frames per second sent to the browser")
       ->check(CLI::Range(0.5, 60.0))
       ->capture_default_str();
   app.add_option("--timeout", o.timeout, "per request to the server [s]")
       ->check(CLI::Range(0.1, 60.0))
       ->capture_default_str();
-  app.add_option("--static-dir", o.static_dir, "serve the page from this folder, not the copy built in")
+  app.add_option("--static-dir", o.static_dir,
+                 "serve the page from this folder, not the copy built in")
       ->check(CLI::ExistingDirectory);
   try {
     app.parse(argc, argv);

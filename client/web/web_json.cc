@@ -35,7 +35,8 @@ std::string CatalogueJson(const std::vector<protocol::InstanceInfo>& catalogue) 
 
 std::string EventJson(const protocol::Event& e) { return json::Dump(FieldsJson(e)); }
 
-std::string FrameBodyJson(const std::vector<protocol::State>& states, const std::vector<protocol::Clock>& clocks,
+std::string FrameBodyJson(const std::vector<protocol::State>& states,
+                          const std::vector<protocol::Clock>& clocks,
                           const std::vector<protocol::ServerInfo>& servers) {
   std::string out;
   out.reserve(256 * states.size() + 512);
@@ -64,7 +65,8 @@ std::string JsonArray(const std::vector<const std::string*>& items) {
   return out + "]";
 }
 
-std::string FocusJson(const std::string& id, const std::optional<protocol::ControllerReport>& controller,
+std::string FocusJson(const std::string& id,
+                      const std::optional<protocol::ControllerReport>& controller,
                       const std::vector<PlotSample>& samples) {
   ordered_json j;
   j["id"] = id;

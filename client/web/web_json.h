@@ -17,7 +17,8 @@ namespace sleigh::web {
 std::string CatalogueJson(const std::vector<protocol::InstanceInfo>& catalogue);
 std::string EventJson(const protocol::Event& e);
 // "states":[..],"clocks":[..],"servers":[..] (without braces: the frame's body).
-std::string FrameBodyJson(const std::vector<protocol::State>& states, const std::vector<protocol::Clock>& clocks,
+std::string FrameBodyJson(const std::vector<protocol::State>& states,
+                          const std::vector<protocol::Clock>& clocks,
                           const std::vector<protocol::ServerInfo>& servers);
 // {"seq":N,"wall":W,"sent":MS,<body>}: wall [s] since sleigh-web started, sent = the system
 // clock in ms since the epoch when the frame was made (the browser measures its age with it).
@@ -25,7 +26,8 @@ std::string FrameJson(uint64_t seq, double wall, const std::string& body);
 // [a,b,..] of JSON texts.
 std::string JsonArray(const std::vector<const std::string*>& items);
 // {"id":..,"controller":{..}|null,"samples":[{t,u,omega,tau,energy,speed_error,..}..]}
-std::string FocusJson(const std::string& id, const std::optional<protocol::ControllerReport>& controller,
+std::string FocusJson(const std::string& id,
+                      const std::optional<protocol::ControllerReport>& controller,
                       const std::vector<PlotSample>& samples);
 // {"ok":false,"code":"INVALID_TORQUE","message":"tau: must be finite, got nan","sent":true}:
 // a request the server (sent) or this side (not sent: it could not be made) refused.

@@ -1,14 +1,14 @@
 #include <cmath>
 
 #include "factories.h"
-#include "sleigh/models/limits.h"
 #include "sleigh/models/chaplygin.h"
+#include "sleigh/models/compliant.h"
 #include "sleigh/models/elastic_rotor.h"
+#include "sleigh/models/kresling.h"
+#include "sleigh/models/limits.h"
 #include "sleigh/models/one_link.h"
 #include "sleigh/models/passive_rotor.h"
 #include "sleigh/models/two_link.h"
-#include "sleigh/models/compliant.h"
-#include "sleigh/models/kresling.h"
 #include "sleigh/models/viscous.h"
 
 namespace sleigh::models {
@@ -22,8 +22,7 @@ const std::vector<CatalogueEntry>& Entries() {
       {&ElasticRotorSystem::Info, &MakeScaledSystemModel<ElasticRotorSystem>},
       {&TwoLinkSystem::Info, &MakeSystemModel<TwoLinkSystem>},
       {&OneLinkSystem::Info, &MakeSystemModel<OneLinkSystem>},
-      {&CompliantSystem::Info, &MakeSystemModel<CompliantSystem>,
-       &SystemWells<CompliantSystem>},
+      {&CompliantSystem::Info, &MakeSystemModel<CompliantSystem>, &SystemWells<CompliantSystem>},
       {&KreslingSystem::Info, &MakeSystemModel<KreslingSystem>, &SystemWells<KreslingSystem>},
   };
   return entries;
@@ -90,8 +89,8 @@ std::vector<double> InitialState(const Model& model, const ParamMap& overrides) 
     if (i < 0) {
       std::string known;
       for (const auto& n : model.StateNames()) known += (known.empty() ? "" : ", ") + n;
-      throw ParameterError(name, "not a state of model '" + model.info().id +
-                                     "'; its states are " + known);
+      throw ParameterError(
+          name, "not a state of model '" + model.info().id + "'; its states are " + known);
     }
     if (!std::isfinite(value)) throw ParameterError(name, "initial value must be finite");
     RequireMagnitude(name, value);  // limits.h: u = 1e300 faulted at once with CV_ILL_INPUT

@@ -4,14 +4,17 @@
 
 namespace sleigh::sim {
 
-AdvanceResult ContinueClosedLoop(Integrator* integrator, control::Controller& controller,
-                                 double t_end, const ClosedLoopOptions& options,
-                                 const std::function<void(double, const double*, double)>& observer) {
+AdvanceResult ContinueClosedLoop(
+    Integrator* integrator, control::Controller& controller, double t_end,
+    const ClosedLoopOptions& options,
+    const std::function<void(double, const double*, double)>& observer) {
   auto torque = [&controller](double t, const double* x) { return controller.Torque(t, x); };
   const double t_start = integrator->time();
-  const long steps = static_cast<long>(std::ceil((t_end - t_start) / options.update_interval - 1e-9));
+  const long steps =
+      static_cast<long>(std::ceil((t_end - t_start) / options.update_interval - 1e-9));
   if (controller.Update(t_start, integrator->state())) integrator->MarkDiscontinuity();
-  if (observer) observer(t_start, integrator->state(), controller.Torque(t_start, integrator->state()));
+  if (observer)
+    observer(t_start, integrator->state(), controller.Torque(t_start, integrator->state()));
   for (long k = 1; k <= steps; ++k) {
     const double t = std::min(t_end, t_start + k * options.update_interval);
     const AdvanceResult r = integrator->AdvanceTo(t, torque);

@@ -5,9 +5,9 @@
 
 #include "sleigh/control/path_follower.h"
 #include "sleigh/control/shooting.h"
+#include "sleigh/control/speed_heading.h"
 #include "sleigh/control/well_switch.h"
 #include "sleigh/models/limits.h"
-#include "sleigh/control/speed_heading.h"
 #include "sleigh/models/viscous.h"
 
 namespace sleigh::control {
@@ -41,7 +41,8 @@ void ValidatePath(const Path& path) {
     RequireMagnitude("path.radius", circle->radius);
   } else {
     const auto& points = std::get<WaypointPath>(path).points;
-    if (points.size() < 2) throw ParameterError("path.points", "a waypoint path needs at least 2 points");
+    if (points.size() < 2)
+      throw ParameterError("path.points", "a waypoint path needs at least 2 points");
     for (size_t i = 0; i < points.size(); ++i) {
       const std::string name = "path.points[" + std::to_string(i) + "]";
       RequireMagnitude(name, points[i][0]);
@@ -124,7 +125,8 @@ void Validate(const Goal& goal) {
     RequirePositive("tolerance", g->tolerance);
     RequireMagnitude("tolerance", g->tolerance);
     if (IsSet(g->rate_tolerance))
-      RequirePositive("rate_tolerance", g->rate_tolerance), RequireMagnitude("rate_tolerance", g->rate_tolerance);
+      RequirePositive("rate_tolerance", g->rate_tolerance),
+          RequireMagnitude("rate_tolerance", g->rate_tolerance);
     control::Validate(g->resume);
     ValidateRanges(g->resume, "resume.");
   }
@@ -134,7 +136,8 @@ std::unique_ptr<Controller> MakeController(const models::Model& model, const Goa
                                            double t0) {
   Validate(goal);
   const std::string kind = GoalKind(goal);
-  if (std::holds_alternative<NoGoal>(goal)) return std::make_unique<OpenLoopController>(kind, PeriodicTorque{});
+  if (std::holds_alternative<NoGoal>(goal))
+    return std::make_unique<OpenLoopController>(kind, PeriodicTorque{});
   if (!model.actuated())
     throw ParameterError("goal", "model '" + model.info().id + "' has no actuator");
   if (const auto* g = std::get_if<PeriodicGoal>(&goal))
@@ -150,7 +153,9 @@ std::unique_ptr<Controller> MakeController(const models::Model& model, const Goa
     return std::make_unique<PathFollower>(ViscousParamsOf(model), *g, t0);
   if (const auto* g = std::get_if<WellGoal>(&goal)) {
     const auto wells = models::ShapeWells(model);
-    if (!wells) throw ParameterError("goal", "well goals need a bistable model (" + BistableModels() + "); '" + id + "' is not");
+    if (!wells)
+      throw ParameterError("goal", "well goals need a bistable model (" + BistableModels() +
+                                       "); '" + id + "' is not");
     WellGoal with_gains = *g;
     if (!facts.well_gains && !(IsSet(g->Kp) && IsSet(g->Kd)))
       throw ParameterError("Kp", "model '" + id + "' has no default well gains; give Kp and Kd");
@@ -159,9 +164,12 @@ std::unique_ptr<Controller> MakeController(const models::Model& model, const Goa
     return std::make_unique<WellSwitchController>(*wells, with_gains, t0);
   }
   if (std::holds_alternative<PathGoal>(goal))
-    throw ParameterError("goal", "path goals are available for the viscous sleigh only (vector pursuit on "
-                                 "Chapter 4's harmonic balance); '" + id + "' takes speed goals");
-  throw ParameterError("goal", kind + " goals are not available for model '" + model.info().id + "' yet");
+    throw ParameterError("goal",
+                         "path goals are available for the viscous sleigh only (vector pursuit on "
+                         "Chapter 4's harmonic balance); '" +
+                             id + "' takes speed goals");
+  throw ParameterError("goal",
+                       kind + " goals are not available for model '" + model.info().id + "' yet");
 }
 
 }  // namespace sleigh::control

@@ -12,8 +12,8 @@ namespace {
 using UsageError = GoalSyntaxError;
 
 struct Tokens {
-  std::vector<double> numbers;                            // positional, in order
-  std::vector<std::pair<std::string, std::string>> named; // name=value
+  std::vector<double> numbers;                             // positional, in order
+  std::vector<std::pair<std::string, std::string>> named;  // name=value
 };
 
 // Splits "a,b;c,d,k=v" into positional numbers and named options.
@@ -23,8 +23,10 @@ Tokens Tokenize(const std::string& what, const std::string& text, char point_sep
     for (const std::string& item : Split(chunk, ',')) {
       if (item.empty()) continue;
       const size_t eq = item.find('=');
-      if (eq == std::string::npos) t.numbers.push_back(ParseNumber(what, item));
-      else t.named.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+      if (eq == std::string::npos)
+        t.numbers.push_back(ParseNumber(what, item));
+      else
+        t.named.emplace_back(item.substr(0, eq), item.substr(eq + 1));
     }
   }
   return t;
@@ -37,7 +39,6 @@ double Number(const std::string& what, const std::string& key, const std::string
 [[noreturn]] void Unknown(const std::string& what, const std::string& key, const char* known) {
   throw UsageError(what + ": unknown option '" + key + "', expected " + known);
 }
-
 
 Goal ParsePath(const std::string& option, const std::string& rest) {
   const std::string what = option + " path";
@@ -54,24 +55,33 @@ Goal ParsePath(const std::string& option, const std::string& rest) {
     goal.path = CirclePath{t.numbers[0], t.numbers[1], t.numbers[2], false};
     goal.lookahead = 1.5;
   } else if (shape == "waypoints") {
-    if (t.numbers.size() % 2 != 0) throw UsageError(what + ":waypoints needs X,Y pairs separated by ';'");
+    if (t.numbers.size() % 2 != 0)
+      throw UsageError(what + ":waypoints needs X,Y pairs separated by ';'");
     WaypointPath w;
-    for (size_t i = 0; i + 1 < t.numbers.size(); i += 2) w.points.push_back({t.numbers[i], t.numbers[i + 1]});
+    for (size_t i = 0; i + 1 < t.numbers.size(); i += 2)
+      w.points.push_back({t.numbers[i], t.numbers[i + 1]});
     goal.path = w;
   } else {
     throw UsageError(what + ": unknown shape '" + shape + "', expected line, circle or waypoints");
   }
   for (const auto& [key, value] : t.named) {
-    if (key == "v") goal.speed = Number(what, key, value);
-    else if (key == "L") goal.lookahead = Number(what, key, value);
-    else if (key == "Omega") goal.Omega = Number(what, key, value);
-    else if (key == "K") goal.gain = Number(what, key, value);
+    if (key == "v")
+      goal.speed = Number(what, key, value);
+    else if (key == "L")
+      goal.lookahead = Number(what, key, value);
+    else if (key == "Omega")
+      goal.Omega = Number(what, key, value);
+    else if (key == "K")
+      goal.gain = Number(what, key, value);
     else if (key == "cw" && shape == "circle")
       std::get<CirclePath>(goal.path).clockwise = Number(what, key, value) != 0.0;
     else if (key == "end" && shape == "waypoints") {
-      if (value == "stop") goal.end = PathEnd::kStop;
-      else if (value == "hold") goal.end = PathEnd::kHoldHeading;
-      else throw UsageError(what + " end: '" + value + "', expected stop or hold");
+      if (value == "stop")
+        goal.end = PathEnd::kStop;
+      else if (value == "hold")
+        goal.end = PathEnd::kHoldHeading;
+      else
+        throw UsageError(what + " end: '" + value + "', expected stop or hold");
     } else {
       Unknown(what, key, "v, L, Omega, K (cw for circles, end for waypoints)");
     }
@@ -82,18 +92,27 @@ Goal ParsePath(const std::string& option, const std::string& rest) {
 Goal ParseSpeed(const std::string& option, const std::string& rest) {
   const std::string what = option + " speed";
   Tokens t = Tokenize(what, rest, '\0');
-  if (!t.numbers.empty()) throw UsageError(what + ": expected name=value options, e.g. v=0.2,heading=1.57");
+  if (!t.numbers.empty())
+    throw UsageError(what + ": expected name=value options, e.g. v=0.2,heading=1.57");
   SpeedHeadingGoal goal;
   bool has_speed = false;
   for (const auto& [key, value] : t.named) {
-    if (key == "v") { goal.speed = Number(what, key, value); has_speed = true; }
-    else if (key == "heading") goal.heading = Number(what, key, value);
-    else if (key == "Omega") goal.Omega = Number(what, key, value);
-    else if (key == "K") goal.gain = Number(what, key, value);
+    if (key == "v") {
+      goal.speed = Number(what, key, value);
+      has_speed = true;
+    } else if (key == "heading")
+      goal.heading = Number(what, key, value);
+    else if (key == "Omega")
+      goal.Omega = Number(what, key, value);
+    else if (key == "K")
+      goal.gain = Number(what, key, value);
     else if (key == "law") {
-      if (value == "proportional" || value == "p") goal.law = HeadingLaw::kProportional;
-      else if (value == "integral" || value == "i") goal.law = HeadingLaw::kIntegral;
-      else throw UsageError(what + " law: '" + value + "', expected proportional or integral");
+      if (value == "proportional" || value == "p")
+        goal.law = HeadingLaw::kProportional;
+      else if (value == "integral" || value == "i")
+        goal.law = HeadingLaw::kIntegral;
+      else
+        throw UsageError(what + " law: '" + value + "', expected proportional or integral");
     } else {
       Unknown(what, key, "v, heading, Omega, K, law");
     }
@@ -113,17 +132,27 @@ Goal ParseWell(const std::string& option, const std::string& rest) {
       if (v != 0.0 && v != 1.0) throw UsageError(what + " to: '" + value + "', expected 0 or 1");
       goal.well = static_cast<int>(v);
       has_target = true;
-    } else if (key == "Kp") goal.Kp = Number(what, key, value);
-    else if (key == "Kd") goal.Kd = Number(what, key, value);
-    else if (key == "e") goal.tolerance = Number(what, key, value);
-    else if (key == "e_rate") goal.rate_tolerance = Number(what, key, value);
-    else if (key == "A") goal.resume.A = Number(what, key, value);
-    else if (key == "Omega") goal.resume.Omega = Number(what, key, value);
-    else if (key == "tau0") goal.resume.tau0 = Number(what, key, value);
+    } else if (key == "Kp")
+      goal.Kp = Number(what, key, value);
+    else if (key == "Kd")
+      goal.Kd = Number(what, key, value);
+    else if (key == "e")
+      goal.tolerance = Number(what, key, value);
+    else if (key == "e_rate")
+      goal.rate_tolerance = Number(what, key, value);
+    else if (key == "A")
+      goal.resume.A = Number(what, key, value);
+    else if (key == "Omega")
+      goal.resume.Omega = Number(what, key, value);
+    else if (key == "tau0")
+      goal.resume.tau0 = Number(what, key, value);
     else if (key == "phase") {
-      if (value == "sin") goal.resume.wave = Wave::kSin;
-      else if (value == "cos") goal.resume.wave = Wave::kCos;
-      else throw UsageError(what + " phase: '" + value + "', expected sin or cos");
+      if (value == "sin")
+        goal.resume.wave = Wave::kSin;
+      else if (value == "cos")
+        goal.resume.wave = Wave::kCos;
+      else
+        throw UsageError(what + " phase: '" + value + "', expected sin or cos");
     } else {
       Unknown(what, key, "to, Kp, Kd, e, e_rate, A, Omega, tau0, phase");
     }
@@ -175,14 +204,16 @@ PeriodicTorque ParseTorque(const std::string& text, const std::string& option) {
   const std::string kind = text.substr(0, colon);
   const std::string rest = colon == std::string::npos ? "" : text.substr(colon + 1);
   if (kind != "periodic" && kind != "constant")
-    throw UsageError(option + ": unknown kind '" + kind + "', expected periodic:..., constant:tau=V or none");
+    throw UsageError(option + ": unknown kind '" + kind +
+                     "', expected periodic:..., constant:tau=V or none");
   for (const std::string& item : Split(rest, ',')) {
     if (item.empty()) continue;
     const size_t eq = item.find('=');
     if (eq == std::string::npos) throw UsageError(option + ": '" + item + "' is not name=value");
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
     if (kind == "constant") {
-      if (key != "tau") throw UsageError(option + " constant: unknown field '" + key + "', expected tau");
+      if (key != "tau")
+        throw UsageError(option + " constant: unknown field '" + key + "', expected tau");
       torque.tau0 = ParseNumber(option + " tau", value);
     } else if (key == "A") {
       torque.A = ParseNumber(option + " A", value);
@@ -193,11 +224,15 @@ PeriodicTorque ParseTorque(const std::string& text, const std::string& option) {
     } else if (key == "phi") {
       torque.phi = ParseNumber(option + " phi", value);
     } else if (key == "phase") {
-      if (value == "sin") torque.wave = Wave::kSin;
-      else if (value == "cos") torque.wave = Wave::kCos;
-      else throw UsageError(option + " phase: '" + value + "', expected sin or cos");
+      if (value == "sin")
+        torque.wave = Wave::kSin;
+      else if (value == "cos")
+        torque.wave = Wave::kCos;
+      else
+        throw UsageError(option + " phase: '" + value + "', expected sin or cos");
     } else {
-      throw UsageError(option + ": unknown field '" + key + "', expected A, Omega, tau0, phi, phase");
+      throw UsageError(option + ": unknown field '" + key +
+                       "', expected A, Omega, tau0, phi, phase");
     }
   }
   try {
@@ -213,18 +248,27 @@ Goal ParseGoal(const std::string& text, const std::string& option) {
   const std::string kind = text.substr(0, colon);
   const std::string rest = colon == std::string::npos ? "" : text.substr(colon + 1);
   // One parser per row of kGoalKinds, in its order.
-  using Parser = Goal (*)(const std::string& text, const std::string& option, const std::string& rest);
+  using Parser =
+      Goal (*)(const std::string& text, const std::string& option, const std::string& rest);
   static constexpr Parser kParsers[] = {
       [](const std::string&, const std::string&, const std::string&) -> Goal { return NoGoal{}; },
       [](const std::string& text, const std::string& option, const std::string&) -> Goal {
         return PeriodicGoal{ParseTorque(text, option)};
       },
-      [](const std::string&, const std::string& option, const std::string& rest) { return ParseSpeed(option, rest); },
-      [](const std::string&, const std::string& option, const std::string& rest) { return ParsePath(option, rest); },
-      [](const std::string&, const std::string& option, const std::string& rest) { return ParseWell(option, rest); },
+      [](const std::string&, const std::string& option, const std::string& rest) {
+        return ParseSpeed(option, rest);
+      },
+      [](const std::string&, const std::string& option, const std::string& rest) {
+        return ParsePath(option, rest);
+      },
+      [](const std::string&, const std::string& option, const std::string& rest) {
+        return ParseWell(option, rest);
+      },
   };
-  static_assert(sizeof(kParsers) / sizeof(kParsers[0]) == sizeof(kGoalKinds) / sizeof(kGoalKinds[0]));
-  static_assert(GoalIndex<SpeedHeadingGoal>() == 2 && GoalIndex<PathGoal>() == 3 && GoalIndex<WellGoal>() == 4);
+  static_assert(sizeof(kParsers) / sizeof(kParsers[0]) ==
+                sizeof(kGoalKinds) / sizeof(kGoalKinds[0]));
+  static_assert(GoalIndex<SpeedHeadingGoal>() == 2 && GoalIndex<PathGoal>() == 3 &&
+                GoalIndex<WellGoal>() == 4);
   for (size_t i = 0; i < sizeof(kGoalKinds) / sizeof(kGoalKinds[0]); ++i) {
     if (kind != kGoalKinds[i].keyword) continue;
     Goal goal = kParsers[i](text, option, rest);

@@ -174,7 +174,7 @@ bool Ch4Residuals(const Ch4Problem& pr, const T* z, T* r) {
     const T tau = tau0 + A * c1 + pr.K * sine;
     const T ru = p.m * u_dot - (mb * w * w - p.c * u);  // m x (3.1)
     const T rw = alpha * w_dot - (-mb * u * w + tau);   // alpha x (3.2)
-    const double basis[5] = {0.5, s1, c1, s2, c2};       // 2/N sum x basis -> coefficients
+    const double basis[5] = {0.5, s1, c1, s2, c2};      // 2/N sum x basis -> coefficients
     for (int k = 0; k < 5; ++k) {
       r[k] += ru * basis[k];
       r[5 + k] += rw * basis[k];
@@ -352,22 +352,22 @@ double CosCycle::omega(double t, double W) const {
 }
 double CosCycle::Heading(double t, double W) const {
   const Ch4Cycle<double> c{u0, A_u1, B_u1, A_u2, B_u2, A_w1, B_w1, A_w2, B_w2, omega0};
-  return omega0 * t + c.osc(std::sin(W * t), std::cos(W * t), std::sin(2 * W * t),
-                            std::cos(2 * W * t), W) -
+  return omega0 * t +
+         c.osc(std::sin(W * t), std::cos(W * t), std::sin(2 * W * t), std::cos(2 * W * t), W) -
          c.osc(0.0, 1.0, 0.0, 1.0, W);
 }
 
 double TrackingPlan::HeadingError(double t) const {
-  const Ch4Cycle<double> c{cycle.u0, cycle.A_u1, cycle.B_u1, cycle.A_u2, cycle.B_u2,
+  const Ch4Cycle<double> c{cycle.u0,   cycle.A_u1, cycle.B_u1, cycle.A_u2, cycle.B_u2,
                            cycle.A_w1, cycle.B_w1, cycle.A_w2, cycle.B_w2, cycle.omega0};
   const double W = Omega;
-  const double osc = c.osc(std::sin(W * t), std::cos(W * t), std::sin(2 * W * t),
-                           std::cos(2 * W * t), W);
+  const double osc =
+      c.osc(std::sin(W * t), std::cos(W * t), std::sin(2 * W * t), std::cos(2 * W * t), W);
   return phase.dissertation ? osc - c.osc(0.0, 1.0, 0.0, 1.0, W) : osc + phase.mean_offset;
 }
 
 double ChordSpeed(const models::ViscousParams& p, const CosCycle& cycle, double Omega) {
-  const Ch4Cycle<double> c{cycle.u0, cycle.A_u1, cycle.B_u1, cycle.A_u2, cycle.B_u2,
+  const Ch4Cycle<double> c{cycle.u0,   cycle.A_u1, cycle.B_u1, cycle.A_u2, cycle.B_u2,
                            cycle.A_w1, cycle.B_w1, cycle.A_w2, cycle.B_w2, cycle.omega0};
   return ChordSpeedOf(p, c, Omega);
 }
@@ -386,9 +386,8 @@ TrackingPlan SolveTracking(const models::ViscousParams& p, double v_bar, double 
   plan.phase = phase;
   models::RequireFinite("mean_offset", phase.mean_offset);
   auto newton = [&](const Ch4Problem& problem, std::vector<double>* z) {
-    auto fn = sim::WithAutoDiffJacobian<11>([problem](const auto* zz, auto* rr) {
-      return Ch4Residuals(problem, zz, rr);
-    });
+    auto fn = sim::WithAutoDiffJacobian<11>(
+        [problem](const auto* zz, auto* rr) { return Ch4Residuals(problem, zz, rr); });
     return sim::SolveNewton(fn, z, true);
   };
   auto finish = [&](const std::vector<double>& z, const sim::NewtonResult& r, int extra) {
@@ -399,7 +398,8 @@ TrackingPlan SolveTracking(const models::ViscousParams& p, double v_bar, double 
   };
   if (warm != nullptr && warm->report.converged) {
     const CosCycle& c = warm->cycle;
-    std::vector<double> z{c.u0, c.A_u1, c.B_u1, c.A_u2, c.B_u2, c.A_w1, c.B_w1, c.A_w2, c.B_w2, warm->tau0, warm->A};
+    std::vector<double> z{c.u0,   c.A_u1, c.B_u1, c.A_u2,     c.B_u2, c.A_w1,
+                          c.B_w1, c.A_w2, c.B_w2, warm->tau0, warm->A};
     const sim::NewtonResult r = newton({p, v_bar, Omega, K, omega0, sine, phase}, &z);
     if (r.converged && z[10] > 0.5 * warm->A && z[10] < 2.0 * warm->A) {
       finish(z, r, 0);
@@ -425,8 +425,9 @@ TrackingPlan SolveTracking(const models::ViscousParams& p, double v_bar, double 
     bool ok = true;
     for (int k = 1; k <= steps && ok; ++k) {
       const double f = static_cast<double>(k) / steps;
-      r = newton({p, v_bar, Omega, K * f, omega0 * f, sine, {phase.dissertation, phase.mean_offset * f}},
-                 &trial);
+      r = newton(
+          {p, v_bar, Omega, K * f, omega0 * f, sine, {phase.dissertation, phase.mean_offset * f}},
+          &trial);
       iterations += r.iterations;
       ok = r.converged;
     }

@@ -16,8 +16,9 @@ namespace {
 
 // The one checked-call helper for setup: SUNDIALS calls return a flag < 0 on failure.
 void Check(int flag, const char* call) {
-  if (flag < 0) throw std::runtime_error(std::string("CVODE setup failed in ") + call +
-                                         " (flag " + std::to_string(flag) + ")");
+  if (flag < 0)
+    throw std::runtime_error(std::string("CVODE setup failed in ") + call + " (flag " +
+                             std::to_string(flag) + ")");
 }
 template <class P>
 P* CheckPtr(P* ptr, const char* call) {
@@ -140,9 +141,9 @@ void Integrator::Reset(double t, const double* x) {
   if (!std::isfinite(t)) throw models::ParameterError("t", "initial time must be finite");
   for (int i = 0; i < n_; ++i)
     if (!std::isfinite(x[i]))
-      throw models::ParameterError(model_ != nullptr ? model_->StateNames()[i]
-                                                     : "x[" + std::to_string(i) + "]",
-                                   "initial value must be finite");
+      throw models::ParameterError(
+          model_ != nullptr ? model_->StateNames()[i] : "x[" + std::to_string(i) + "]",
+          "initial value must be finite");
   double* y = N_VGetArrayPointer(cvode_->y);
   for (int i = 0; i < n_; ++i) y[i] = x[i];
   t_ = t;

@@ -57,7 +57,8 @@ struct Kinsol {
     try {
       auto* self = static_cast<Kinsol*>(user);
       self->jacobian.resize(static_cast<size_t>(self->n) * self->n);
-      if (!(*self->residual)(N_VGetArrayPointer(z), N_VGetArrayPointer(tmp1), self->jacobian.data()))
+      if (!(*self->residual)(N_VGetArrayPointer(z), N_VGetArrayPointer(tmp1),
+                             self->jacobian.data()))
         return 1;
       for (int j = 0; j < self->n; ++j) {
         double* column = SUNDenseMatrix_Column(J, j);
@@ -106,8 +107,8 @@ NewtonResult SolveNewton(const ResidualFn& residual, std::vector<double>* z, boo
   Check(KINSetScaledStepTol(k.mem, options.step_tolerance), "KINSetScaledStepTol");
   Check(KINSetNumMaxIters(k.mem, options.max_iterations), "KINSetNumMaxIters");
   Check(KINSetMaxSetupCalls(k.mem, 1), "KINSetMaxSetupCalls");  // exact Newton: fresh Jacobian
-  const int flag = KINSol(k.mem, k.z, options.line_search ? KIN_LINESEARCH : KIN_NONE, k.scale,
-                          k.scale);
+  const int flag =
+      KINSol(k.mem, k.z, options.line_search ? KIN_LINESEARCH : KIN_NONE, k.scale, k.scale);
   long iterations = 0;
   KINGetNumNonlinSolvIters(k.mem, &iterations);
   for (int i = 0; i < n; ++i) (*z)[i] = N_VGetArrayPointer(k.z)[i];

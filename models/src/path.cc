@@ -13,7 +13,8 @@ constexpr double kPi = 3.14159265358979323846;
 double FirstCrossing(double ax, double ay, double dx, double dy, double px, double py, double L,
                      double t_min, double t_max) {
   const double rx = ax - px, ry = ay - py;
-  const double qa = dx * dx + dy * dy, qb = 2.0 * (rx * dx + ry * dy), qc = rx * rx + ry * ry - L * L;
+  const double qa = dx * dx + dy * dy, qb = 2.0 * (rx * dx + ry * dy),
+               qc = rx * rx + ry * ry - L * L;
   const double disc = qb * qb - 4.0 * qa * qc;
   if (qa <= 0.0 || disc < 0.0) return std::numeric_limits<double>::quiet_NaN();
   const double root = std::sqrt(disc);
@@ -58,7 +59,8 @@ PathGeometry PathGeometry::WithRadius(double radius) const {
 
 PathPoint PathGeometry::CircleAt(double s) const {
   const double phi = sense_ * s / radius_;
-  return {s, cx_ + radius_ * std::cos(phi), cy_ + radius_ * std::sin(phi), phi + sense_ * kPi / 2.0};
+  return {s, cx_ + radius_ * std::cos(phi), cy_ + radius_ * std::sin(phi),
+          phi + sense_ * kPi / 2.0};
 }
 
 PathPoint PathGeometry::PolylineAt(double s) const {
@@ -152,7 +154,8 @@ PathPoint PathGeometry::Lookahead(double px, double py, const PathPoint& from, d
     const double t_min = std::max(0.0, (from.s - s_[i]) / len);
     const double t_max = last ? std::numeric_limits<double>::infinity() : 1.0;
     const double t = FirstCrossing(xs_[i], ys_[i], dx, dy, px, py, L, t_min, t_max);
-    if (!std::isnan(t)) return {s_[i] + t * len, xs_[i] + t * dx, ys_[i] + t * dy, std::atan2(dy, dx)};
+    if (!std::isnan(t))
+      return {s_[i] + t * len, xs_[i] + t * dx, ys_[i] + t * dy, std::atan2(dy, dx)};
   }
   return from;
 }

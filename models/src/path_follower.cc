@@ -12,8 +12,14 @@ double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 
 PathFollower::PathFollower(const models::ViscousParams& p, const PathGoal& goal, double t0,
                            PathFollowerOptions options)
-    : p_(p), goal_(goal), t0_(t0), options_(options), path_(goal.path), aimed_(goal.path),
-      circle_(std::holds_alternative<CirclePath>(goal.path)), v_cmd_(goal.speed),
+    : p_(p),
+      goal_(goal),
+      t0_(t0),
+      options_(options),
+      path_(goal.path),
+      aimed_(goal.path),
+      circle_(std::holds_alternative<CirclePath>(goal.path)),
+      v_cmd_(goal.speed),
       radius_cmd_(circle_ ? std::get<CirclePath>(goal.path).radius : 0.0),
       meter_(t0, 2.0 * kPi / goal.Omega) {
   if (circle_) {
@@ -27,11 +33,13 @@ bool PathFollower::Plan(double v_cmd, double radius_cmd) {
   const double omega0 = circle_ ? sense_ * v_cmd / radius_cmd : 0.0;
   HeadingPhase phase = HeadingPhase::Dissertation();
   if (options_.plan == PlanKind::kImproved) {
-    const double lag = circle_ ? std::asin(std::min(1.0, goal_.lookahead / (2.0 * radius_cmd))) : 0.0;
+    const double lag =
+        circle_ ? std::asin(std::min(1.0, goal_.lookahead / (2.0 * radius_cmd))) : 0.0;
     phase = HeadingPhase::MeanOffset(-sense_ * lag);
   }
-  TrackingPlan plan = SolveTracking(p_, v_cmd, goal_.Omega, goal_.gain, omega0, SineExpansion::kCubic,
-                                    phase, plan_.report.converged ? &plan_ : nullptr);
+  TrackingPlan plan =
+      SolveTracking(p_, v_cmd, goal_.Omega, goal_.gain, omega0, SineExpansion::kCubic, phase,
+                    plan_.report.converged ? &plan_ : nullptr);
   if (!plan.report.converged) {
     message_ = plan.report.message;
     return false;
@@ -122,7 +130,8 @@ bool PathFollower::Update(double t, const double* x) {
   if (loop.enabled && !finished_ && on_path && std::isfinite(v) &&
       meter_.completed() >= loop.warmup_periods) {
     const double lo = 1.0 - loop.max_relative, hi = 1.0 + loop.max_relative;
-    const double v_next = std::clamp(v_cmd_ - loop.gain * (v - goal_.speed), lo * goal_.speed, hi * goal_.speed);
+    const double v_next =
+        std::clamp(v_cmd_ - loop.gain * (v - goal_.speed), lo * goal_.speed, hi * goal_.speed);
     double r_next = radius_cmd_;
     if (circle_) {
       const double R = path_.radius();
@@ -149,16 +158,17 @@ ControllerStatus PathFollower::Status() const {
   s.tau0 = finished_ && goal_.end == PathEnd::kStop ? 0.0 : plan_.tau0;
   s.Omega = goal_.Omega;
   const CosCycle& c = plan_.cycle;
-  s.plan = {{"u0", c.u0},       {"omega0", c.omega0}, {"A_u1", c.A_u1}, {"B_u1", c.B_u1},
-            {"A_u2", c.A_u2},   {"B_u2", c.B_u2},     {"A_w1", c.A_w1}, {"B_w1", c.B_w1},
-            {"A_w2", c.A_w2},   {"B_w2", c.B_w2},     {"v_cmd", v_cmd_}, {"progress", s_hint_}};
+  s.plan = {{"u0", c.u0},     {"omega0", c.omega0}, {"A_u1", c.A_u1},  {"B_u1", c.B_u1},
+            {"A_u2", c.A_u2}, {"B_u2", c.B_u2},     {"A_w1", c.A_w1},  {"B_w1", c.B_w1},
+            {"A_w2", c.A_w2}, {"B_w2", c.B_w2},     {"v_cmd", v_cmd_}, {"progress", s_hint_}};
   if (circle_) {
     s.plan.push_back({"radius_cmd", radius_cmd_});
     s.plan.push_back({"mean_radius", mean_radius_});
   }
   s.measured_speed = meter_.Speed();
   if (meter_.completed() > 0) s.mean_heading = meter_.last().mean_theta;
-  if (std::isfinite(s.measured_speed)) s.speed_error = (s.measured_speed - goal_.speed) / goal_.speed;
+  if (std::isfinite(s.measured_speed))
+    s.speed_error = (s.measured_speed - goal_.speed) / goal_.speed;
   s.plan.push_back({"chord_speed_4_8", meter_.ChordSpeed()});
   s.cross_track = cross_track_;
   s.heading_error = heading_error_;

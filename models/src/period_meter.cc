@@ -6,7 +6,9 @@ namespace sleigh::control {
 
 void PeriodMeter::Accumulate(const Sample& a, const Sample& b) {
   const double dt = b.t - a.t;
-  const auto r = [this](const Sample& p) { return has_centre_ ? std::hypot(p.x - cx_, p.y - cy_) : 0.0; };
+  const auto r = [this](const Sample& p) {
+    return has_centre_ ? std::hypot(p.x - cx_, p.y - cy_) : 0.0;
+  };
   weight_ += dt;
   sx_ += 0.5 * dt * (a.x + b.x);
   sy_ += 0.5 * dt * (a.y + b.y);

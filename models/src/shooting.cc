@@ -67,7 +67,8 @@ PeriodicOrbit FindPeriodicOrbit(const models::Model& model, const PeriodicTorque
   orbit.report.iterations = r.iterations;
   orbit.report.residual = r.residual_norm;
   if (!r.converged) {
-    orbit.report.message = "no periodic orbit (the response may be quasi-periodic or chaotic): " + r.reason;
+    orbit.report.message =
+        "no periodic orbit (the response may be quasi-periodic or chaotic): " + r.reason;
     return orbit;
   }
   // Speed and turn rate from two periods on the orbit.
@@ -96,7 +97,8 @@ ShootingSpeedPlan SolveSpeedByShooting(const models::Model& model, double speed,
   models::RequirePositive("speed", speed);
   models::RequirePositive("Omega", Omega);
   ShootingSpeedPlan plan;
-  if (!model.actuated()) throw models::ParameterError("goal", "model '" + model.info().id + "' has no actuator");
+  if (!model.actuated())
+    throw models::ParameterError("goal", "model '" + model.info().id + "' has no actuator");
   std::vector<double> guess = model.DefaultInitialState();
   PeriodicTorque torque;
   torque.Omega = Omega;
@@ -116,16 +118,17 @@ ShootingSpeedPlan SolveSpeedByShooting(const models::Model& model, double speed,
   for (int k = 0; k < 36; ++k) {
     v_hi = speed_at(hi, &orbit, k == 0 ? 60 : 20);
     if (std::isnan(v_hi)) {
-      plan.report.message = "no periodic response at A = " + models::FormatValue(hi) + " before reaching " +
-                            models::FormatValue(speed) + " m/s (" + orbit.report.message + ")";
+      plan.report.message = "no periodic response at A = " + models::FormatValue(hi) +
+                            " before reaching " + models::FormatValue(speed) + " m/s (" +
+                            orbit.report.message + ")";
       return plan;
     }
     if (v_hi >= speed) break;
     peak = std::max(peak, v_hi);
     if (peak > 0.0 && v_hi < 0.5 * peak) {  // well past a forward maximum below the target
-      plan.report.message = "speed " + models::FormatValue(speed) + " m/s is beyond reach at Omega = " +
-                            models::FormatValue(Omega) + " (the forward speed peaks near " +
-                            models::FormatValue(peak) + " m/s)";
+      plan.report.message = "speed " + models::FormatValue(speed) +
+                            " m/s is beyond reach at Omega = " + models::FormatValue(Omega) +
+                            " (the forward speed peaks near " + models::FormatValue(peak) + " m/s)";
       return plan;
     }
     lo = hi, v_lo = v_hi;
@@ -145,10 +148,11 @@ ShootingSpeedPlan SolveSpeedByShooting(const models::Model& model, double speed,
   for (; iterations < 60; ++iterations) {
     if (std::abs(v_at_hi - speed) <= tol || std::abs(v_at_lo - speed) <= tol) break;
     if (hi - lo <= 1e-9 * hi) {
-      plan.report.message = "the speed jumps from " + models::FormatValue(v_at_lo) + " to " +
-                            models::FormatValue(v_at_hi) + " m/s at A = " + models::FormatValue(hi) +
-                            " (a bifurcation of the forced response): " + models::FormatValue(speed) +
-                            " m/s is not attainable there";
+      plan.report.message =
+          "the speed jumps from " + models::FormatValue(v_at_lo) + " to " +
+          models::FormatValue(v_at_hi) + " m/s at A = " + models::FormatValue(hi) +
+          " (a bifurcation of the forced response): " + models::FormatValue(speed) +
+          " m/s is not attainable there";
       return plan;
     }
     A = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
@@ -172,7 +176,8 @@ ShootingSpeedPlan SolveSpeedByShooting(const models::Model& model, double speed,
   plan.A = use_hi ? hi : lo;
   plan.orbit = use_hi ? at_hi : at_lo;
   if (!(std::abs(plan.orbit.speed - speed) <= tol)) {
-    plan.report.message = "the amplitude search did not reach " + models::FormatValue(speed) + " m/s";
+    plan.report.message =
+        "the amplitude search did not reach " + models::FormatValue(speed) + " m/s";
     return plan;
   }
   if (lo > 0.0 && v_at_lo > 0.0 && v_at_hi > 0.0 && hi > lo)
@@ -188,8 +193,10 @@ namespace {
 
 ShootingSpeedPlan PlanSpeed(const models::Model& model, const SpeedHeadingGoal& goal) {
   if (IsSet(goal.heading))
-    throw models::ParameterError("heading", "heading control is available for the viscous sleigh only; "
-                                            "give a speed alone for model '" + model.info().id + "'");
+    throw models::ParameterError("heading",
+                                 "heading control is available for the viscous sleigh only; "
+                                 "give a speed alone for model '" +
+                                     model.info().id + "'");
   ShootingSpeedPlan plan = SolveSpeedByShooting(model, goal.speed, goal.Omega);
   if (!plan.report.converged) throw models::ParameterError("speed", plan.report.message);
   return plan;
@@ -204,7 +211,11 @@ ShootingSpeedController::ShootingSpeedController(const models::Model& model,
 
 ShootingSpeedController::ShootingSpeedController(const SpeedHeadingGoal& goal, double t0,
                                                  OuterLoop loop, ShootingSpeedPlan plan)
-    : goal_(goal), t0_(t0), loop_(loop), plan_(std::move(plan)), A_(plan_.A),
+    : goal_(goal),
+      t0_(t0),
+      loop_(loop),
+      plan_(std::move(plan)),
+      A_(plan_.A),
       meter_(t0, 2.0 * kPi / goal.Omega) {}
 
 std::unique_ptr<Controller> ShootingSpeedController::Restart(double) const {
@@ -217,13 +228,15 @@ double ShootingSpeedController::Torque(double t, const double*) const {
 }
 
 bool ShootingSpeedController::Update(double t, const double* x) {
-  if (!meter_.Add(t, x[0], x[1], x[2]) || !loop_.enabled || meter_.completed() < loop_.warmup_periods)
+  if (!meter_.Add(t, x[0], x[1], x[2]) || !loop_.enabled ||
+      meter_.completed() < loop_.warmup_periods)
     return false;
   const double v = meter_.SignedSpeed();
   if (!std::isfinite(v)) return false;
   const double e = (v - goal_.speed) / goal_.speed;
   const double factor = std::clamp(1.0 - loop_.gain * e / plan_.log_slope, 0.8, 1.25);
-  A_ = std::clamp(A_ * factor, plan_.A * (1.0 - loop_.max_relative), plan_.A * (1.0 + loop_.max_relative));
+  A_ = std::clamp(A_ * factor, plan_.A * (1.0 - loop_.max_relative),
+                  plan_.A * (1.0 + loop_.max_relative));
   return true;
 }
 
@@ -238,10 +251,12 @@ ControllerStatus ShootingSpeedController::Status() const {
             {"orbit_speed", plan_.orbit.speed},
             {"orbit_turn_rate", plan_.orbit.turn_rate},
             {"log_slope", plan_.log_slope}};
-  for (size_t i = 0; i < plan_.orbit.z.size(); ++i) s.plan.push_back({"z" + std::to_string(i), plan_.orbit.z[i]});
+  for (size_t i = 0; i < plan_.orbit.z.size(); ++i)
+    s.plan.push_back({"z" + std::to_string(i), plan_.orbit.z[i]});
   s.measured_speed = meter_.SignedSpeed();
   if (meter_.completed() > 0) s.mean_heading = meter_.last().mean_theta;
-  if (std::isfinite(s.measured_speed)) s.speed_error = (s.measured_speed - goal_.speed) / goal_.speed;
+  if (std::isfinite(s.measured_speed))
+    s.speed_error = (s.measured_speed - goal_.speed) / goal_.speed;
   s.converged = std::isfinite(s.speed_error) && std::abs(s.speed_error) < 0.02;
   return s;
 }

@@ -11,10 +11,16 @@ double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 SpeedHeadingController::SpeedHeadingController(const models::ViscousParams& p,
                                                const SpeedHeadingGoal& goal, double t0,
                                                OuterLoop loop)
-    : p_(p), goal_(goal), t0_(t0), loop_(loop), v_cmd_(goal.speed),
+    : p_(p),
+      goal_(goal),
+      t0_(t0),
+      loop_(loop),
+      v_cmd_(goal.speed),
       meter_(t0, 2.0 * kPi / goal.Omega) {
   const bool heading = IsSet(goal_.heading);
-  K_ = heading && IsSet(goal_.gain) ? goal_.gain : (heading && goal_.law == HeadingLaw::kProportional ? -1.0 : 0.0);
+  K_ = heading && IsSet(goal_.gain)
+           ? goal_.gain
+           : (heading && goal_.law == HeadingLaw::kProportional ? -1.0 : 0.0);
   if (!Plan(v_cmd_)) throw models::ParameterError("speed", message_);
   if (heading && goal_.law == HeadingLaw::kIntegral && !IsSet(goal_.gain)) {
     // The mean heading answers a constant tau_I with rate tau_I / (m b u_c); the moving window
@@ -28,15 +34,17 @@ SpeedHeadingController::SpeedHeadingController(const models::ViscousParams& p,
 bool SpeedHeadingController::Plan(double v_cmd) {
   if (goal_.law == HeadingLaw::kProportional) {
     const bool warm = proportional_.report.converged;
-    TrackingPlan plan = SolveTracking(p_, v_cmd, goal_.Omega, K_, 0.0, SineExpansion::kCubic,
-                                      HeadingPhase::MeanOffset(0.0), warm ? &proportional_ : nullptr);
+    TrackingPlan plan =
+        SolveTracking(p_, v_cmd, goal_.Omega, K_, 0.0, SineExpansion::kCubic,
+                      HeadingPhase::MeanOffset(0.0), warm ? &proportional_ : nullptr);
     if (!plan.report.converged) {
       message_ = plan.report.message;
       return false;
     }
     proportional_ = plan;
   } else {
-    SpeedSolution plan = SolveSpeed(p_, v_cmd, goal_.Omega, integral_.report.converged ? &integral_ : nullptr);
+    SpeedSolution plan =
+        SolveSpeed(p_, v_cmd, goal_.Omega, integral_.report.converged ? &integral_ : nullptr);
     if (!plan.report.converged) {
       message_ = plan.report.message;
       return false;
@@ -71,7 +79,8 @@ bool SpeedHeadingController::Update(double t, const double* x) {
     while (window_.size() > 2 && window_[1].first <= t - T) window_.pop_front();
     double integral = 0.0;
     for (size_t i = 1; i < window_.size(); ++i)
-      integral += 0.5 * (window_[i].first - window_[i - 1].first) * (window_[i].second + window_[i - 1].second);
+      integral += 0.5 * (window_[i].first - window_[i - 1].first) *
+                  (window_[i].second + window_[i - 1].second);
     // Ramp to the new value over one update interval, starting from the value applied now.
     const double interval = IsSet(last_update_) && t > last_update_ ? t - last_update_ : 0.0;
     tau_I_from_ = TauI(t);
@@ -80,11 +89,13 @@ bool SpeedHeadingController::Update(double t, const double* x) {
     t_to_ = t + interval;
   }
   last_update_ = t;
-  if (meter_.Add(t, x[0], x[1], x[2]) && loop_.enabled && meter_.completed() >= loop_.warmup_periods) {
+  if (meter_.Add(t, x[0], x[1], x[2]) && loop_.enabled &&
+      meter_.completed() >= loop_.warmup_periods) {
     const double v = meter_.Speed();
     if (std::isfinite(v)) {
       double next = v_cmd_ - loop_.gain * (v - goal_.speed);
-      next = std::clamp(next, goal_.speed * (1.0 - loop_.max_relative), goal_.speed * (1.0 + loop_.max_relative));
+      next = std::clamp(next, goal_.speed * (1.0 - loop_.max_relative),
+                        goal_.speed * (1.0 + loop_.max_relative));
       changed = Plan(next);
     }
   }
@@ -113,13 +124,14 @@ ControllerStatus SpeedHeadingController::Status() const {
     s.A = integral_.A;
     s.tau0 = tau_I_to_;
     const SinCycle& c = integral_.cycle;
-    s.plan = {{"u_c", c.u_c}, {"A_u", c.A_u}, {"B_u", c.B_u}, {"A_w", c.A_w},
+    s.plan = {{"u_c", c.u_c}, {"A_u", c.A_u}, {"B_u", c.B_u},       {"A_w", c.A_w},
               {"B_w", c.B_w}, {"K_I", K_},    {"tau_I", tau_I_to_}, {"v_cmd", v_cmd_}};
   }
   s.message = message_;
   s.measured_speed = meter_.Speed();
   if (meter_.completed() > 0) s.mean_heading = meter_.last().mean_theta;
-  if (std::isfinite(s.measured_speed)) s.speed_error = (s.measured_speed - goal_.speed) / goal_.speed;
+  if (std::isfinite(s.measured_speed))
+    s.speed_error = (s.measured_speed - goal_.speed) / goal_.speed;
   if (IsSet(goal_.heading) && meter_.completed() > 0)
     s.heading_error = Wrap(meter_.last().mean_theta - goal_.heading);
   s.converged = std::isfinite(s.speed_error) && std::abs(s.speed_error) < 0.02 &&

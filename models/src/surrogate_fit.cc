@@ -58,14 +58,16 @@ SurrogateFit FitSurrogate(const SinCycle& h, double A, double Omega, Wave wave) 
   models::RequirePositive("Omega", Omega);
   for (double v : {h.u_c, h.A_u, h.B_u, h.A_w, h.B_w}) models::RequireFinite("harmonics", v);
   Eigen::MatrixXd C(5, 4);
-  C << h.A_w * h.A_w + h.B_w * h.B_w, 0.0, -2.0 * h.u_c, 0.0,                      //
-      h.B_w * h.B_w - h.A_w * h.A_w, -4.0 * Omega * h.A_u, -2.0 * h.B_u, 0.0,       //
-      h.A_w * h.B_w, 2.0 * Omega * h.B_u, -h.A_u, 0.0,                              //
+  C << h.A_w * h.A_w + h.B_w * h.B_w, 0.0, -2.0 * h.u_c, 0.0,                              //
+      h.B_w * h.B_w - h.A_w * h.A_w, -4.0 * Omega * h.A_u, -2.0 * h.B_u, 0.0,              //
+      h.A_w * h.B_w, 2.0 * Omega * h.B_u, -h.A_u, 0.0,                                     //
       h.A_u * h.A_w + h.B_u * h.B_w + 2.0 * h.u_c * h.B_w, 0.0, 0.0, 2.0 * Omega * h.A_w,  //
       h.B_u * h.A_w - h.A_u * h.B_w - 2.0 * h.u_c * h.A_w, 0.0, 0.0, 2.0 * Omega * h.B_w;
   Eigen::VectorXd d = Eigen::VectorXd::Zero(5);
-  if (wave == Wave::kCos) d(3) = 2.0 * A;
-  else d(4) = -2.0 * A;
+  if (wave == Wave::kCos)
+    d(3) = 2.0 * A;
+  else
+    d(4) = -2.0 * A;
   SurrogateFit fit;
   const Eigen::VectorXd x = SolveNonNegativeLeastSquares(C, d, &fit.iterations);
   fit.mb = x(0), fit.m = x(1), fit.c = x(2), fit.alpha = x(3);

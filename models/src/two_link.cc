@@ -16,7 +16,8 @@ const ParamTable<TwoLinkParams>& TwoLinkSystem::Table() {
        &P::c_omega},
       {"c_delta", "M L^2/s", "damping of the joint (R = 1/2 c_delta omega2^2)", &P::c_delta},
       {"hinge", "1",
-       "hinge distance from P in units of eps: 2 (same mass distribution as one_link at delta = 0), "
+       "hinge distance from P in units of eps: 2 (same mass distribution as one_link at delta = "
+       "0), "
        "3 (the printed Ch. 7 equations)",
        &P::hinge},
   };
@@ -29,7 +30,8 @@ const ModelInfo& TwoLinkSystem::Info() {
         "two_link",
         "two-link Chaplygin sleigh (nondimensional): tail with the runner, head on a passive "
         "elastic joint driven by a joint torque",
-        "Ch. 7 (hinge at 2 eps from P; hinge=3 the printed equations, see header)", PoseCoordinates("the contact point P"),
+        "Ch. 7 (hinge at 2 eps from P; hinge=3 the printed equations, see header)",
+        PoseCoordinates("the contact point P"),
         {{"u", "L/s", false, "velocity of P along the tail axis X_b"},
          {"omega1", "rad/s", false, "angular velocity of the tail link theta_dot"},
          {"omega2", "rad/s", false, "rate of the joint angle delta_dot"}},

@@ -23,8 +23,7 @@ const ModelInfo& ViscousSystem::Info() {
       "(3.1)-(3.2), (4.1)-(4.3)", PoseCoordinates("the centre of mass"),
       {{"u", "m/s", false, "longitudinal velocity of the body axis"},
        {"omega", "rad/s", false, "angular velocity theta_dot"}},
-      "rotor reaction torque on the body [N m]",
-      [] {
+      "rotor reaction torque on the body [N m]", [] {
         // Chapter 3-4's harmonic balance plans speed, heading and path goals on these equations.
         ControlFacts control;
         control.speed = SpeedPlan::kHarmonicBalance;

@@ -4,7 +4,8 @@
 
 namespace sleigh::control {
 
-WellSwitchController::WellSwitchController(const models::Wells& wells, const WellGoal& goal, double t0)
+WellSwitchController::WellSwitchController(const models::Wells& wells, const WellGoal& goal,
+                                           double t0)
     : wells_(wells), goal_(goal), target_(goal.well == 0 ? wells.lower : wells.upper), t0_(t0) {}
 
 double WellSwitchController::Torque(double t, const double* x) const {
@@ -14,7 +15,8 @@ double WellSwitchController::Torque(double t, const double* x) const {
 
 bool WellSwitchController::Update(double t, const double* x) {
   shape_ = x[wells_.shape_index];
-  const double rate_tolerance = IsSet(goal_.rate_tolerance) ? goal_.rate_tolerance : goal_.tolerance;
+  const double rate_tolerance =
+      IsSet(goal_.rate_tolerance) ? goal_.rate_tolerance : goal_.tolerance;
   if (switched_ || std::abs(shape_ - target_) >= goal_.tolerance ||
       std::abs(x[wells_.rate_index]) >= rate_tolerance)
     return false;
@@ -36,8 +38,10 @@ ControllerStatus WellSwitchController::Status() const {
   s.A = switched_ ? goal_.resume.A : 0.0;
   s.Omega = goal_.resume.Omega;
   s.tau0 = switched_ ? goal_.resume.tau0 : 0.0;
-  s.plan = {{"target", target_},           {"shape", shape_},
-            {"well", double(goal_.well)},  {"switch_time", t_switch_},
+  s.plan = {{"target", target_},
+            {"shape", shape_},
+            {"well", double(goal_.well)},
+            {"switch_time", t_switch_},
             {"elapsed", std::isnan(t_switch_) ? kUnset : t_switch_ - t0_}};
   s.message = switched_ ? "in the target well; periodic input resumed" : "switching wells (PD)";
   return s;

@@ -12,17 +12,21 @@ namespace sleigh::server {
 using models::ParameterError;
 
 void Validate(const ServerConfig& c) {
-  if (c.name.size() > 31) throw ParameterError("name", "must be at most 31 characters (empty: sleighd picks one)");
+  if (c.name.size() > 31)
+    throw ParameterError("name", "must be at most 31 characters (empty: sleighd picks one)");
   if (const std::string error = models::RateError(c.rate_hz, c.rtf); !error.empty()) {
     const size_t colon = error.find(": ");
     throw ParameterError(error.substr(0, colon), error.substr(colon + 2));
   }
   models::RequireNonNegative("lockstep_timeout", c.lockstep_timeout);
   if (!(c.checkpoint_period >= 0.01 && c.checkpoint_period <= 1.0))
-    throw ParameterError("checkpoint_period", "must be in [0.01, 1] s, got " +
-                                                   models::FormatValue(c.checkpoint_period));
-  if (c.time_mode == protocol::TimeMode::kKeep || c.time_mode == protocol::TimeMode::kAsFastAsPossible)
-    throw ParameterError("time_mode", "must be realtime, lockstep or synchronous (as_fast_as_possible is its own flag)");
+    throw ParameterError("checkpoint_period",
+                         "must be in [0.01, 1] s, got " + models::FormatValue(c.checkpoint_period));
+  if (c.time_mode == protocol::TimeMode::kKeep ||
+      c.time_mode == protocol::TimeMode::kAsFastAsPossible)
+    throw ParameterError(
+        "time_mode",
+        "must be realtime, lockstep or synchronous (as_fast_as_possible is its own flag)");
   if (c.as_fast_as_possible && c.time_mode != protocol::TimeMode::kRealtime)
     throw ParameterError("as_fast_as_possible", "cannot be combined with a lockstep time_mode");
   if (c.state_decimation < 1) throw ParameterError("state_decimation", "must be >= 1");
@@ -31,7 +35,8 @@ void Validate(const ServerConfig& c) {
   if (static_cast<int>(c.fleet.size()) > c.capacity)
     throw ParameterError("fleet", "has more instances than capacity");
   models::RequireWithin("defaults.torque_limit", models::kTorqueLimit, c.defaults.torque_limit);
-  models::RequireWithin("defaults.command_timeout", models::kCommandTimeout, c.defaults.command_timeout);
+  models::RequireWithin("defaults.command_timeout", models::kCommandTimeout,
+                        c.defaults.command_timeout);
   models::RequireWithin("defaults.rtol", models::kRtol, c.defaults.integrator.rtol);
   models::RequireWithin("defaults.atol", models::kAtol, c.defaults.integrator.atol);
   models::RequireWithin("defaults.max_steps", models::kMaxSteps,
@@ -87,7 +92,7 @@ ServerConfig DefaultConfig(std::vector<std::string>* notes) {
   circler.id = "circler";
   circler.model = "viscous";
   circler.params = {{"m", 1.0}, {"I", 1.0}, {"b", 1.0}, {"c", 1.0}};  // Fig. 4.2
-  circler.init = {{"x", 10.0}, {"theta", 1.5707963267948966}};        // on the circle, heading along it
+  circler.init = {{"x", 10.0}, {"theta", 1.5707963267948966}};  // on the circle, heading along it
   control::PathGoal path;
   path.path = control::CirclePath{0.0, 0.0, 10.0, false};
   path.lookahead = 1.5;
@@ -101,7 +106,8 @@ ServerConfig DefaultConfig(std::vector<std::string>* notes) {
   } else {
     tumbler.model = "chaplygin";
     tumbler.init = {{"u", 0.5}, {"omega", 1.0}};
-    if (notes != nullptr) notes->push_back("tumbler: passive_rotor not in this build; using chaplygin");
+    if (notes != nullptr)
+      notes->push_back("tumbler: passive_rotor not in this build; using chaplygin");
   }
   config.fleet.push_back(tumbler);
   return config;

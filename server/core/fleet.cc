@@ -30,7 +30,8 @@ Instance& Fleet::Add(std::unique_ptr<Instance> instance) {
 
 bool Fleet::Remove(const std::string& id) {
   if (by_id_.erase(id) == 0) return false;
-  order_.erase(std::find_if(order_.begin(), order_.end(), [&](const auto& p) { return p->id() == id; }));
+  order_.erase(
+      std::find_if(order_.begin(), order_.end(), [&](const auto& p) { return p->id() == id; }));
   return true;
 }
 

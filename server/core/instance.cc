@@ -17,7 +17,8 @@ void RequireKnownModel(const std::string& id) {
     if (info.id == id) return;
     known += (known.empty() ? "" : ", ") + info.id;
   }
-  throw CommandError(ErrorCode::kUnknownModel, "model: unknown model '" + id + "'; known models are " + known);
+  throw CommandError(ErrorCode::kUnknownModel,
+                     "model: unknown model '" + id + "'; known models are " + known);
 }
 
 bool Named(const std::vector<models::ParamSpec>& specs, const std::string& name) {
@@ -32,13 +33,15 @@ bool Named(const std::vector<models::ParamSpec>& specs, const std::string& name)
 void RequirePhysicalNames(const models::ModelInfo& info, const models::ParamMap& params) {
   std::string scaled_only, physical;
   for (const auto& spec : info.scaled_params)
-    if (!Named(info.params, spec.name)) scaled_only += (scaled_only.empty() ? "" : ", ") + spec.name;
+    if (!Named(info.params, spec.name))
+      scaled_only += (scaled_only.empty() ? "" : ", ") + spec.name;
   for (const auto& spec : info.params) physical += (physical.empty() ? "" : ", ") + spec.name;
   for (const auto& [name, value] : params)
     if (Named(info.scaled_params, name) && !Named(info.params, name))
       throw CommandError(ErrorCode::kInvalidParameter,
                          "params." + name + ": scaled parameters (" + scaled_only +
-                             ") are accepted at spawn only; set takes the physical names " + physical);
+                             ") are accepted at spawn only; set takes the physical names " +
+                             physical);
 }
 
 // `value` with as few digits as tell it apart from `other` (6, up to 17): "|100| N m exceeds the
@@ -79,7 +82,8 @@ Instance::Instance(std::string id, const InstanceSpec& spec, const InstanceDefau
     models::RequireWithin("command_timeout", models::kCommandTimeout, command_timeout_);
     models::RequireWithin("rtol", models::kRtol, integrator_options_.rtol);
     models::RequireWithin("atol", models::kAtol, integrator_options_.atol);
-    models::RequireWithin("max_steps", models::kMaxSteps, static_cast<double>(integrator_options_.max_steps_per_call));
+    models::RequireWithin("max_steps", models::kMaxSteps,
+                          static_cast<double>(integrator_options_.max_steps_per_call));
     sim::Validate(integrator_options_);
   } catch (const ParameterError& e) {
     throw FieldError(ErrorCode::kInvalidParameter, "", e);
@@ -104,7 +108,8 @@ void Instance::StartAt(double t, double wall_now) {
 
 void Instance::RequireNotFaulted() const {
   if (status_ == InstanceStatus::kFault)
-    throw CommandError(ErrorCode::kFaulted, "instance is in FAULT (" + fault_reason_ + "); reset it first");
+    throw CommandError(ErrorCode::kFaulted,
+                       "instance is in FAULT (" + fault_reason_ + "); reset it first");
 }
 
 void Instance::InstallController(Plan plan) {
@@ -120,7 +125,8 @@ void Instance::InstallController(Plan plan) {
 
 bool Instance::CommandTorque(double tau, TorqueSource source, double wall_now) {
   if (!std::isfinite(tau))
-    throw CommandError(ErrorCode::kInvalidTorque, "tau: must be finite, got " + models::FormatValue(tau));
+    throw CommandError(ErrorCode::kInvalidTorque,
+                       "tau: must be finite, got " + models::FormatValue(tau));
   if (!model_->actuated())
     throw CommandError(ErrorCode::kNotActuated, "tau: model '" + model_id_ + "' has no actuator");
   if (std::abs(tau) > torque_limit_)
@@ -141,9 +147,12 @@ bool Instance::CommandTorque(double tau, TorqueSource source, double wall_now) {
   return cancelled;
 }
 
-PlanRequest Instance::RequestFor(const control::Goal& goal, double t) const { return RequestFor(goal, t, *model_); }
+PlanRequest Instance::RequestFor(const control::Goal& goal, double t) const {
+  return RequestFor(goal, t, *model_);
+}
 
-PlanRequest Instance::RequestFor(const control::Goal& goal, double t, const models::Model& model) const {
+PlanRequest Instance::RequestFor(const control::Goal& goal, double t,
+                                 const models::Model& model) const {
   PlanRequest r;
   r.model = model_id_;
   r.params = model.Params();

@@ -12,10 +12,12 @@ namespace {
 void RequireState(const std::string& field, const std::vector<double>& x, size_t nx) {
   if (x.size() != nx)
     throw CommandError(ErrorCode::kInvalidState, field + ": has " + std::to_string(x.size()) +
-                                                     " entries, the model has " + std::to_string(nx));
+                                                     " entries, the model has " +
+                                                     std::to_string(nx));
   for (size_t i = 0; i < x.size(); ++i)
     if (!std::isfinite(x[i]))
-      throw CommandError(ErrorCode::kInvalidState, field + "[" + std::to_string(i) + "]: must be finite");
+      throw CommandError(ErrorCode::kInvalidState,
+                         field + "[" + std::to_string(i) + "]: must be finite");
 }
 
 }  // namespace
@@ -74,14 +76,16 @@ std::unique_ptr<Instance> Instance::Restore(const InstanceRecord& r, double wall
     if (!std::holds_alternative<control::NoGoal>(r.goal))
       throw CommandError(ErrorCode::kBadRequest, "mode: external with a goal");
     if (!std::isfinite(r.held_torque) || std::abs(r.held_torque) > in.torque_limit_)
-      throw CommandError(ErrorCode::kTorqueLimit, "held_torque: must be finite and within the torque limit");
+      throw CommandError(ErrorCode::kTorqueLimit,
+                         "held_torque: must be finite and within the torque limit");
     in.mode_ = ControlMode::kExternal;
     in.torque_source_ = r.torque_source;
     // A topic writer's liveliness does not survive the restart: zero until it writes again.
     in.held_torque_ = r.torque_source == TorqueSource::kTopic ? 0.0 : r.held_torque;
   } else if (r.mode != in.mode_) {
     throw CommandError(ErrorCode::kBadRequest, std::string("mode: ") + protocol::ToString(r.mode) +
-                                                   " does not match the goal " + control::GoalKind(r.goal));
+                                                   " does not match the goal " +
+                                                   control::GoalKind(r.goal));
   }
   if (r.status == InstanceStatus::kFault) {
     in.status_ = InstanceStatus::kFault;

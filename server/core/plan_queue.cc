@@ -47,10 +47,12 @@ std::optional<PlanQueue::Waiting> PlanQueue::NextReleased(const std::string& id)
 
 std::string PlanQueue::Admits(const std::optional<RequestOrigin>& origin) const {
   if (pending_.size() >= kMaxPlans)
-    return std::to_string(kMaxPlans) + " plans are being made (plans run one at a time); try again when one is done";
+    return std::to_string(kMaxPlans) +
+           " plans are being made (plans run one at a time); try again when one is done";
   size_t mine = 0;
   for (const auto& [ticket, p] : pending_)
-    mine += origin.has_value() == p.origin.has_value() && (!origin || origin->client == p.origin->client);
+    mine += origin.has_value() == p.origin.has_value() &&
+            (!origin || origin->client == p.origin->client);
   if (mine >= kMaxPlansPerClient)
     return "this client has " + std::to_string(kMaxPlansPerClient) +
            " plans being made (at most that many of one client); try again when one is done";

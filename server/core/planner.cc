@@ -22,14 +22,17 @@ Plan MakePlan(const PlanRequest& r) {
   }
   const models::Model& model = *plan.model;
   if (!model.actuated())
-    throw CommandError(ErrorCode::kNotActuated, "goal: model '" + model.info().id + "' has no actuator");
+    throw CommandError(ErrorCode::kNotActuated,
+                       "goal: model '" + model.info().id + "' has no actuator");
   const control::PeriodicTorque* open_loop = nullptr;
   if (const auto* p = std::get_if<control::PeriodicGoal>(&r.goal)) open_loop = &p->torque;
   if (const auto* w = std::get_if<control::WellGoal>(&r.goal)) open_loop = &w->resume;
-  if (open_loop != nullptr && std::isfinite(PeakTorque(*open_loop)) && PeakTorque(*open_loop) > r.torque_limit)
-    throw CommandError(ErrorCode::kTorqueLimit, "goal: |tau0| + |A| = " + models::FormatValue(PeakTorque(*open_loop)) +
-                                                    " N m exceeds the instance's torque limit " +
-                                                    models::FormatValue(r.torque_limit) + " N m");
+  if (open_loop != nullptr && std::isfinite(PeakTorque(*open_loop)) &&
+      PeakTorque(*open_loop) > r.torque_limit)
+    throw CommandError(ErrorCode::kTorqueLimit,
+                       "goal: |tau0| + |A| = " + models::FormatValue(PeakTorque(*open_loop)) +
+                           " N m exceeds the instance's torque limit " +
+                           models::FormatValue(r.torque_limit) + " N m");
   try {
     plan.controller = control::MakeController(model, r.goal, r.t0);
   } catch (const ParameterError& e) {

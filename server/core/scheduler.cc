@@ -7,7 +7,12 @@
 namespace sleigh::server {
 
 Scheduler::Scheduler(double rate_hz, double rtf, bool as_fast_as_possible, bool paused, double now)
-    : rate_hz_(rate_hz), rtf_(rtf), afap_(as_fast_as_possible), paused_(paused), base_(now), load_since_(now) {
+    : rate_hz_(rate_hz),
+      rtf_(rtf),
+      afap_(as_fast_as_possible),
+      paused_(paused),
+      base_(now),
+      load_since_(now) {
   lateness_.reserve(kWindow);
 }
 
@@ -32,8 +37,10 @@ double Scheduler::BeginTick(double now) {
     late = now - Deadline();
   }
   last_lateness_ = std::max(0.0, late);
-  if (lateness_.size() < kWindow) lateness_.push_back(last_lateness_);
-  else lateness_[lateness_next_] = last_lateness_;
+  if (lateness_.size() < kWindow)
+    lateness_.push_back(last_lateness_);
+  else
+    lateness_[lateness_next_] = last_lateness_;
   lateness_next_ = (lateness_next_ + 1) % kWindow;
   ++k_;
   return dt();
@@ -95,7 +102,8 @@ void Scheduler::SetMode(protocol::TimeMode mode, double now) {
 double Scheduler::LatenessPercentile(double p) const {
   if (lateness_.empty()) return 0.0;
   std::vector<double> v = lateness_;
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
+  const size_t i =
+      std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
   return v[i];
 }

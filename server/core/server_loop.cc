@@ -17,7 +17,7 @@ constexpr double kNever = std::numeric_limits<double>::infinity();
 // liveliness lapse for a moment (its own process starved past the lease, a lost liveliness
 // message) holds the entries as not alive until they are written again; this bounds that.
 constexpr double kCatalogueRefreshPeriod = 5.0;
-constexpr uint64_t kMaxStep = 1000000;     // ticks in one step request
+constexpr uint64_t kMaxStep = 1000000;  // ticks in one step request
 // [s] wall: how long a gated tick waits for its controllers before the unanswered states are
 // published again (a lost best-effort sample must not stall the barrier until its timeout).
 constexpr double kRepublishPeriod = 0.1;
@@ -89,7 +89,8 @@ void ServerLoop::Run() {
   // between are not missed ticks.
   scheduler_.Start(Now());
   world_.Emit(Severity::kInfo, EventKind::kServerStarted, ErrorCode::kOk, "",
-              world_.config().name + " started with " + std::to_string(world_.fleet().size()) + " instances",
+              world_.config().name + " started with " + std::to_string(world_.fleet().size()) +
+                  " instances",
               Now());
   double next_info = 0.0;
   double next_republish = Now() + kRepublishPeriod;
@@ -102,12 +103,15 @@ void ServerLoop::Run() {
       std::unique_lock<std::mutex> lock(mu_);
       for (;;) {
         if (stop_ || !queue_.empty()) break;
-        const double waiting = scheduler_.gated() && !world_.BarrierComplete() ? next_republish : kNever;
-        const double due = std::min({TickDueAt(), next_info, waiting, next_refresh, next_checkpoint});
+        const double waiting =
+            scheduler_.gated() && !world_.BarrierComplete() ? next_republish : kNever;
+        const double due =
+            std::min({TickDueAt(), next_info, waiting, next_refresh, next_checkpoint});
         const double now = Now();
         if (due <= now) break;
-        wake_.wait_until(lock, start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                            std::chrono::duration<double>(due)));
+        wake_.wait_until(lock,
+                         start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                      std::chrono::duration<double>(due)));
       }
       if (stop_) break;
       batch.swap(queue_);
@@ -132,7 +136,8 @@ void ServerLoop::Run() {
       auto done = [&](const auto& s) { return s.first <= world_.tick(); };
       for (const auto& s : step_replies_)
         if (done(s)) world_.Reply(s.second, protocol::Reply{});
-      step_replies_.erase(std::remove_if(step_replies_.begin(), step_replies_.end(), done), step_replies_.end());
+      step_replies_.erase(std::remove_if(step_replies_.begin(), step_replies_.end(), done),
+                          step_replies_.end());
       world_.transport().Flush();
     } else if (scheduler_.gated() && !world_.BarrierComplete() && now >= next_republish) {
       world_.LockstepWait(now, world_.config().lockstep_timeout);
@@ -155,8 +160,8 @@ void ServerLoop::Run() {
     }
   }
   if (checkpoint_sink_) checkpoint_sink_(Capture());
-  world_.Emit(Severity::kInfo, EventKind::kServerStopping, ErrorCode::kOk, "", world_.config().name + " stopping",
-              Now());
+  world_.Emit(Severity::kInfo, EventKind::kServerStopping, ErrorCode::kOk, "",
+              world_.config().name + " stopping", Now());
   world_.transport().Flush();
 }
 
@@ -171,7 +176,8 @@ void ServerLoop::Dispatch(const Envelope& envelope, double now) {
   std::visit(dispatch, envelope.command);
 }
 
-void ServerLoop::Control(const WorldControl& control, const std::optional<RequestOrigin>& origin, double now) {
+void ServerLoop::Control(const WorldControl& control, const std::optional<RequestOrigin>& origin,
+                         double now) {
   // What changed, for the event; nothing when the command was rejected or replies later.
   const std::optional<std::string> what =
       std::visit(protocol::Overloaded{
@@ -195,16 +201,20 @@ void ServerLoop::Control(const WorldControl& control, const std::optional<Reques
   if (origin) world_.Reply(*origin, protocol::Reply{});
 }
 
-std::optional<std::string> ServerLoop::Step(const StepCommand& c, const std::optional<RequestOrigin>& origin,
+std::optional<std::string> ServerLoop::Step(const StepCommand& c,
+                                            const std::optional<RequestOrigin>& origin,
                                             double now) {
   if (!scheduler_.paused() && !scheduler_.gated()) {
     world_.Reject(origin, "",
-                  {ErrorCode::kBadRequest, "step: the world is running in real time; pause first (or use lockstep)"},
+                  {ErrorCode::kBadRequest,
+                   "step: the world is running in real time; pause first (or use lockstep)"},
                   now);
     return std::nullopt;
   }
   if (c.ticks < 1 || c.ticks > kMaxStep) {
-    world_.Reject(origin, "", {ErrorCode::kBadRequest, "step: ticks must be in 1.." + std::to_string(kMaxStep)}, now);
+    world_.Reject(origin, "",
+                  {ErrorCode::kBadRequest, "step: ticks must be in 1.." + std::to_string(kMaxStep)},
+                  now);
     return std::nullopt;
   }
   // Paused time does not count for the command watchdogs: the world starts moving again now
@@ -218,7 +228,8 @@ std::optional<std::string> ServerLoop::Step(const StepCommand& c, const std::opt
   return std::nullopt;  // replied when the ticks have run
 }
 
-std::optional<std::string> ServerLoop::SetRate(const SetRateCommand& c, const std::optional<RequestOrigin>& origin,
+std::optional<std::string> ServerLoop::SetRate(const SetRateCommand& c,
+                                               const std::optional<RequestOrigin>& origin,
                                                double now) {
   // 0 keeps the current value (the wire's kKeep); the pair that results must be steppable.
   const double rate_hz = c.rate_hz == 0.0 ? scheduler_.rate_hz() : c.rate_hz;
@@ -234,8 +245,8 @@ std::optional<std::string> ServerLoop::SetRate(const SetRateCommand& c, const st
     if (scheduler_.gated()) world_.RestartWatchdogs(now);
     scheduler_.SetMode(c.mode, now);
   }
-  return "rate " + models::FormatValue(scheduler_.rate_hz()) + " Hz, rtf " + models::FormatValue(scheduler_.rtf()) +
-         ", " + protocol::ToString(scheduler_.mode());
+  return "rate " + models::FormatValue(scheduler_.rate_hz()) + " Hz, rtf " +
+         models::FormatValue(scheduler_.rtf()) + ", " + protocol::ToString(scheduler_.mode());
 }
 
 void ServerLoop::PublishClock(double now) {

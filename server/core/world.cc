@@ -13,7 +13,8 @@ using protocol::Overloaded;
 
 std::string Describe(const models::ParamMap& values) {
   std::string s;
-  for (const auto& [name, value] : values) s += (s.empty() ? "" : ",") + name + "=" + models::FormatValue(value);
+  for (const auto& [name, value] : values)
+    s += (s.empty() ? "" : ",") + name + "=" + models::FormatValue(value);
   return s.empty() ? "defaults" : s;
 }
 
@@ -63,13 +64,17 @@ void World::SpawnFleet(double wall_now) {
 void World::Handle(const FleetCommand& command, const Origin& origin, double wall_now) {
   const Subject subject = SubjectOf(command);
   // a sample about another server's instance is that server's business: no event
-  if (!origin && subject.sample && foreign_.IgnoresSample(subject.id, fleet_.Find(subject.id) != nullptr)) return;
-  // an instance (or reserved id) whose plan is in flight: the command waits behind it, or is refused
+  if (!origin && subject.sample &&
+      foreign_.IgnoresSample(subject.id, fleet_.Find(subject.id) != nullptr))
+    return;
+  // an instance (or reserved id) whose plan is in flight: the command waits behind it, or is
+  // refused
   if (!subject.id.empty() && plans_.Holds(subject.id)) {
     if (!plans_.Wait(subject.id, {command, origin}))
       Reject(origin, subject.id,
-             {ErrorCode::kBadRequest, "id: '" + subject.id + "' has " + std::to_string(PlanQueue::kMaxWaiting) +
-                                          " commands waiting behind its plan; try again when it is done"},
+             {ErrorCode::kBadRequest,
+              "id: '" + subject.id + "' has " + std::to_string(PlanQueue::kMaxWaiting) +
+                  " commands waiting behind its plan; try again when it is done"},
              wall_now);
     return;
   }
@@ -81,7 +86,8 @@ void World::Handle(const FleetCommand& command, const Origin& origin, double wal
     Reject(origin, subject.id, Result{e.code(), e.what()}, wall_now);
     return;
   } catch (const std::exception& e) {
-    Reject(origin, subject.id, Result{ErrorCode::kInternal, std::string("unexpected: ") + e.what()}, wall_now);
+    Reject(origin, subject.id, Result{ErrorCode::kInternal, std::string("unexpected: ") + e.what()},
+           wall_now);
     return;
   }
   if (answer && origin) Reply(*origin, std::move(*answer));
@@ -145,7 +151,8 @@ void World::Reply(const RequestOrigin& origin, protocol::Reply reply) {
   transport_.Reply(origin, reply);
 }
 
-void World::Reject(const Origin& origin, const std::string& id, const Result& result, double wall_now) {
+void World::Reject(const Origin& origin, const std::string& id, const Result& result,
+                   double wall_now) {
   Emit(Severity::kWarning, EventKind::kCommandRejected, result.code, id,
        std::string(protocol::ToString(result.code)) + ": " + result.message, wall_now);
   if (origin) {
@@ -171,11 +178,13 @@ void World::Publish(Instance& instance) {
 
 Instance& World::Require(const std::string& id) {
   Instance* instance = fleet_.Find(id);
-  if (instance == nullptr) throw CommandError(ErrorCode::kUnknownInstance, "id: no instance '" + id + "'");
+  if (instance == nullptr)
+    throw CommandError(ErrorCode::kUnknownInstance, "id: no instance '" + id + "'");
   return *instance;
 }
 
-World::Answer World::Spawn(const InstanceSpec& spec, const Origin& origin, double wall_now, bool in_place) {
+World::Answer World::Spawn(const InstanceSpec& spec, const Origin& origin, double wall_now,
+                           bool in_place) {
   if (static_cast<int>(fleet_.size() + plans_.spawning()) >= config_.capacity)
     throw CommandError(ErrorCode::kCapacity,
                        "the fleet is full (capacity " + std::to_string(config_.capacity) + ")");
@@ -183,11 +192,13 @@ World::Answer World::Spawn(const InstanceSpec& spec, const Origin& origin, doubl
   if (id.empty()) {
     // "<model>-<n>": the smallest n free in the fleet, not reserved by a spawn being planned and
     // not held by another server.
-    for (size_t n = 1; id.empty() || fleet_.Find(id) != nullptr || plans_.Holds(id) || foreign_.Holds(id); ++n)
+    for (size_t n = 1;
+         id.empty() || fleet_.Find(id) != nullptr || plans_.Holds(id) || foreign_.Holds(id); ++n)
       id = spec.model + "-" + std::to_string(n);
   }
   ValidateId(id);
-  if (fleet_.Find(id) != nullptr) throw CommandError(ErrorCode::kDuplicateId, "id: '" + id + "' is already in the fleet");
+  if (fleet_.Find(id) != nullptr)
+    throw CommandError(ErrorCode::kDuplicateId, "id: '" + id + "' is already in the fleet");
   foreign_.RequireFree(id);
   auto instance = std::make_unique<Instance>(id, spec, config_.defaults, sim_time_, wall_now);
   if (!std::holds_alternative<control::NoGoal>(spec.goal)) {
@@ -210,11 +221,14 @@ World::Answer World::Spawn(const InstanceSpec& spec, const Origin& origin, doubl
   return Added(std::move(instance), spec.params, wall_now);
 }
 
-protocol::Reply World::Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked, double wall_now) {
+protocol::Reply World::Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked,
+                             double wall_now) {
   Instance& added = fleet_.Add(std::move(instance));
   Publish(added);
   Emit(Severity::kInfo, EventKind::kSpawned, ErrorCode::kOk, added.id(),
-       added.Snapshot().model + " (" + Describe(asked) + "), mode " + protocol::ToString(added.mode()), wall_now);
+       added.Snapshot().model + " (" + Describe(asked) + "), mode " +
+           protocol::ToString(added.mode()),
+       wall_now);
   protocol::Reply reply;
   reply.id = added.id();
   return reply;
@@ -233,7 +247,8 @@ World::Answer World::Reset(const ResetCommand& c, double wall_now) {
   Instance& instance = Require(c.id);
   instance.Reset(c.init, sim_time_);
   Publish(instance);
-  Emit(Severity::kInfo, EventKind::kReset, ErrorCode::kOk, c.id, "reset (" + Describe(c.init) + ")", wall_now);
+  Emit(Severity::kInfo, EventKind::kReset, ErrorCode::kOk, c.id, "reset (" + Describe(c.init) + ")",
+       wall_now);
   return protocol::Reply{};
 }
 
@@ -242,7 +257,9 @@ World::Answer World::SetParams(const SetParamsCommand& c, const Origin& origin, 
   auto model = instance.PrepareParams(c.params);
   const control::Goal& goal = instance.goal();
   if (std::holds_alternative<control::NoGoal>(goal) || planner_ == nullptr) {
-    Plan plan = std::holds_alternative<control::NoGoal>(goal) ? Plan{} : MakePlan(instance.RequestFor(goal, sim_time_, *model));
+    Plan plan = std::holds_alternative<control::NoGoal>(goal)
+                    ? Plan{}
+                    : MakePlan(instance.RequestFor(goal, sim_time_, *model));
     instance.ApplyParams(std::move(model), std::move(plan), sim_time_);
     ParamsChanged(instance, c.params, wall_now);
     return protocol::Reply{};
@@ -262,7 +279,8 @@ World::Answer World::SetParams(const SetParamsCommand& c, const Origin& origin, 
 
 void World::ParamsChanged(Instance& instance, const models::ParamMap& asked, double wall_now) {
   Publish(instance);
-  Emit(Severity::kInfo, EventKind::kParamsChanged, ErrorCode::kOk, instance.id(), Describe(asked), wall_now);
+  Emit(Severity::kInfo, EventKind::kParamsChanged, ErrorCode::kOk, instance.id(), Describe(asked),
+       wall_now);
 }
 
 World::Answer World::List() const {
@@ -279,7 +297,9 @@ World::Answer World::Torque(const TorqueCommand& c, double wall_now) {
   const ControlMode before = instance.mode();
   if (instance.CommandTorque(c.tau, c.source, wall_now))
     Emit(Severity::kInfo, EventKind::kGoalCancelled, ErrorCode::kOk, c.id,
-         std::string("torque command took over from the ") + protocol::ToString(before) + " controller", wall_now);
+         std::string("torque command took over from the ") + protocol::ToString(before) +
+             " controller",
+         wall_now);
   if (before != instance.mode()) PublishEntry(instance);
   return protocol::Reply{};
 }
@@ -309,8 +329,8 @@ void World::GoalSet(Instance& instance, double wall_now) {
   PublishEntry(instance);
   if (instance.has_controller())
     transport_.PublishControllerStatus(instance.id(), sim_time_, instance.ControllerStatus());
-  Emit(Severity::kInfo, EventKind::kGoalSet, ErrorCode::kOk, instance.id(), control::GoalKind(instance.goal()),
-       wall_now);
+  Emit(Severity::kInfo, EventKind::kGoalSet, ErrorCode::kOk, instance.id(),
+       control::GoalKind(instance.goal()), wall_now);
 }
 
 World::Answer World::WriterLost(const std::string& id, double wall_now) {
@@ -318,7 +338,8 @@ World::Answer World::WriterLost(const std::string& id, double wall_now) {
   if (instance != nullptr && instance->LoseTorqueWriter())
     Emit(Severity::kWarning, EventKind::kTorqueWriterLost, ErrorCode::kOk, id,
          "torque writer lost (liveliness lapsed or writer gone): zero torque", wall_now);
-  LeaveBarrier(id, EventKind::kControllerDropped, "its torque writer's liveliness lapsed", wall_now);
+  LeaveBarrier(id, EventKind::kControllerDropped, "its torque writer's liveliness lapsed",
+               wall_now);
   return protocol::Reply{};
 }
 
@@ -328,7 +349,8 @@ World::Answer World::RegisterController(const std::string& id, double wall_now) 
     throw CommandError(ErrorCode::kNotActuated, "id: '" + id + "' has no actuator to control");
   if (barrier_.Register(id, wall_now))  // again: already registered, nothing changes
     Emit(Severity::kInfo, EventKind::kControllerRegistered, ErrorCode::kOk, id,
-         "lockstep controller registered (" + std::to_string(barrier_.size()) + " in the barrier)", wall_now);
+         "lockstep controller registered (" + std::to_string(barrier_.size()) + " in the barrier)",
+         wall_now);
   return protocol::Reply{};
 }
 
@@ -351,12 +373,15 @@ void World::Tick(double dt, double wall_now) {
     const bool advanced = instance->Advance(t_to);
     if (instance->TakeSaturation())
       Emit(Severity::kWarning, EventKind::kTorqueSaturated, ErrorCode::kOk, instance->id(),
-           std::string("the ") + protocol::ToString(instance->mode()) + " controller asked for more than the torque limit " +
-               models::FormatValue(instance->torque_limit()) + " N m: saturated (reported once per goal)",
+           std::string("the ") + protocol::ToString(instance->mode()) +
+               " controller asked for more than the torque limit " +
+               models::FormatValue(instance->torque_limit()) +
+               " N m: saturated (reported once per goal)",
            wall_now);
     if (!advanced) {
       Emit(Severity::kError, EventKind::kFault, ErrorCode::kFaulted, instance->id(),
-           "integration failed at t = " + models::FormatValue(instance->time()) + ": " + instance->fault_reason(),
+           "integration failed at t = " + models::FormatValue(instance->time()) + ": " +
+               instance->fault_reason(),
            wall_now);
       // It is no longer stepped, so nothing it answers moves it: the fleet must not wait for it.
       LeaveBarrier(instance->id(), EventKind::kControllerDropped, "instance faulted", wall_now);
@@ -379,10 +404,14 @@ void World::Tick(double dt, double wall_now) {
   }
 }
 
-void World::LeaveBarrier(const std::string& id, EventKind kind, const std::string& why, double wall_now) {
+void World::LeaveBarrier(const std::string& id, EventKind kind, const std::string& why,
+                         double wall_now) {
   if (!barrier_.Unregister(id)) return;
-  Emit(kind == EventKind::kControllerDropped ? Severity::kWarning : Severity::kInfo, kind, ErrorCode::kOk, id,
-       "lockstep controller left the barrier: " + why + " (" + std::to_string(barrier_.size()) + " left)", wall_now);
+  Emit(kind == EventKind::kControllerDropped ? Severity::kWarning : Severity::kInfo, kind,
+       ErrorCode::kOk, id,
+       "lockstep controller left the barrier: " + why + " (" + std::to_string(barrier_.size()) +
+           " left)",
+       wall_now);
 }
 
 void World::LockstepWait(double wall_now, double timeout) {
@@ -396,8 +425,11 @@ void World::LockstepWait(double wall_now, double timeout) {
          wall_now);
   }
   for (const std::string& id : barrier_.Unanswered(tick_)) {
-    if (Instance* instance = fleet_.Find(id)) transport_.PublishState(instance->View(tick_));
-    else LeaveBarrier(id, EventKind::kControllerUnregistered, "its instance is gone", wall_now);  // never wait for it
+    if (Instance* instance = fleet_.Find(id))
+      transport_.PublishState(instance->View(tick_));
+    else
+      LeaveBarrier(id, EventKind::kControllerUnregistered, "its instance is gone",
+                   wall_now);  // never wait for it
   }
 }
 

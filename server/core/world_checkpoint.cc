@@ -18,7 +18,8 @@ FleetCheckpoint World::Capture() const {
 }
 
 void World::Restore(const FleetCheckpoint& checkpoint, double wall_now) {
-  if (fleet_.size() != 0 || plans_.pending() != 0) throw CheckpointError("restore: the fleet is not empty");
+  if (fleet_.size() != 0 || plans_.pending() != 0)
+    throw CheckpointError("restore: the fleet is not empty");
   if (static_cast<int>(checkpoint.instances.size()) > config_.capacity)
     throw CheckpointError("instances: " + std::to_string(checkpoint.instances.size()) +
                           " instances exceed the capacity " + std::to_string(config_.capacity));
@@ -30,7 +31,8 @@ void World::Restore(const FleetCheckpoint& checkpoint, double wall_now) {
     const std::string field = "instances[" + std::to_string(i) + "]";
     try {
       ValidateId(r.id);
-      if (!ids.insert(r.id).second) throw CommandError(ErrorCode::kDuplicateId, "id: '" + r.id + "' twice");
+      if (!ids.insert(r.id).second)
+        throw CommandError(ErrorCode::kDuplicateId, "id: '" + r.id + "' twice");
       if (r.t > checkpoint.sim_time + 1e-9 * (1.0 + std::abs(checkpoint.sim_time)))
         throw CommandError(ErrorCode::kInvalidState, "t: later than the checkpoint's sim_time");
       restored.push_back(Instance::Restore(r, wall_now));
@@ -44,8 +46,8 @@ void World::Restore(const FleetCheckpoint& checkpoint, double wall_now) {
     Instance& added = fleet_.Add(std::move(instance));
     Publish(added);
     Emit(Severity::kInfo, EventKind::kSpawned, ErrorCode::kOk, added.id(),
-         "restored from the checkpoint at t = " + models::FormatValue(sim_time_) + ": " + added.Snapshot().model +
-             ", mode " + protocol::ToString(added.mode()) +
+         "restored from the checkpoint at t = " + models::FormatValue(sim_time_) + ": " +
+             added.Snapshot().model + ", mode " + protocol::ToString(added.mode()) +
              (added.status() == InstanceStatus::kFault ? ", FAULT" : ""),
          wall_now);
   }

@@ -16,7 +16,8 @@ constexpr double kClientTimeout = 3.0;  // [s] the client library's default requ
 }  // namespace
 
 void World::Submit(PlanRequest request, Pending pending) {
-  if (const std::string full = plans_.Admits(pending.origin); !full.empty()) throw CommandError(ErrorCode::kCapacity, full);
+  if (const std::string full = plans_.Admits(pending.origin); !full.empty())
+    throw CommandError(ErrorCode::kCapacity, full);
   const uint64_t ticket = plans_.Start(std::move(pending));
   planner_->Submit(ticket, std::move(request));
 }
@@ -59,14 +60,17 @@ void World::Finish(PlanOutcome& outcome, double wall_now) {
            : p.kind == Pending::Kind::kGoal ? EventKind::kGoalSet
                                             : EventKind::kParamsChanged,
            ErrorCode::kOk, p.id,
-           "applied " + models::FormatValue(std::round(late)) + " s after the request (a client's default timeout is " +
-               models::FormatValue(kClientTimeout) + " s): a client that timed out meanwhile finds it done",
+           "applied " + models::FormatValue(std::round(late)) +
+               " s after the request (a client's default timeout is " +
+               models::FormatValue(kClientTimeout) +
+               " s): a client that timed out meanwhile finds it done",
            wall_now);
     if (p.origin) Reply(*p.origin, std::move(reply));
   } catch (const CommandError& e) {
     Reject(p.origin, p.id, Result{e.code(), e.what()}, wall_now);
   } catch (const std::exception& e) {
-    Reject(p.origin, p.id, Result{ErrorCode::kInternal, std::string("unexpected: ") + e.what()}, wall_now);
+    Reject(p.origin, p.id, Result{ErrorCode::kInternal, std::string("unexpected: ") + e.what()},
+           wall_now);
   }
   // The commands that waited behind the plan, in their order (a new plan holds the rest).
   while (std::optional<PlanQueue::Waiting> next = plans_.NextReleased(p.id))

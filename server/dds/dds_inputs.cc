@@ -5,10 +5,10 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "sleigh/server/dds/translate.h"
 #include "sleigh/wire/loan.h"
 #include "sleigh/wire/participant.h"
 #include "sleigh/wire/topics.h"
-#include "sleigh/server/dds/translate.h"
 
 namespace sleigh::server::dds {
 namespace {
@@ -19,7 +19,8 @@ using wire::Topic;
 constexpr int kBatch = 64;  // samples taken per call
 
 dds_entity_t MakeReader(dds_entity_t participant, dds_entity_t subscriber, Topic t,
-                        const dds_topic_descriptor_t* desc, const dds_listener_t* listener = nullptr) {
+                        const dds_topic_descriptor_t* desc,
+                        const dds_listener_t* listener = nullptr) {
   const dds_entity_t topic = wire::MakeTopic(participant, t, desc);
   auto qos = wire::MakeQos(t, Endpoint::kReader);
   const dds_entity_t reader = dds_create_reader(subscriber, topic, qos.get(), listener);
@@ -50,7 +51,8 @@ void TakeAll(dds_entity_t reader, F f) {
 DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post post, Fatal fatal)
     : server_(std::move(server_name)), post_(std::move(post)), fatal_(std::move(fatal)) {
   subscriber_ = dds_create_subscriber(participant, nullptr, nullptr);
-  if (subscriber_ < 0) throw std::runtime_error("cannot create subscriber: " + wire::DdsError(subscriber_));
+  if (subscriber_ < 0)
+    throw std::runtime_error("cannot create subscriber: " + wire::DdsError(subscriber_));
   request_ = MakeReader(participant, subscriber_, Topic::kRequest, &sleigh_Request_desc);
   admin_ = MakeReader(participant, subscriber_, Topic::kAdmin, &sleigh_Request_desc);
   // Two ways to learn that a torque writer is gone (see the header): the instance turning
@@ -63,7 +65,8 @@ DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post pos
   writer_change_ = dds_create_guardcondition(participant);
   if (writer_change_ < 0) throw std::runtime_error("cannot create the input waitset");
   try {
-    torque_ = MakeReader(participant, subscriber_, Topic::kTorque, &sleigh_TorqueCommand_desc, listener);
+    torque_ =
+        MakeReader(participant, subscriber_, Topic::kTorque, &sleigh_TorqueCommand_desc, listener);
   } catch (...) {
     dds_delete_listener(listener);
     throw;
@@ -80,7 +83,8 @@ DdsInputs::DdsInputs(dds_entity_t participant, std::string server_name, Post pos
     if (cond < 0 || dds_waitset_attach(waitset_, cond, reader) < 0)
       throw std::runtime_error("cannot attach a read condition");
   }
-  if (dds_waitset_attach(waitset_, guard_, guard_) < 0 || dds_waitset_attach(waitset_, writer_change_, writer_change_) < 0)
+  if (dds_waitset_attach(waitset_, guard_, guard_) < 0 ||
+      dds_waitset_attach(waitset_, writer_change_, writer_change_) < 0)
     throw std::runtime_error("cannot attach the guard");
 }
 
@@ -93,7 +97,9 @@ DdsInputs::~DdsInputs() {
   dds_delete(subscriber_);
 }
 
-void DdsInputs::Start() { thread_ = std::thread([this] { Run(); }); }
+void DdsInputs::Start() {
+  thread_ = std::thread([this] { Run(); });
+}
 
 void DdsInputs::Stop() {
   if (!thread_.joinable()) return;
@@ -115,11 +121,16 @@ void DdsInputs::Run() {
     TakeCatalogue();  // first, whatever woke us (see the header)
     for (dds_return_t i = 0; i < n; ++i) {
       const auto which = static_cast<dds_entity_t>(triggered[i]);
-      if (which == guard_) stop = true;
-      else if (which == request_) TakeRequests(request_, Topic::kRequest);
-      else if (which == admin_) TakeRequests(admin_, Topic::kAdmin);
-      else if (which == torque_) TakeTorque();
-      else if (which == goal_) TakeGoals();
+      if (which == guard_)
+        stop = true;
+      else if (which == request_)
+        TakeRequests(request_, Topic::kRequest);
+      else if (which == admin_)
+        TakeRequests(admin_, Topic::kAdmin);
+      else if (which == torque_)
+        TakeTorque();
+      else if (which == goal_)
+        TakeGoals();
     }
     // After the samples: a writer's samples taken in this round are its own before its loss.
     TakeWriterChanges();
@@ -128,14 +139,17 @@ void DdsInputs::Run() {
 }
 
 template <class Make>
-void DdsInputs::PostGuarded(const char* what, const std::optional<RequestOrigin>& origin, Make make) {
+void DdsInputs::PostGuarded(const char* what, const std::optional<RequestOrigin>& origin,
+                            Make make) {
   try {
     post_(make());
     return;
   } catch (const std::exception& e) {
     spdlog::error("{} could not be taken: {}", what, e.what());
     try {
-      post_({InvalidCommand{ErrorCode::kInternal, std::string(what) + " could not be taken: " + e.what()}, origin});
+      post_({InvalidCommand{ErrorCode::kInternal,
+                            std::string(what) + " could not be taken: " + e.what()},
+             origin});
     } catch (const std::exception& again) {
       spdlog::error("and its error could not be posted either: {}", again.what());
     }
@@ -143,29 +157,38 @@ void DdsInputs::PostGuarded(const char* what, const std::optional<RequestOrigin>
 }
 
 void DdsInputs::TakeCatalogue() {
-  TakeAll<sleigh_InstanceInfo>(catalogue_, [&](const sleigh_InstanceInfo& i, const dds_sample_info_t& info) {
-    if (info.valid_data) {
-      if (server_ == i.server) return;  // our own entry
-      PostGuarded("catalogue entry", std::nullopt, [&] { return Envelope{CatalogueEntry{i.id, i.server}, std::nullopt}; });
-    } else if (info.instance_state != DDS_IST_ALIVE) {
-      PostGuarded("catalogue entry", std::nullopt, [&] { return Envelope{CatalogueEntry{i.id, ""}, std::nullopt}; });
-    }
-  });
+  TakeAll<sleigh_InstanceInfo>(catalogue_,
+                               [&](const sleigh_InstanceInfo& i, const dds_sample_info_t& info) {
+                                 if (info.valid_data) {
+                                   if (server_ == i.server) return;  // our own entry
+                                   PostGuarded("catalogue entry", std::nullopt, [&] {
+                                     return Envelope{CatalogueEntry{i.id, i.server}, std::nullopt};
+                                   });
+                                 } else if (info.instance_state != DDS_IST_ALIVE) {
+                                   PostGuarded("catalogue entry", std::nullopt, [&] {
+                                     return Envelope{CatalogueEntry{i.id, ""}, std::nullopt};
+                                   });
+                                 }
+                               });
 }
 
 void DdsInputs::TakeRequests(dds_entity_t reader, Topic topic) {
   TakeAll<sleigh_Request>(reader, [&](const sleigh_Request& r, const dds_sample_info_t& info) {
     if (!info.valid_data) return;
     if (r.server[0] != '\0' && server_ != r.server) return;  // addressed to another server
-    spdlog::debug("request seq {} op {} on {}", r.seq, static_cast<int>(r.body._d), wire::TopicName(topic));
+    spdlog::debug("request seq {} op {} on {}", r.seq, static_cast<int>(r.body._d),
+                  wire::TopicName(topic));
     const auto op = static_cast<protocol::Op>(r.body._d);
     const bool known = r.body._d >= 0 && r.body._d < static_cast<int>(protocol::kOpCount);
     if (known && op != protocol::Op::kList && wire::RequestTopic(op) != topic) {
       // The topic is the role boundary (wire::RequestTopic): an op on the other topic is refused,
       // or an operator could spawn through sleigh/request.
       const std::string why = std::string(protocol::ToString(op)) + " is a request for " +
-                              wire::TopicName(wire::RequestTopic(op)) + ", not " + wire::TopicName(topic);
-      PostGuarded("request", OriginOf(r), [&] { return Envelope{InvalidCommand{ErrorCode::kBadRequest, why}, OriginOf(r)}; });
+                              wire::TopicName(wire::RequestTopic(op)) + ", not " +
+                              wire::TopicName(topic);
+      PostGuarded("request", OriginOf(r), [&] {
+        return Envelope{InvalidCommand{ErrorCode::kBadRequest, why}, OriginOf(r)};
+      });
       return;
     }
     PostGuarded("request", OriginOf(r), [&] {
@@ -177,7 +200,8 @@ void DdsInputs::TakeRequests(dds_entity_t reader, Topic topic) {
 }
 
 void DdsInputs::TakeTorque() {
-  TakeAll<sleigh_TorqueCommand>(torque_, [&](const sleigh_TorqueCommand& t, const dds_sample_info_t& info) {
+  TakeAll<sleigh_TorqueCommand>(torque_, [&](const sleigh_TorqueCommand& t,
+                                             const dds_sample_info_t& info) {
     if (info.valid_data) {
       const dds_instance_handle_t w = info.publication_handle;
       writers_.Wrote(w, writers_.Knows(w) ? 0 : ParticipantOf(torque_, w), t.id);
@@ -188,19 +212,26 @@ void DdsInputs::TakeTorque() {
     if (info.instance_state != DDS_IST_ALIVE) {
       spdlog::debug("torque writer of '{}' gone ({})", t.id,
                     info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "disposed" : "no writers");
-      PostGuarded("torque writer loss", std::nullopt, [&] { return Envelope{TorqueWriterLost{t.id}, std::nullopt}; });
+      PostGuarded("torque writer loss", std::nullopt, [&] {
+        return Envelope{TorqueWriterLost{t.id}, std::nullopt};
+      });
     }
   });
 }
 
-void DdsInputs::OnLivelinessChanged(dds_entity_t, const dds_liveliness_changed_status_t status, void* self) {
+void DdsInputs::OnLivelinessChanged(dds_entity_t, const dds_liveliness_changed_status_t status,
+                                    void* self) {
   // One change per call (see the header): which one, from its change fields.
   Liveliness change;
-  if (status.alive_count_change > 0) change = Liveliness::kAlive;  // discovered, or alive again
-  else if (status.not_alive_count_change > 0) change = Liveliness::kNotAlive;  // lapsed
-  else if (status.alive_count_change < 0 || status.not_alive_count_change < 0) change = Liveliness::kGone;
-  else return;  // no change
-  try {  // a C callback on Cyclone's thread: nothing may escape it
+  if (status.alive_count_change > 0)
+    change = Liveliness::kAlive;  // discovered, or alive again
+  else if (status.not_alive_count_change > 0)
+    change = Liveliness::kNotAlive;  // lapsed
+  else if (status.alive_count_change < 0 || status.not_alive_count_change < 0)
+    change = Liveliness::kGone;
+  else
+    return;  // no change
+  try {      // a C callback on Cyclone's thread: nothing may escape it
     auto* inputs = static_cast<DdsInputs*>(self);
     {
       std::lock_guard<std::mutex> lock(inputs->changes_mu_);
@@ -240,7 +271,9 @@ void DdsInputs::TakeWriterChanges() {
 void DdsInputs::PostLost(const std::vector<std::string>& ids, const char* why) {
   for (const std::string& id : ids) {
     spdlog::debug("torque writer of '{}' {} (liveliness status)", id, why);
-    PostGuarded("torque writer loss", std::nullopt, [&] { return Envelope{TorqueWriterLost{id}, std::nullopt}; });
+    PostGuarded("torque writer loss", std::nullopt, [&] {
+      return Envelope{TorqueWriterLost{id}, std::nullopt};
+    });
   }
 }
 
@@ -253,7 +286,8 @@ void DdsInputs::NoteRegistration(const Envelope& envelope, dds_instance_handle_t
     writers_.Unregistered(ParticipantOf(request_, request_writer), u->id);
 }
 
-TorqueWriters::Participant DdsInputs::ParticipantOf(dds_entity_t reader, dds_instance_handle_t writer) {
+TorqueWriters::Participant DdsInputs::ParticipantOf(dds_entity_t reader,
+                                                    dds_instance_handle_t writer) {
   dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, writer);
   if (endpoint == nullptr) return 0;
   const TorqueWriters::Participant p = endpoint->participant_instance_handle;

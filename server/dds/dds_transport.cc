@@ -2,12 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
-#include <chrono>
-#include <tuple>
-#include <variant>
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
+#include <tuple>
 #include <unordered_set>
+#include <variant>
 
 #include "sleigh/wire/participant.h"
 #include "sleigh/wire/topics.h"
@@ -51,10 +51,12 @@ Sample KeyOnly(const std::string& id) {
 DdsTransport::DdsTransport(dds_entity_t participant) {
   dds_write_set_batch(true);
   publisher_ = dds_create_publisher(participant, nullptr, nullptr);
-  if (publisher_ < 0) throw std::runtime_error("cannot create publisher: " + wire::DdsError(publisher_));
+  if (publisher_ < 0)
+    throw std::runtime_error("cannot create publisher: " + wire::DdsError(publisher_));
   state_ = MakeWriter(participant, publisher_, Topic::kState, &sleigh_State_desc);
   instances_ = MakeWriter(participant, publisher_, Topic::kInstances, &sleigh_InstanceInfo_desc);
-  controller_ = MakeWriter(participant, publisher_, Topic::kController, &sleigh_ControllerStatus_desc);
+  controller_ =
+      MakeWriter(participant, publisher_, Topic::kController, &sleigh_ControllerStatus_desc);
   clock_ = MakeWriter(participant, publisher_, Topic::kClock, &sleigh_Clock_desc);
   events_ = MakeWriter(participant, publisher_, Topic::kEvents, &sleigh_Event_desc);
   // One writer per Record type, made from the type's topic.
@@ -95,7 +97,8 @@ void DdsTransport::AssertLiveliness(dds_entity_t participant) {
   while (!live_wake_.wait_for(lock, period, [this] { return live_stop_; })) {
     const dds_return_t rc = dds_assert_liveliness(participant);
     if (rc != DDS_RETCODE_OK && !warned) {
-      spdlog::warn("cannot assert the participant's liveliness: {}; the catalogue may lapse", wire::DdsError(rc));
+      spdlog::warn("cannot assert the participant's liveliness: {}; the catalogue may lapse",
+                   wire::DdsError(rc));
       warned = true;
     }
   }
@@ -105,7 +108,9 @@ void DdsTransport::Check(dds_return_t rc, const char* what) {
   if (rc == DDS_RETCODE_OK) return;
   // Never throw into the simulation (or writer) thread: count, and log the first and every 1000th.
   const uint64_t n = write_failures_++;
-  if (n % 1000 == 0) spdlog::warn("dds write of {} failed: {} ({} failures so far)", what, wire::DdsError(rc), n + 1);
+  if (n % 1000 == 0)
+    spdlog::warn("dds write of {} failed: {} ({} failures so far)", what, wire::DdsError(rc),
+                 n + 1);
 }
 
 void DdsTransport::Handover() {
@@ -182,7 +187,7 @@ void DdsTransport::PublishInstance(const protocol::InstanceInfo& instance) {
 }
 
 void DdsTransport::RemoveInstance(const std::string& id) {
-  Drain();  // no queued state may re-register the instance after its dispose
+  Drain();                // no queued state may re-register the instance after its dispose
   registered_.erase(id);  // live ids only; a respawn registers again (the same entry, see .h)
   const auto info = KeyOnly<sleigh_InstanceInfo>(id);
   Check(dds_dispose(instances_, &info), "instance dispose");
@@ -211,10 +216,12 @@ void DdsTransport::WithdrawInstance(const std::string& id) {
   Check(dds_unregister_instance(state_, &state), "state unregister");
   const auto status = KeyOnly<sleigh_ControllerStatus>(id);
   dds_instance_handle_t ih = dds_lookup_instance(controller_, &status);
-  if (ih != DDS_HANDLE_NIL) Check(dds_unregister_instance_ih(controller_, ih), "controller unregister");
+  if (ih != DDS_HANDLE_NIL)
+    Check(dds_unregister_instance_ih(controller_, ih), "controller unregister");
 }
 
-void DdsTransport::PublishControllerStatus(const std::string& id, double t, const control::ControllerStatus& status) {
+void DdsTransport::PublishControllerStatus(const std::string& id, double t,
+                                           const control::ControllerStatus& status) {
   if (filling_.status_count == filling_.statuses.size()) filling_.statuses.emplace_back();
   wire::ToWire(id, t, status, &filling_.statuses[filling_.status_count++]);
 }
@@ -233,9 +240,15 @@ void DdsTransport::PublishEvent(const protocol::Event& event) {
   const std::string who = event.id.empty() ? "" : "[" + event.id + "] ";
   const char* kind = protocol::ToString(event.kind);
   switch (event.severity) {
-    case Severity::kInfo: spdlog::info("{}{}: {}", who, kind, event.text); break;
-    case Severity::kWarning: spdlog::warn("{}{}: {}", who, kind, event.text); break;
-    case Severity::kError: spdlog::error("{}{}: {}", who, kind, event.text); break;
+    case Severity::kInfo:
+      spdlog::info("{}{}: {}", who, kind, event.text);
+      break;
+    case Severity::kWarning:
+      spdlog::warn("{}{}: {}", who, kind, event.text);
+      break;
+    case Severity::kError:
+      spdlog::error("{}{}: {}", who, kind, event.text);
+      break;
   }
 }
 
@@ -257,8 +270,8 @@ void DdsTransport::Reply(const RequestOrigin& origin, const protocol::Reply& rep
   std::copy(origin.client.begin(), origin.client.end(), std::begin(reply_buffer_.sample.client));
   reply_buffer_.sample.seq = origin.seq;
   Check(dds_write(reply_, &reply_buffer_.sample), "reply");
-  spdlog::debug("reply seq {} op {}: {} {}", origin.seq, static_cast<int>(origin.op), protocol::ToString(reply.code),
-                reply.message);
+  spdlog::debug("reply seq {} op {}: {} {}", origin.seq, static_cast<int>(origin.op),
+                protocol::ToString(reply.code), reply.message);
 }
 
 void DdsTransport::Flush() {

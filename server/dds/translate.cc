@@ -30,13 +30,16 @@ Command ToCommand(protocol::Request request) {
 }
 
 template <class Translate>
-Envelope Guarded(const char* what, const std::optional<RequestOrigin>& origin, Translate translate) {
+Envelope Guarded(const char* what, const std::optional<RequestOrigin>& origin,
+                 Translate translate) {
   try {
     return {translate(), origin};
   } catch (const std::invalid_argument& e) {
     return {InvalidCommand{ErrorCode::kBadRequest, e.what()}, origin};
   } catch (const std::exception& e) {
-    return {InvalidCommand{ErrorCode::kInternal, std::string(what) + " could not be translated: " + e.what()}, origin};
+    return {InvalidCommand{ErrorCode::kInternal,
+                           std::string(what) + " could not be translated: " + e.what()},
+            origin};
   }
 }
 
@@ -51,7 +54,8 @@ RequestOrigin OriginOf(const sleigh_Request& request) {
 }
 
 Envelope FromWire(const sleigh_Request& request) {
-  return Guarded("request", OriginOf(request), [&] { return ToCommand(wire::FromWire(request.body)); });
+  return Guarded("request", OriginOf(request),
+                 [&] { return ToCommand(wire::FromWire(request.body)); });
 }
 
 Envelope FromWire(const sleigh_TorqueCommand& torque) {

@@ -19,40 +19,51 @@ using protocol::Overloaded;
 
 constexpr const char* kFormatName = "sleigh-checkpoint";
 
-[[noreturn]] void Fail(const std::string& field, const std::string& why) { throw CheckpointError(field + ": " + why); }
+[[noreturn]] void Fail(const std::string& field, const std::string& why) {
+  throw CheckpointError(field + ": " + why);
+}
 
 // ---- Writing ---------------------------------------------------------------------------------
 
 json Unset(double v) { return control::IsSet(v) ? json(v) : json(nullptr); }
 
 json TorqueJson(const control::PeriodicTorque& p) {
-  return {{"A", p.A}, {"Omega", p.Omega}, {"tau0", p.tau0}, {"phi", p.phi},
+  return {{"A", p.A},
+          {"Omega", p.Omega},
+          {"tau0", p.tau0},
+          {"phi", p.phi},
           {"wave", p.wave == control::Wave::kSin ? "sin" : "cos"}};
 }
 
 json PathJson(const control::Path& path) {
-  return std::visit(Overloaded{
-                        [](const control::LinePath& l) -> json {
-                          return {{"type", "line"}, {"x0", l.x0}, {"y0", l.y0}, {"direction", l.direction}};
-                        },
-                        [](const control::CirclePath& c) -> json {
-                          return {{"type", "circle"}, {"cx", c.cx}, {"cy", c.cy}, {"radius", c.radius},
-                                  {"clockwise", c.clockwise}};
-                        },
-                        [](const control::WaypointPath& w) -> json {
-                          json points = json::array();
-                          for (const auto& p : w.points) points.push_back({p[0], p[1]});
-                          return {{"type", "waypoints"}, {"points", points}};
-                        },
-                    },
-                    path);
+  return std::visit(
+      Overloaded{
+          [](const control::LinePath& l) -> json {
+            return {{"type", "line"}, {"x0", l.x0}, {"y0", l.y0}, {"direction", l.direction}};
+          },
+          [](const control::CirclePath& c) -> json {
+            return {{"type", "circle"},
+                    {"cx", c.cx},
+                    {"cy", c.cy},
+                    {"radius", c.radius},
+                    {"clockwise", c.clockwise}};
+          },
+          [](const control::WaypointPath& w) -> json {
+            json points = json::array();
+            for (const auto& p : w.points) points.push_back({p[0], p[1]});
+            return {{"type", "waypoints"}, {"points", points}};
+          },
+      },
+      path);
 }
 
 json GoalJson(const control::Goal& goal) {
   json j = std::visit(
       Overloaded{
           [](const control::NoGoal&) -> json { return json::object(); },
-          [](const control::PeriodicGoal& g) -> json { return {{"torque", TorqueJson(g.torque)}}; },
+          [](const control::PeriodicGoal& g) -> json {
+            return {{"torque", TorqueJson(g.torque)}};
+          },
           [](const control::SpeedHeadingGoal& g) -> json {
             return {{"speed", g.speed},
                     {"heading", Unset(g.heading)},
@@ -61,8 +72,12 @@ json GoalJson(const control::Goal& goal) {
                     {"gain", Unset(g.gain)}};
           },
           [](const control::PathGoal& g) -> json {
-            return {{"path", PathJson(g.path)}, {"speed", g.speed},     {"lookahead", g.lookahead},
-                    {"Omega", g.Omega},         {"gain", Unset(g.gain)}, {"end", g.end == control::PathEnd::kStop ? "stop" : "hold"}};
+            return {{"path", PathJson(g.path)},
+                    {"speed", g.speed},
+                    {"lookahead", g.lookahead},
+                    {"Omega", g.Omega},
+                    {"gain", Unset(g.gain)},
+                    {"end", g.end == control::PathEnd::kStop ? "stop" : "hold"}};
           },
           [](const control::WellGoal& g) -> json {
             return {{"well", g.well},
@@ -112,7 +127,8 @@ json InstanceJson(const InstanceRecord& r) {
 // the field in every error.
 class Object {
  public:
-  Object(const json& j, std::string field, std::initializer_list<const char*> keys) : j_(j), field_(std::move(field)) {
+  Object(const json& j, std::string field, std::initializer_list<const char*> keys)
+      : j_(j), field_(std::move(field)) {
     if (!j.is_object()) Fail(field_, "must be an object");
     for (const char* k : keys)
       if (!j.contains(k)) Fail(Field(k), "missing");
@@ -123,11 +139,15 @@ class Object {
         if (!known) Fail(Field(item.key()), "unknown key");
       }
   }
-  std::string Field(const std::string& key) const { return field_.empty() ? key : field_ + "." + key; }
+  std::string Field(const std::string& key) const {
+    return field_.empty() ? key : field_ + "." + key;
+  }
   const json& At(const char* key) const { return j_.at(key); }
   double Number(const char* key) const { return NumberOf(At(key), Field(key)); }
   // null: unset (control::kUnset).
-  double NumberOrUnset(const char* key) const { return At(key).is_null() ? control::kUnset : Number(key); }
+  double NumberOrUnset(const char* key) const {
+    return At(key).is_null() ? control::kUnset : Number(key);
+  }
   std::string String(const char* key) const {
     if (!At(key).is_string()) Fail(Field(key), "must be a string");
     return At(key).get<std::string>();
@@ -144,16 +164,17 @@ class Object {
     const json& v = At(key);
     if (!v.is_number_integer()) Fail(Field(key), "must be an integer");
     const bool in_range = v.is_number_unsigned()
-                              ? v.get<uint64_t>() <= static_cast<uint64_t>(hi) && v.get<uint64_t>() >= static_cast<uint64_t>(std::max(lo, 0L))
+                              ? v.get<uint64_t>() <= static_cast<uint64_t>(hi) &&
+                                    v.get<uint64_t>() >= static_cast<uint64_t>(std::max(lo, 0L))
                               : v.get<int64_t>() >= lo && v.get<int64_t>() <= hi;
-    if (!in_range)
-      Fail(Field(key), "must be in " + std::to_string(lo) + ".." + std::to_string(hi));
+    if (!in_range) Fail(Field(key), "must be in " + std::to_string(lo) + ".." + std::to_string(hi));
     return static_cast<long>(v.get<int64_t>());
   }
   std::vector<double> Numbers(const char* key) const {
     if (!At(key).is_array()) Fail(Field(key), "must be an array of numbers");
     std::vector<double> out;
-    for (size_t i = 0; i < At(key).size(); ++i) out.push_back(NumberOf(At(key)[i], Field(key) + "[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < At(key).size(); ++i)
+      out.push_back(NumberOf(At(key)[i], Field(key) + "[" + std::to_string(i) + "]"));
     return out;
   }
   // One of `names`; returns its index.
@@ -193,7 +214,8 @@ control::PeriodicTorque TorqueOf(const json& j, const std::string& field) {
 }
 
 control::Path PathOf(const json& j, const std::string& field) {
-  if (!j.is_object() || !j.contains("type") || !j["type"].is_string()) Fail(field + ".type", "must be a string");
+  if (!j.is_object() || !j.contains("type") || !j["type"].is_string())
+    Fail(field + ".type", "must be a string");
   const std::string type = j["type"].get<std::string>();
   if (type == "line") {
     const Object o(j, field, {"type", "x0", "y0", "direction"});
@@ -201,7 +223,8 @@ control::Path PathOf(const json& j, const std::string& field) {
   }
   if (type == "circle") {
     const Object o(j, field, {"type", "cx", "cy", "radius", "clockwise"});
-    return control::CirclePath{o.Number("cx"), o.Number("cy"), o.Number("radius"), o.Boolean("clockwise")};
+    return control::CirclePath{o.Number("cx"), o.Number("cy"), o.Number("radius"),
+                               o.Boolean("clockwise")};
   }
   if (type == "waypoints") {
     const Object o(j, field, {"type", "points"});
@@ -219,7 +242,8 @@ control::Path PathOf(const json& j, const std::string& field) {
 }
 
 control::Goal GoalOf(const json& j, const std::string& field) {
-  if (!j.is_object() || !j.contains("kind") || !j["kind"].is_string()) Fail(field + ".kind", "must be a string");
+  if (!j.is_object() || !j.contains("kind") || !j["kind"].is_string())
+    Fail(field + ".kind", "must be a string");
   const std::string kind = j["kind"].get<std::string>();
   if (kind == "none") {
     const Object o(j, field, {"kind"});
@@ -236,7 +260,7 @@ control::Goal GoalOf(const json& j, const std::string& field) {
     g.heading = o.NumberOrUnset("heading");
     g.Omega = o.Number("Omega");
     g.law = o.OneOf("law", {"proportional", "integral"}) == 0 ? control::HeadingLaw::kProportional
-                                                                : control::HeadingLaw::kIntegral;
+                                                              : control::HeadingLaw::kIntegral;
     g.gain = o.NumberOrUnset("gain");
     return g;
   }
@@ -248,7 +272,8 @@ control::Goal GoalOf(const json& j, const std::string& field) {
     g.lookahead = o.Number("lookahead");
     g.Omega = o.Number("Omega");
     g.gain = o.NumberOrUnset("gain");
-    g.end = o.OneOf("end", {"stop", "hold"}) == 0 ? control::PathEnd::kStop : control::PathEnd::kHoldHeading;
+    g.end = o.OneOf("end", {"stop", "hold"}) == 0 ? control::PathEnd::kStop
+                                                  : control::PathEnd::kHoldHeading;
     return g;
   }
   if (kind == "well") {
@@ -267,9 +292,9 @@ control::Goal GoalOf(const json& j, const std::string& field) {
 
 InstanceRecord InstanceOf(const json& j, const std::string& field) {
   const Object o(j, field,
-                 {"id", "model", "params", "torque_limit", "command_timeout", "integrator", "spawned_at", "x0", "t", "x",
-                  "mode", "held_torque", "torque_source", "goal", "plan_t0", "restarted_at", "status",
-                  "fault_reason"});
+                 {"id", "model", "params", "torque_limit", "command_timeout", "integrator",
+                  "spawned_at", "x0", "t", "x", "mode", "held_torque", "torque_source", "goal",
+                  "plan_t0", "restarted_at", "status", "fault_reason"});
   InstanceRecord r;
   r.id = o.String("id");
   r.model = o.String("model");
@@ -278,10 +303,12 @@ InstanceRecord InstanceOf(const json& j, const std::string& field) {
     r.params[item.key()] = Object::NumberOf(item.value(), o.Field("params") + "." + item.key());
   r.torque_limit = o.Number("torque_limit");
   r.command_timeout = o.Number("command_timeout");
-  const Object in(o.At("integrator"), o.Field("integrator"), {"rtol", "atol", "method", "max_steps", "max_step"});
+  const Object in(o.At("integrator"), o.Field("integrator"),
+                  {"rtol", "atol", "method", "max_steps", "max_step"});
   r.integrator.rtol = in.Number("rtol");
   r.integrator.atol = in.Number("atol");
-  r.integrator.method = in.OneOf("method", {"adams", "bdf"}) == 0 ? sim::Method::kAdams : sim::Method::kBdf;
+  r.integrator.method =
+      in.OneOf("method", {"adams", "bdf"}) == 0 ? sim::Method::kAdams : sim::Method::kBdf;
   r.integrator.max_steps_per_call = in.Integer("max_steps", 1, std::numeric_limits<int32_t>::max());
   r.integrator.max_step = in.Number("max_step");
   r.spawned_at = o.Number("spawned_at");
@@ -292,12 +319,13 @@ InstanceRecord InstanceOf(const json& j, const std::string& field) {
       o.OneOf("mode", {"none", "external", "periodic", "speed_heading", "path", "well"}));
   static_assert(protocol::kControlModeCount == 6, "a name per control mode above");
   r.held_torque = o.Number("held_torque");
-  r.torque_source = o.OneOf("torque_source", {"request", "topic"}) == 0 ? TorqueSource::kRequest : TorqueSource::kTopic;
+  r.torque_source = o.OneOf("torque_source", {"request", "topic"}) == 0 ? TorqueSource::kRequest
+                                                                        : TorqueSource::kTopic;
   r.goal = GoalOf(o.At("goal"), o.Field("goal"));
   r.plan_t0 = o.Number("plan_t0");
   if (!o.At("restarted_at").is_null()) r.restarted_at = o.Number("restarted_at");
   r.status = o.OneOf("status", {"running", "fault"}) == 0 ? protocol::InstanceStatus::kRunning
-                                                            : protocol::InstanceStatus::kFault;
+                                                          : protocol::InstanceStatus::kFault;
   r.fault_reason = o.String("fault_reason");
   return r;
 }
@@ -329,13 +357,16 @@ FleetCheckpoint DecodeCheckpoint(const std::string& text) {
     Fail("checkpoint", std::string("not valid JSON (a damaged file): ") + e.what());
   }
   if (!j.is_object() || !j.contains("format") || j["format"] != kFormatName)
-    Fail("format", std::string("not a sleigh checkpoint (\"format\" must be \"") + kFormatName + "\")");
-  if (!j.contains("version") || !j["version"].is_number_unsigned()) Fail("version", "must be a non-negative integer");
+    Fail("format",
+         std::string("not a sleigh checkpoint (\"format\" must be \"") + kFormatName + "\")");
+  if (!j.contains("version") || !j["version"].is_number_unsigned())
+    Fail("version", "must be a non-negative integer");
   const uint64_t version = j["version"].get<uint64_t>();
   if (version > static_cast<uint64_t>(FleetCheckpoint::kFormatVersion))
-    Fail("version", std::to_string(version) + " is newer than this sleighd reads (" +
-                        std::to_string(FleetCheckpoint::kFormatVersion) +
-                        "); run the sleighd that wrote it, or move the state directory away to start empty");
+    Fail("version",
+         std::to_string(version) + " is newer than this sleighd reads (" +
+             std::to_string(FleetCheckpoint::kFormatVersion) +
+             "); run the sleighd that wrote it, or move the state directory away to start empty");
   if (version < 1) Fail("version", "0 is not a checkpoint version");
   const Object o(j, "", {"format", "version", "server", "tick", "sim_time", "pace", "instances"});
   FleetCheckpoint c;

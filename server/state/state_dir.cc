@@ -46,7 +46,8 @@ StateDir::StateDir(std::string dir) : dir_(std::move(dir)) {
     std::string pid;
     std::getline(in, pid);
     ::close(lock_fd_);
-    throw CheckpointError("state_dir " + dir_ + ": is in use by another sleighd" + (pid.empty() ? "" : " (pid " + pid + ")"));
+    throw CheckpointError("state_dir " + dir_ + ": is in use by another sleighd" +
+                          (pid.empty() ? "" : " (pid " + pid + ")"));
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(lock_fd_, 0) != 0 || !WriteAll(lock_fd_, pid)) {
@@ -141,7 +142,8 @@ void CheckpointWriter::Run() {
     } catch (const std::exception& e) {
       error = e.what();
     }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     {
       std::lock_guard<std::mutex> lock(mu_);
       if (error.empty()) {
@@ -153,7 +155,8 @@ void CheckpointWriter::Run() {
         ++stats_.failed;
       }
     }
-    if (!error.empty() && on_error_) on_error_("checkpoint not written (the previous one stays): " + error);
+    if (!error.empty() && on_error_)
+      on_error_("checkpoint not written (the previous one stays): " + error);
   }
 }
 

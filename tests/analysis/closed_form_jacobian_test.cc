@@ -18,8 +18,8 @@ namespace {
 TEST(ClosedFormJacobian, PassiveRotorEqualsTheEngine) {
   for (const models::ParamMap& params :
        {models::ParamMap{},
-        models::ParamMap{{"m_c", 2.0}, {"I_c", 0.3}, {"m_r", 0.7}, {"I_r", 0.05}, {"a", 0.6},
-                         {"b", 0.8}}}) {
+        models::ParamMap{
+            {"m_c", 2.0}, {"I_c", 0.3}, {"m_r", 0.7}, {"I_r", 0.05}, {"a", 0.6}, {"b", 0.8}}}) {
     const auto fast = models::MakeModel("passive_rotor", params, models::EvalPath::kClosedForm);
     const auto engine = models::MakeModel("passive_rotor", params, models::EvalPath::kEngine);
     std::mt19937 rng(7);

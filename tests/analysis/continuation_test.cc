@@ -14,7 +14,8 @@ using analysis::Branch;
 using analysis::ContinuationOptions;
 using analysis::ContinuationSetup;
 
-std::vector<double> Seed(const std::string& id, const models::ParamMap& params, const models::ParamMap& entries) {
+std::vector<double> Seed(const std::string& id, const models::ParamMap& params,
+                         const models::ParamMap& entries) {
   const auto model = models::MakeModel(id, params);
   std::vector<double> x(model->nx(), 0.0);
   for (const auto& [name, value] : entries) x[model->IndexOf(name)] = value;
@@ -45,7 +46,8 @@ TEST(Continuation, ElasticRotorCase1HopfAtOneOverSqrtTwo) {
     ContinuationOptions options;
     options.start = 0.3;
     options.end = 0.9;
-    const Branch b = analysis::Continue(setup, Seed("elastic_rotor", {{"eps", 0.3}}, {{"u", std::sqrt(2.0 * E)}}), options);
+    const Branch b = analysis::Continue(
+        setup, Seed("elastic_rotor", {{"eps", 0.3}}, {{"u", std::sqrt(2.0 * E)}}), options);
     ASSERT_TRUE(b.completed) << b.message;
     const auto hopf = Events(b, "hopf");
     ASSERT_EQ(hopf.size(), 1u) << "E " << E;
@@ -53,7 +55,8 @@ TEST(Continuation, ElasticRotorCase1HopfAtOneOverSqrtTwo) {
     EXPECT_LE(hopf[0].bracket, 1e-6);
     EXPECT_GT(hopf[0].frequency, 0.0);
     // the line itself: u = sqrt(2 E / m) all along
-    for (const auto& point : b.points) EXPECT_NEAR(point.eq.x[4], std::sqrt(2.0 * E), 1e-8 * std::sqrt(E));
+    for (const auto& point : b.points)
+      EXPECT_NEAR(point.eq.x[4], std::sqrt(2.0 * E), 1e-8 * std::sqrt(E));
     // stable before, unstable after
     EXPECT_EQ(b.points.front().eq.spectrum.stability, "stable");
     EXPECT_EQ(b.points.back().eq.spectrum.stability, "unstable");
@@ -95,7 +98,8 @@ TEST(Continuation, ElasticRotorCircleFoldInTheEnergy) {
   const double X1 = (K + std::sqrt(K * K - 4.0 * alpha * beta)) / (2.0 * beta);
   const double w1 = std::sqrt(X1), u1 = c / (m * b * w1) + kappa * w1 / m;
   const Branch br = analysis::Continue(
-      setup, Seed("elastic_rotor", setup.params, {{"delta", d}, {"u", u1}, {"omega1", w1}}), options);
+      setup, Seed("elastic_rotor", setup.params, {{"delta", d}, {"u", u1}, {"omega1", w1}}),
+      options);
   ASSERT_FALSE(br.points.empty()) << br.message;
   const auto folds = Events(br, "fold");
   ASSERT_EQ(folds.size(), 1u) << br.message;
@@ -119,7 +123,8 @@ TEST(Continuation, ViscousCircleInTheTorqueNatural) {
   options.step = 0.1;
   options.max_step = 0.1;
   options.arclength = false;
-  const Branch b = analysis::Continue(setup, Seed("viscous", {}, {{"u", 1.0}, {"omega", 0.6}}), options);
+  const Branch b =
+      analysis::Continue(setup, Seed("viscous", {}, {{"u", 1.0}, {"omega", 0.6}}), options);
   ASSERT_TRUE(b.completed) << b.message;
   EXPECT_GE(b.points.size(), 26u);
   for (const auto& point : b.points) {
@@ -147,7 +152,9 @@ TEST(Continuation, ElasticRotorCase7AgreesWithTheDirectComputation) {
   options.end = 0.95;
   const double d = std::sqrt(3.5), V = -7.0 * 3.5 + 3.5 * 3.5;
   const Branch b = analysis::Continue(
-      setup, Seed("elastic_rotor", {{"eps", 0.1}}, {{"delta", d}, {"u", std::sqrt(2.0 * (1.0 - V))}}), options);
+      setup,
+      Seed("elastic_rotor", {{"eps", 0.1}}, {{"delta", d}, {"u", std::sqrt(2.0 * (1.0 - V))}}),
+      options);
   ASSERT_TRUE(b.completed) << b.message;
   const auto branch = Events(b, "branch_point");
   const auto hopf = Events(b, "hopf");
@@ -171,7 +178,8 @@ TEST(Continuation, RejectsBadSetups) {
   setup.model_id = "chaplygin";
   setup.parameter = "tau";
   options.end = 1.0;
-  EXPECT_THROW(analysis::Continue(setup, Seed("chaplygin", {}, {}), options), models::ParameterError);
+  EXPECT_THROW(analysis::Continue(setup, Seed("chaplygin", {}, {}), options),
+               models::ParameterError);
 }
 
 }  // namespace

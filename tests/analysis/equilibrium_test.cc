@@ -48,7 +48,8 @@ TEST(Equilibria, ChaplyginLineFamilyOnAnEnergyLevel) {
   EXPECT_EQ(forward.motion.kind, "line");
   EXPECT_NEAR(forward.motion.speed, 2.0, kTol);
 
-  const auto backward = SolveEquilibrium(*model, State(*model, {{"u", -1.5}, {"omega", 0.2}}), level);
+  const auto backward =
+      SolveEquilibrium(*model, State(*model, {{"u", -1.5}, {"omega", 0.2}}), level);
   ASSERT_TRUE(backward.converged) << backward.message;
   EXPECT_NEAR(backward.x[model->IndexOf("u")], -2.0, kTol);
   EXPECT_NEAR(backward.spectrum.eigenvalues[0].real(), 1.0, kTol);
@@ -122,15 +123,16 @@ TEST(Equilibria, ElasticRotorCircleOfSection63) {
   const auto model = models::MakeModel("elastic_rotor", {{"eps", eps}, {"k1", -7.0}, {"k2", 1.0}});
   EquilibriumProblem level;
   level.energy = 100.0;
-  const auto eq = SolveEquilibrium(
-      *model, State(*model, {{"delta", 2.5}, {"u", 3.0}, {"omega1", 6.0}}), level);
+  const auto eq =
+      SolveEquilibrium(*model, State(*model, {{"delta", 2.5}, {"u", 3.0}, {"omega1", 6.0}}), level);
   ASSERT_TRUE(eq.converged) << eq.message;
   const double d = eq.x[model->IndexOf("delta")];
   EXPECT_NEAR(std::cos(d), -eps / ((1.0 - eps) * (1.0 - eps)), kTol);
   EXPECT_NEAR(eq.x[model->IndexOf("omega2")], 0.0, kTol);
   const double u = eq.x[model->IndexOf("u")], w = eq.x[model->IndexOf("omega1")];
   const double ma = (1.0 - eps) * (1.0 - eps), b = eps;  // m_r a, b
-  const double residual_68 = -ma * u * w * std::cos(d) - ma * b * w * w * std::sin(d) + 14.0 * d - 4.0 * d * d * d;
+  const double residual_68 =
+      -ma * u * w * std::cos(d) - ma * b * w * w * std::sin(d) + 14.0 * d - 4.0 * d * d * d;
   EXPECT_NEAR(residual_68, 0.0, 1e-8);  // (6.8), its terms O(100)
   EXPECT_NEAR(eq.energy, 100.0, 1e-9 * 100.0);
   EXPECT_EQ(eq.motion.kind, "circle");
@@ -164,7 +166,8 @@ TEST(Equilibria, DistinctSolutionsFromManySeeds) {
   EquilibriumProblem level;
   level.energy = 0.5;
   std::vector<std::vector<double>> seeds;
-  for (double u : {-2.0, -1.0, -0.5, 0.5, 1.0, 2.0}) seeds.push_back(State(*model, {{"u", u}, {"omega", 0.1}}));
+  for (double u : {-2.0, -1.0, -0.5, 0.5, 1.0, 2.0})
+    seeds.push_back(State(*model, {{"u", u}, {"omega", 0.1}}));
   const auto set = analysis::FindEquilibria(*model, seeds, level);
   ASSERT_EQ(set.equilibria.size(), 2u);
   EXPECT_EQ(set.failed, 0);

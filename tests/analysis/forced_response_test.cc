@@ -109,7 +109,8 @@ TEST(ForcedResponse, MeterOnSamplesMatchesTheMeasurement) {
     // W+ integrates max(P, 0), which has a kink at every sign change of P: there CVODE's error
     // estimate loses its order, and two runs with different step sequences differ by ~1e-6.
     EXPECT_NEAR(meter.PositiveInputEnergy(), r.positive_input_energy,
-                std::max(tol, 1e-5) * r.positive_input_energy) << samples;
+                std::max(tol, 1e-5) * r.positive_input_energy)
+        << samples;
   }
   // The forced one-link sleigh's rotor takes energy back for part of each period: the positive
   // work exceeds the net work (by 21 % here: 19.17 vs 15.90 per period).
@@ -126,7 +127,7 @@ TEST(Sweep, GridOrderColumnsAndDeterminism) {
   analysis::Validate(spec);
   EXPECT_EQ(analysis::PointCount(spec), 6u);
   EXPECT_EQ(analysis::PointValues(spec, 4), (std::vector<double>{2.0, 1.0}));  // last axis fastest
-  const std::vector<std::string> columns{"index", "A",    "Omega",  "ok",        "v_net", "E_in",
+  const std::vector<std::string> columns{"index", "A",     "Omega",  "ok",        "v_net", "E_in",
                                          "mu",    "E_pos", "mu_pos", "turn_rate", "mean_u"};
   EXPECT_EQ(analysis::SweepColumns(spec), columns);
   const auto row = analysis::EvaluatePoint(spec, 4);
@@ -134,12 +135,14 @@ TEST(Sweep, GridOrderColumnsAndDeterminism) {
   EXPECT_EQ(row[0], 4.0);
   EXPECT_EQ(row[3], 1.0);
   EXPECT_GT(row[5], 0.0);
-  EXPECT_EQ(analysis::EvaluatePoint(spec, 4), row);  // bit-identical: a point depends on nothing else
+  EXPECT_EQ(analysis::EvaluatePoint(spec, 4),
+            row);  // bit-identical: a point depends on nothing else
 
   spec.axes.push_back({"init.omega2", {0.0}});
   EXPECT_THROW(analysis::Validate(spec), models::ParameterError);
   spec.axes.back() = {"param.c", {-1.0}};
-  EXPECT_THROW(analysis::Validate(spec), models::ParameterError);  // the first point cannot be built
+  EXPECT_THROW(analysis::Validate(spec),
+               models::ParameterError);  // the first point cannot be built
   spec.axes.back() = {"frobnicate", {1.0}};
   EXPECT_THROW(analysis::Validate(spec), models::ParameterError);
 }

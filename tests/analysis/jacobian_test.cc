@@ -24,7 +24,8 @@ TEST_P(StateJacobian, EqualsCentralDifferences) {
   const std::vector<double> base = model->DefaultInitialState();
   std::vector<double> x(n), J(n * n), J_tau(n), a(n), b(n), grad(n);
   for (int trial = 0; trial < 40; ++trial) {
-    for (int i = 0; i < n; ++i) x[i] = i < model->nq() ? base[i] + 0.3 * offset(rng) : velocity(rng);
+    for (int i = 0; i < n; ++i)
+      x[i] = i < model->nq() ? base[i] + 0.3 * offset(rng) : velocity(rng);
     const double tau = model->actuated() ? torque(rng) : 0.0;
     ASSERT_TRUE(model->StateJacobian(x.data(), tau, J.data(), J_tau.data())) << trial;
     // Central differences with h = 1e-6: truncation h^2 |f'''| ~ 1e-12 and round-off
@@ -36,15 +37,18 @@ TEST_P(StateJacobian, EqualsCentralDifferences) {
     for (int j = 0; j <= n; ++j) {
       std::vector<double> xp = x, xm = x;
       double tp = tau, tm = tau;
-      if (j < n) xp[j] += h, xm[j] -= h;
-      else tp += h, tm -= h;
+      if (j < n)
+        xp[j] += h, xm[j] -= h;
+      else
+        tp += h, tm -= h;
       ASSERT_TRUE(model->Derivatives(xp.data(), tp, a.data(), nullptr));
       ASSERT_TRUE(model->Derivatives(xm.data(), tm, b.data(), nullptr));
       for (int i = 0; i < n; ++i) {
         const double fd = (a[i] - b[i]) / (2.0 * h);
         const double ad = j < n ? J[i + n * j] : J_tau[i];
-        EXPECT_NEAR(ad, fd, 1e-6 * scale) << GetParam() << " d" << model->StateNames()[i] << "/d"
-                                         << (j < n ? model->StateNames()[j] : "tau") << " trial " << trial;
+        EXPECT_NEAR(ad, fd, 1e-6 * scale)
+            << GetParam() << " d" << model->StateNames()[i] << "/d"
+            << (j < n ? model->StateNames()[j] : "tau") << " trial " << trial;
       }
     }
     // The energy gradient against differences of Energy (same step and bound).

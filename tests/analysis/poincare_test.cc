@@ -18,8 +18,8 @@ TEST(Poincare, BalancedRotorIsAFixedPointWithThePeriodAsReturnTime) {
   const auto model = models::MakeModel(
       "passive_rotor", {{"m_c", 0.9}, {"I_c", 0.1}, {"m_r", 0.1}, {"I_r", 2e-3}, {"a", 0.0}});
   const double u0 = 0.3, omega0 = 1.7, period = 2.0 * M_PI / omega0;
-  const auto x0 = models::InitialState(*model, {{"u", u0}, {"Omega", 0.0}, {"omega", omega0},
-                                                {"delta", 0.5}});
+  const auto x0 =
+      models::InitialState(*model, {{"u", u0}, {"Omega", 0.0}, {"omega", omega0}, {"delta", 0.5}});
   analysis::Section section;
   section.coordinate = model->IndexOf("delta");
   section.value = 0.0;

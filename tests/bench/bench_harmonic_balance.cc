@@ -29,34 +29,48 @@ Timing Measure(int n, Solve solve) {
   return {bench::Median(times), bench::Median(iterations)};
 }
 
-nlohmann::json Json(const Timing& t) { return {{"median_us", t.median_us}, {"newton_iterations", t.iterations}}; }
+nlohmann::json Json(const Timing& t) {
+  return {{"median_us", t.median_us}, {"newton_iterations", t.iterations}};
+}
 
 }  // namespace
 }  // namespace sleigh
 
 int main() {
   using namespace sleigh;
-  const models::ViscousParams fig31{};              // Fig. 3.1
+  const models::ViscousParams fig31{};                    // Fig. 3.1
   const models::ViscousParams fig42{1.0, 1.0, 1.0, 1.0};  // Fig. 4.2
   const int n = 300;
   // Inputs vary by +-1 % around the nominal point from solve to solve.
   auto wiggle = [](int i) { return 1.0 + 0.01 * ((i % 7) - 3) / 3.0; };
 
   const auto fwd0 = control::SolveForward(fig31, 2.0, 1.0);
-  const Timing fwd_cold = Measure(n, [&](int i) { return control::SolveForward(fig31, 2.0 * wiggle(i), 1.0).report.iterations; });
-  const Timing fwd_warm = Measure(n, [&](int i) { return control::SolveForward(fig31, 2.0 * wiggle(i), 1.0, &fwd0.cycle).report.iterations; });
+  const Timing fwd_cold = Measure(n, [&](int i) {
+    return control::SolveForward(fig31, 2.0 * wiggle(i), 1.0).report.iterations;
+  });
+  const Timing fwd_warm = Measure(n, [&](int i) {
+    return control::SolveForward(fig31, 2.0 * wiggle(i), 1.0, &fwd0.cycle).report.iterations;
+  });
 
   const auto spd0 = control::SolveSpeed(fig31, 0.2, 1.0);
-  const Timing spd_cold = Measure(n, [&](int i) { return control::SolveSpeed(fig31, 0.2 * wiggle(i), 1.0).report.iterations; });
-  const Timing spd_warm = Measure(n, [&](int i) { return control::SolveSpeed(fig31, 0.2 * wiggle(i), 1.0, &spd0).report.iterations; });
+  const Timing spd_cold = Measure(
+      n, [&](int i) { return control::SolveSpeed(fig31, 0.2 * wiggle(i), 1.0).report.iterations; });
+  const Timing spd_warm = Measure(n, [&](int i) {
+    return control::SolveSpeed(fig31, 0.2 * wiggle(i), 1.0, &spd0).report.iterations;
+  });
 
   const auto phase = control::HeadingPhase::MeanOffset(-0.075);
-  const auto ch40 = control::SolveTracking(fig42, 0.2, 1.0, -1.0, 0.02, control::SineExpansion::kCubic, phase);
+  const auto ch40 =
+      control::SolveTracking(fig42, 0.2, 1.0, -1.0, 0.02, control::SineExpansion::kCubic, phase);
   const Timing ch4_cold = Measure(n / 3, [&](int i) {
-    return control::SolveTracking(fig42, 0.2 * wiggle(i), 1.0, -1.0, 0.02, control::SineExpansion::kCubic, phase).report.iterations;
+    return control::SolveTracking(fig42, 0.2 * wiggle(i), 1.0, -1.0, 0.02,
+                                  control::SineExpansion::kCubic, phase)
+        .report.iterations;
   });
   const Timing ch4_warm = Measure(n, [&](int i) {
-    return control::SolveTracking(fig42, 0.2 * wiggle(i), 1.0, -1.0, 0.02, control::SineExpansion::kCubic, phase, &ch40).report.iterations;
+    return control::SolveTracking(fig42, 0.2 * wiggle(i), 1.0, -1.0, 0.02,
+                                  control::SineExpansion::kCubic, phase, &ch40)
+        .report.iterations;
   });
 
   const nlohmann::json out{

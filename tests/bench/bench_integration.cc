@@ -27,16 +27,17 @@ namespace {
 
 constexpr double kHorizon = 200.0;  // [s] simulated per run
 constexpr double kTick = 0.01;      // [s] output/stop-time interval
-constexpr int kRepeats = 7;  // rounds; each runs the compared variants back to back
+constexpr int kRepeats = 7;         // rounds; each runs the compared variants back to back
 
 // The input each model is benchmarked under (the dissertation's figure inputs).
 control::PeriodicTorque InputFor(const std::string& id) {
   control::PeriodicTorque t;
-  if (id == "viscous") t.A = 2.0, t.Omega = 1.0;                       // Fig. 3.1
+  if (id == "viscous") t.A = 2.0, t.Omega = 1.0;  // Fig. 3.1
   if (id == "elastic_rotor") t.A = 0.5, t.Omega = 1.0;
-  if (id == "two_link" || id == "one_link") t.A = 15.0, t.Omega = 20.0, t.wave = control::Wave::kCos;  // Fig. 7.2a
+  if (id == "two_link" || id == "one_link")
+    t.A = 15.0, t.Omega = 20.0, t.wave = control::Wave::kCos;                     // Fig. 7.2a
   if (id == "compliant") t.A = 1.5, t.Omega = 1.5, t.wave = control::Wave::kCos;  // Fig. 8.4
-  if (id == "kresling") t.A = 100.0, t.Omega = 1.0;                   // Fig. 8.11
+  if (id == "kresling") t.A = 100.0, t.Omega = 1.0;                               // Fig. 8.11
   return t;
 }
 
@@ -158,7 +159,8 @@ int main() {
     // and the spread of the per-round ratio says how much to trust the figure.
     const auto engine = models::MakeModel(info.id, {}, models::EvalPath::kEngine);
     std::unique_ptr<models::Model> closed_model;
-    if (info.has_closed_form) closed_model = models::MakeModel(info.id, {}, models::EvalPath::kClosedForm);
+    if (info.has_closed_form)
+      closed_model = models::MakeModel(info.id, {}, models::EvalPath::kClosedForm);
     const auto bare = bare_loops.find(info.id);
     std::vector<double> t_closed, t_bare, t_engine, r_bare, r_engine;
     for (int round = 0; round < kRepeats; ++round) {

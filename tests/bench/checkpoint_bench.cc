@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <optional>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,7 +29,8 @@ class NullTransport : public server::Transport {
   void PublishState(const server::StateView&) override {}
   void PublishInstance(const protocol::InstanceInfo&) override {}
   void RemoveInstance(const std::string&) override {}
-  void PublishControllerStatus(const std::string&, double, const control::ControllerStatus&) override {}
+  void PublishControllerStatus(const std::string&, double,
+                               const control::ControllerStatus&) override {}
   void PublishClock(const protocol::Clock&) override {}
   void PublishEvent(const protocol::Event&) override {}
   void Publish(const protocol::Record&) override {}

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -60,7 +60,8 @@ double Slope(const std::vector<double>& x, const std::vector<double>& y) {
 
 namespace {
 
-std::vector<std::string> DdsPerfArgv(int domain, double seconds, const std::vector<std::string>& rest) {
+std::vector<std::string> DdsPerfArgv(int domain, double seconds,
+                                     const std::vector<std::string>& rest) {
   std::vector<std::string> argv{"/usr/bin/ddsperf", "-i", std::to_string(domain), "-D",
                                 std::to_string(static_cast<int>(std::ceil(seconds)))};
   argv.insert(argv.end(), rest.begin(), rest.end());
@@ -69,8 +70,8 @@ std::vector<std::string> DdsPerfArgv(int domain, double seconds, const std::vect
 
 }  // namespace
 
-json DdsPerfThroughput(int domain, const std::vector<std::string>& common, const std::vector<std::string>& pub_args,
-                       double seconds) {
+json DdsPerfThroughput(int domain, const std::vector<std::string>& common,
+                       const std::vector<std::string>& pub_args, double seconds) {
   std::vector<std::string> sub_args = common;
   sub_args.push_back("sub");
   // The sub outlives the pub by 2 s so that it prints the pub's last full second.
@@ -82,12 +83,15 @@ json DdsPerfThroughput(int domain, const std::vector<std::string>& common, const
   const auto limit = std::chrono::seconds(static_cast<int>(seconds) + 10);
   pub.Wait(limit);
   sub.Wait(limit);
-  // "[pid] 3.000  size 120 total 1503000 lost 0 delta 500000 lost 0 rate 500.00 kS/s 480.00 Mb/s ..."
-  const std::regex line(R"(size (\d+) total \d+ lost \d+ delta (\d+) lost (\d+) rate ([0-9.]+) kS/s)");
+  // "[pid] 3.000  size 120 total 1503000 lost 0 delta 500000 lost 0 rate 500.00 kS/s 480.00 Mb/s
+  // ..."
+  const std::regex line(
+      R"(size (\d+) total \d+ lost \d+ delta (\d+) lost (\d+) rate ([0-9.]+) kS/s)");
   std::vector<double> rates;
   uint64_t lost = 0, delivered = 0, size = 0;
   const std::string text = sub.out();
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), line); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), line); it != std::sregex_iterator();
+       ++it) {
     size = std::stoull((*it)[1]);
     delivered += std::stoull((*it)[2]);
     lost += std::stoull((*it)[3]);
@@ -106,23 +110,29 @@ json DdsPerfThroughput(int domain, const std::vector<std::string>& common, const
   } else {
     r["samples_per_s"] = nullptr;
   }
-  r["lost_fraction"] = delivered + lost > 0 ? static_cast<double>(lost) / static_cast<double>(delivered + lost) : 0.0;
+  r["lost_fraction"] = delivered + lost > 0
+                           ? static_cast<double>(lost) / static_cast<double>(delivered + lost)
+                           : 0.0;
   return r;
 }
 
 json DdsPerfPing(int domain, double seconds, int rate_hz, int size) {
   Process pong(DdsPerfArgv(domain, seconds + 3, {"pong"}));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  Process ping(DdsPerfArgv(domain, seconds, {"ping", std::to_string(rate_hz) + "Hz", "size", std::to_string(size)}));
+  Process ping(DdsPerfArgv(domain, seconds,
+                           {"ping", std::to_string(rate_hz) + "Hz", "size", std::to_string(size)}));
   ping.Wait(std::chrono::seconds(static_cast<int>(seconds) + 10));
   pong.Signal(SIGTERM);
-  // "[pid] 2.000  host:pid size 12 mean 142.8us min 58.4us 50% 150.1us 90% 184.5us 99% 221.0us max 221.0us cnt 100"
-  const std::regex line(R"(size \d+ mean [0-9.]+us min [0-9.]+us 50% ([0-9.]+)us 90% [0-9.]+us 99% ([0-9.]+)us max ([0-9.]+)us cnt (\d+))");
+  // "[pid] 2.000  host:pid size 12 mean 142.8us min 58.4us 50% 150.1us 90% 184.5us 99% 221.0us max
+  // 221.0us cnt 100"
+  const std::regex line(
+      R"(size \d+ mean [0-9.]+us min [0-9.]+us 50% ([0-9.]+)us 90% [0-9.]+us 99% ([0-9.]+)us max ([0-9.]+)us cnt (\d+))");
   std::vector<double> p50, p99;
   double max_ms = 0.0;
   uint64_t count = 0;
   const std::string text = ping.out();
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), line); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), line); it != std::sregex_iterator();
+       ++it) {
     // One way [us] -> round trip [ms].
     p50.push_back(2e-3 * std::stod((*it)[1]));
     p99.push_back(2e-3 * std::stod((*it)[2]));
@@ -137,7 +147,9 @@ json DdsPerfPing(int domain, double seconds, int rate_hz, int size) {
   r["rtt_p50_ms"] = Percentile(p50, 0.5);
   r["rtt_p99_ms"] = Percentile(p99, 0.5);
   r["rtt_max_ms"] = max_ms;
-  r["note"] = "medians over ddsperf's 1 s intervals of its per-interval p50 / p99, doubled (ddsperf prints one way)";
+  r["note"] =
+      "medians over ddsperf's 1 s intervals of its per-interval p50 / p99, doubled (ddsperf prints "
+      "one way)";
   return r;
 }
 

@@ -14,7 +14,8 @@
 // With --sweep 1 (default) it also measures ddsperf's reliable throughput with 64-byte samples
 // and batches of 10..1000 of them, for the batched fleet-state topic decision (README).
 //
-//   sleigh-fleet-bench --domain D [--sleighd PATH] [--start 50] [--max 6400] [--window 10] [--warmup 3] [--bisect 3]
+//   sleigh-fleet-bench --domain D [--sleighd PATH] [--start 50] [--max 6400] [--window 10]
+//   [--warmup 3] [--bisect 3]
 //                      [--sweep 0|1]
 #include <sys/sysinfo.h>
 
@@ -63,11 +64,15 @@ constexpr int kStateBytes = 120;
 json RunFleet(int n, const Options& o) {
   json fleet = json::array();
   for (int i = 0; i < n; ++i)
-    fleet.push_back({{"id", "v" + std::to_string(i)}, {"model", "viscous"}, {"goal", "periodic:A=2,Omega=1"}});
-  TempFile config(json{{"name", "bench"}, {"rate_hz", 100}, {"capacity", n}, {"fleet", fleet}}.dump());
-  std::vector<std::string> argv_server{o.sleighd, "--config", config.path(), "--domain", std::to_string(o.domain),
-                                       "--log-level", "warn"};
-  if (!o.security.empty()) argv_server.insert(argv_server.end(), {"--security", o.security + "/identities/srv"});
+    fleet.push_back(
+        {{"id", "v" + std::to_string(i)}, {"model", "viscous"}, {"goal", "periodic:A=2,Omega=1"}});
+  TempFile config(
+      json{{"name", "bench"}, {"rate_hz", 100}, {"capacity", n}, {"fleet", fleet}}.dump());
+  std::vector<std::string> argv_server{
+      o.sleighd,     "--config", config.path(), "--domain", std::to_string(o.domain),
+      "--log-level", "warn"};
+  if (!o.security.empty())
+    argv_server.insert(argv_server.end(), {"--security", o.security + "/identities/srv"});
   Process server(argv_server);
 
   sleigh::client::ClientOptions co;
@@ -82,7 +87,8 @@ json RunFleet(int n, const Options& o) {
   auto drain_clock = [&] {
     while (auto c = clocks->Next(0ms)) clock = c;
   };
-  const auto warm_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.warmup));
+  const auto warm_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(o.warmup));
   while (Clock::now() < warm_end) {
     states->Next(5ms);
     drain_clock();
@@ -93,10 +99,13 @@ json RunFleet(int n, const Options& o) {
   std::vector<uint32_t> per_tick(static_cast<size_t>(o.window * 100 * 1.5) + 1000, 0);
   uint64_t outside = 0;
   auto count = [&](const sleigh::client::State& s) {
-    if (s.seq > c0.tick && s.seq - c0.tick < per_tick.size()) ++per_tick[s.seq - c0.tick];
-    else ++outside;
+    if (s.seq > c0.tick && s.seq - c0.tick < per_tick.size())
+      ++per_tick[s.seq - c0.tick];
+    else
+      ++outside;
   };
-  const auto window_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.window));
+  const auto window_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(o.window));
   while (Clock::now() < window_end) {
     if (auto s = states->Next(5ms)) count(*s);
     drain_clock();
@@ -117,8 +126,11 @@ json RunFleet(int n, const Options& o) {
   r["window_s"] = wall;
   r["ticks"] = executed;
   r["missed_ticks"] = missed;
-  r["missed_fraction"] = executed + missed > 0 ? static_cast<double>(missed) / static_cast<double>(executed + missed) : 1.0;
-  r["received_fraction"] = executed > 0 ? static_cast<double>(received) / (static_cast<double>(n) * executed) : 0.0;
+  r["missed_fraction"] = executed + missed > 0
+                             ? static_cast<double>(missed) / static_cast<double>(executed + missed)
+                             : 1.0;
+  r["received_fraction"] =
+      executed > 0 ? static_cast<double>(received) / (static_cast<double>(n) * executed) : 0.0;
   r["states_per_s"] = wall > 0 ? static_cast<double>(received) / wall : 0.0;
   if (info) {
     r["lateness_p50_ms"] = info->lateness_p50 * 1e3;
@@ -129,8 +141,9 @@ json RunFleet(int n, const Options& o) {
   r["loadavg_1min_after"] = sleigh::bench::LoadAverage1();
   r["ok"] = r["missed_fraction"].get<double>() < 0.01;
   std::fprintf(stderr, "fleet N=%d: missed %.3f %%, received %.3f %%, p99 %.2f ms, load %.2f\n", n,
-               100.0 * r["missed_fraction"].get<double>(), 100.0 * r["received_fraction"].get<double>(),
-               r.value("lateness_p99_ms", 0.0), r.value("server_load", 0.0));
+               100.0 * r["missed_fraction"].get<double>(),
+               100.0 * r["received_fraction"].get<double>(), r.value("lateness_p99_ms", 0.0),
+               r.value("server_load", 0.0));
   return r;
 }
 
@@ -140,15 +153,24 @@ int main(int argc, char** argv) {
   Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--domain") o.domain = std::stoi(v);
-    else if (a == "--sleighd") o.sleighd = v;
-    else if (a == "--security") o.security = v;
-    else if (a == "--start") o.start = std::stoi(v);
-    else if (a == "--max") o.max = std::stoi(v);
-    else if (a == "--window") o.window = std::stod(v);
-    else if (a == "--warmup") o.warmup = std::stod(v);
-    else if (a == "--bisect") o.bisect = std::stoi(v);
-    else if (a == "--sweep") o.sweep = v != "0";
+    if (a == "--domain")
+      o.domain = std::stoi(v);
+    else if (a == "--sleighd")
+      o.sleighd = v;
+    else if (a == "--security")
+      o.security = v;
+    else if (a == "--start")
+      o.start = std::stoi(v);
+    else if (a == "--max")
+      o.max = std::stoi(v);
+    else if (a == "--window")
+      o.window = std::stod(v);
+    else if (a == "--warmup")
+      o.warmup = std::stod(v);
+    else if (a == "--bisect")
+      o.bisect = std::stoi(v);
+    else if (a == "--sweep")
+      o.sweep = v != "0";
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -160,7 +182,8 @@ int main(int argc, char** argv) {
     int good = 0, bad = 0;
     for (int n = o.start; n <= o.max; n *= 2) {
       runs.push_back(RunFleet(n, o));
-      if (runs.back()["ok"]) good = n;
+      if (runs.back()["ok"])
+        good = n;
       else {
         bad = n;
         break;
@@ -170,8 +193,10 @@ int main(int argc, char** argv) {
       const int mid = (good + bad) / 2 / 10 * 10;
       if (mid <= good) break;
       runs.push_back(RunFleet(mid, o));
-      if (runs.back()["ok"]) good = mid;
-      else bad = mid;
+      if (runs.back()["ok"])
+        good = mid;
+      else
+        bad = mid;
     }
     json best;
     for (const auto& r : runs)
@@ -194,13 +219,16 @@ int main(int argc, char** argv) {
       // The same traffic pattern through ddsperf: bursts of `good` samples at 100 Hz.
       json same = sleigh::bench::DdsPerfThroughput(
           o.domain, {"-u", "-n", std::to_string(good)},
-          {"pub", "100Hz", "burst", std::to_string(good), "size", std::to_string(kStateBytes)}, 8.0);
+          {"pub", "100Hz", "burst", std::to_string(good), "size", std::to_string(kStateBytes)},
+          8.0);
       // The ceiling: reliable (no loss, flow-controlled), as fast as possible, same size.
-      json ceiling = sleigh::bench::DdsPerfThroughput(o.domain, {}, {"pub", "size", std::to_string(kStateBytes)}, 8.0);
+      json ceiling = sleigh::bench::DdsPerfThroughput(
+          o.domain, {}, {"pub", "size", std::to_string(kStateBytes)}, 8.0);
       out["ddsperf_same_pattern"] = same;
       out["ddsperf_as_fast_as_possible"] = ceiling;
       if (same["samples_per_s"].is_number())
-        out["ratio_fleet_to_ddsperf_same_pattern"] = fleet_rate / same["samples_per_s"].get<double>();
+        out["ratio_fleet_to_ddsperf_same_pattern"] =
+            fleet_rate / same["samples_per_s"].get<double>();
       if (ceiling["samples_per_s"].is_number())
         out["ratio_fleet_to_ddsperf_ceiling"] = fleet_rate / ceiling["samples_per_s"].get<double>();
     }
@@ -211,7 +239,8 @@ int main(int argc, char** argv) {
       json sweep = json::array();
       for (int states_per_sample : {1, 10, 100, 1000}) {
         const int bytes = 64 * states_per_sample;
-        json r = sleigh::bench::DdsPerfThroughput(o.domain, {}, {"pub", "size", std::to_string(bytes)}, 8.0);
+        json r = sleigh::bench::DdsPerfThroughput(o.domain, {},
+                                                  {"pub", "size", std::to_string(bytes)}, 8.0);
         r["states_per_sample"] = states_per_sample;
         if (r["samples_per_s"].is_number())
           r["states_per_s"] = r["samples_per_s"].get<double>() * states_per_sample;

@@ -19,16 +19,17 @@
 // world waiting for it) slots in as another Mode with its own Measure* function; the
 // command/answer matching by tau and the JSON layout stay the same.
 //
-//   sleigh-latency-bench --domain D [--sleighd PATH] [--commands 2000] [--background 0] [--warmup 2] [--seed 1]
+//   sleigh-latency-bench --domain D [--sleighd PATH] [--commands 2000] [--background 0] [--warmup
+//   2] [--seed 1]
 #include <sys/sysinfo.h>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <map>
 #include <optional>
-#include <cstdio>
 #include <random>
 #include <string>
 #include <thread>
@@ -56,14 +57,14 @@ struct Options {
   // sleighd and PROJ/identities/bench (admin) for this process (security/sleigh-security.sh).
   std::string security;
   int commands = 2000;  // the p99 is the 20th worst: fewer makes it one noisy sample
-  int background = 0;    // viscous instances stepped beside the measured one (server load)
-  double warmup = 2.0;   // [s]
+  int background = 0;   // viscous instances stepped beside the measured one (server load)
+  double warmup = 2.0;  // [s]
   unsigned seed = 1;
   Mode mode = Mode::kRealtime;
 };
 
 constexpr double kRateHz = 100.0;
-constexpr double kTauBase = 0.25;   // [N m], far below the default torque limit (100 N m)
+constexpr double kTauBase = 0.25;          // [N m], far below the default torque limit (100 N m)
 constexpr double kTauStep = 1.0 / 1024.0;  // [N m], a power of two: every tau_k is exact
 const char* const kId = "lat";
 // [ms] allowance for the fastest way in and out when counting commands that missed a tick:
@@ -107,17 +108,21 @@ struct Answer {
 // plus the fastest round trip (the answering tick is the next one that ran after the command
 // was in). A wait of more than a period plus kInSlackMs means the command missed a tick on its
 // way in (DDS receive in sleighd, the listener, the wake of the loop).
-json Decompose(const std::vector<Arrival>& arrivals, const std::vector<Answer>& answers, const MissedByTick& missed_by_tick) {
+json Decompose(const std::vector<Arrival>& arrivals, const std::vector<Answer>& answers,
+               const MissedByTick& missed_by_tick) {
   json d;
   const double period_ms = 1e3 / kRateHz;
   // Grid index of each state the split can place: seq + missed ticks up to it.
   std::vector<std::pair<const Arrival*, double>> placed;
   for (const Arrival& a : arrivals)
-    if (auto m = MissedAt(missed_by_tick, a.seq)) placed.emplace_back(&a, static_cast<double>(a.seq + *m));
+    if (auto m = MissedAt(missed_by_tick, a.seq))
+      placed.emplace_back(&a, static_cast<double>(a.seq + *m));
   if (placed.empty() || answers.empty()) return d;
   const Clock::time_point epoch = placed.front().first->at;
   const double first = placed.front().second;
-  auto grid_ms = [&](double index, Clock::time_point at) { return Ms(at - epoch) - (index - first) * period_ms; };
+  auto grid_ms = [&](double index, Clock::time_point at) {
+    return Ms(at - epoch) - (index - first) * period_ms;
+  };
   double origin = grid_ms(first, epoch);
   for (const auto& [a, index] : placed) origin = std::min(origin, grid_ms(index, a->at));
   std::vector<double> out_ms;
@@ -162,13 +167,15 @@ json MeasureRealtime(sleigh::client::Client& client, const Options& o) {
     while (auto c = clock->Next(0ms)) missed_by_tick[c->tick] = c->missed_ticks;
   };
   // The stream must be live before the first timed command.
-  const auto warm_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.warmup));
+  const auto warm_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(o.warmup));
   int warm_states = 0;
   while (Clock::now() < warm_end) {
     torque->AssertAlive();
     if (states->Next(10ms)) ++warm_states;
   }
-  if (warm_states == 0) throw std::runtime_error("no state of the measured instance during the warm-up");
+  if (warm_states == 0)
+    throw std::runtime_error("no state of the measured instance during the warm-up");
 
   std::mt19937 rng(o.seed);
   // Gap between a reply and the next command [ms]: uniform over two periods, so the write
@@ -176,12 +183,13 @@ json MeasureRealtime(sleigh::client::Client& client, const Options& o) {
   std::uniform_real_distribution<double> gap_ms(0.0, 2000.0 / kRateHz);
   std::vector<double> latency_ms;
   std::vector<double> ticks_waited;
-  std::vector<Arrival> arrivals;   // every state of the instance seen while timing
-  std::vector<Answer> answers;     // the write and the answering state of each command
+  std::vector<Arrival> arrivals;  // every state of the instance seen while timing
+  std::vector<Answer> answers;    // the write and the answering state of each command
   int lost = 0;
   for (int k = 1; k <= o.commands; ++k) {
     std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(gap_ms(rng)));
-    while (states->Next(0ms)) {}  // states of the previous command, not timed
+    while (states->Next(0ms)) {
+    }  // states of the previous command, not timed
     read_clock();
     const double tau = kTauBase + kTauStep * k;
     const auto t_write = Clock::now();
@@ -230,14 +238,22 @@ int main(int argc, char** argv) {
   Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--domain") o.domain = std::stoi(v);
-    else if (a == "--sleighd") o.sleighd = v;
-    else if (a == "--security") o.security = v;
-    else if (a == "--commands") o.commands = std::stoi(v);
-    else if (a == "--background") o.background = std::stoi(v);
-    else if (a == "--warmup") o.warmup = std::stod(v);
-    else if (a == "--seed") o.seed = static_cast<unsigned>(std::stoul(v));
-    else if (a == "--mode" && v == "realtime") o.mode = Mode::kRealtime;
+    if (a == "--domain")
+      o.domain = std::stoi(v);
+    else if (a == "--sleighd")
+      o.sleighd = v;
+    else if (a == "--security")
+      o.security = v;
+    else if (a == "--commands")
+      o.commands = std::stoi(v);
+    else if (a == "--background")
+      o.background = std::stoi(v);
+    else if (a == "--warmup")
+      o.warmup = std::stod(v);
+    else if (a == "--seed")
+      o.seed = static_cast<unsigned>(std::stoul(v));
+    else if (a == "--mode" && v == "realtime")
+      o.mode = Mode::kRealtime;
     else {
       std::fprintf(stderr, "unknown option %s %s\n", a.c_str(), v.c_str());
       return 2;
@@ -249,13 +265,18 @@ int main(int argc, char** argv) {
     // the fleet benchmark's open-loop input and is published like it.
     json fleet = json::array();
     for (int i = 0; i < o.background; ++i)
-      fleet.push_back({{"id", "v" + std::to_string(i)}, {"model", "viscous"}, {"goal", "periodic:A=2,Omega=1"}});
+      fleet.push_back({{"id", "v" + std::to_string(i)},
+                       {"model", "viscous"},
+                       {"goal", "periodic:A=2,Omega=1"}});
     fleet.push_back({{"id", kId}, {"model", "viscous"}});
-    TempFile config(
-        json{{"name", "latency"}, {"rate_hz", kRateHz}, {"capacity", o.background + 1}, {"fleet", fleet}}.dump());
-    std::vector<std::string> argv_server{o.sleighd, "--config", config.path(), "--domain", std::to_string(o.domain),
-                                         "--log-level", "warn"};
-    if (!o.security.empty()) argv_server.insert(argv_server.end(), {"--security", o.security + "/identities/srv"});
+    TempFile config(json{
+        {"name", "latency"}, {"rate_hz", kRateHz}, {"capacity", o.background + 1}, {"fleet", fleet}}
+                        .dump());
+    std::vector<std::string> argv_server{
+        o.sleighd,     "--config", config.path(), "--domain", std::to_string(o.domain),
+        "--log-level", "warn"};
+    if (!o.security.empty())
+      argv_server.insert(argv_server.end(), {"--security", o.security + "/identities/srv"});
     Process server(argv_server);
     sleigh::client::ClientOptions co;
     co.domain = o.domain;
@@ -291,10 +312,13 @@ int main(int argc, char** argv) {
     out["goal_p99_ms"] = tick_ms + 1.0;
     out["goal_met"] = m["latency_p99_ms"].get<double>() <= tick_ms + 1.0;
     out["loadavg_after"] = sleigh::bench::LoadAverage();
-    std::fprintf(stderr, "latency p50 %.2f ms p99 %.2f ms (floor %.2f / %.2f ms); ddsperf rtt p50 %.3f p99 %.3f ms\n",
+    std::fprintf(stderr,
+                 "latency p50 %.2f ms p99 %.2f ms (floor %.2f / %.2f ms); ddsperf rtt p50 %.3f p99 "
+                 "%.3f ms\n",
                  m["latency_p50_ms"].get<double>(), m["latency_p99_ms"].get<double>(),
-                 out["expected_floor_p50_ms"].get<double>(), out["expected_floor_p99_ms"].get<double>(),
-                 ping["rtt_p50_ms"].get<double>(), ping["rtt_p99_ms"].get<double>());
+                 out["expected_floor_p50_ms"].get<double>(),
+                 out["expected_floor_p99_ms"].get<double>(), ping["rtt_p50_ms"].get<double>(),
+                 ping["rtt_p99_ms"].get<double>());
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -11,7 +11,8 @@
 //    second half, and last - first. Flat means the slope times the run is small against one
 //    instance's share (nothing grows per tick).
 //
-//   sleigh-memory-bench --domain D [--sleighd PATH] [--instances 900] [--duration 60] [--sample 5] [--settle 5]
+//   sleigh-memory-bench --domain D [--sleighd PATH] [--instances 900] [--duration 60] [--sample 5]
+//   [--settle 5]
 #include <sys/sysinfo.h>
 
 #include <nlohmann/json.hpp>
@@ -46,7 +47,9 @@ struct Options {
   double settle = 5.0;     // [s] after the spawns, before the "after" reading
 };
 
-Clock::duration Seconds(double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); }
+Clock::duration Seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
 
 // Each mapping of a process by "start name" (an arena that grows keeps its start, its end moves):
 // its size and resident kB, from /proc/<pid>/smaps.
@@ -89,7 +92,10 @@ json Growth(const Mappings& before, const Mappings& after) {
     const auto it = before.find(key);
     const long was = it == before.end() ? 0 : it->second.rss_kb;
     if (now.rss_kb != was)
-      g.push_back({{"mapping", key}, {"size_kb", now.size_kb}, {"rss_kb", now.rss_kb}, {"growth_kb", now.rss_kb - was}});
+      g.push_back({{"mapping", key},
+                   {"size_kb", now.size_kb},
+                   {"rss_kb", now.rss_kb},
+                   {"growth_kb", now.rss_kb - was}});
   }
   for (const auto& [key, was] : before)
     if (!after.count(key) && was.rss_kb != 0)
@@ -103,12 +109,18 @@ int main(int argc, char** argv) {
   Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--domain") o.domain = std::stoi(v);
-    else if (a == "--sleighd") o.sleighd = v;
-    else if (a == "--instances") o.instances = std::stoi(v);
-    else if (a == "--duration") o.duration = std::stod(v);
-    else if (a == "--sample") o.sample = std::stod(v);
-    else if (a == "--settle") o.settle = std::stod(v);
+    if (a == "--domain")
+      o.domain = std::stoi(v);
+    else if (a == "--sleighd")
+      o.sleighd = v;
+    else if (a == "--instances")
+      o.instances = std::stoi(v);
+    else if (a == "--duration")
+      o.duration = std::stod(v);
+    else if (a == "--sample")
+      o.sample = std::stod(v);
+    else if (a == "--settle")
+      o.settle = std::stod(v);
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -121,8 +133,11 @@ int main(int argc, char** argv) {
     out["sleighd"] = o.sleighd;
     out["instances"] = o.instances;
     out["loadavg_before"] = sleigh::bench::LoadAverage();
-    TempFile config(json{{"name", "memory"}, {"rate_hz", 100}, {"capacity", o.instances}, {"fleet", json::array()}}.dump());
-    Process server({o.sleighd, "--config", config.path(), "--domain", std::to_string(o.domain), "--log-level", "warn"});
+    TempFile config(json{
+        {"name", "memory"}, {"rate_hz", 100}, {"capacity", o.instances}, {"fleet", json::array()}}
+                        .dump());
+    Process server({o.sleighd, "--config", config.path(), "--domain", std::to_string(o.domain),
+                    "--log-level", "warn"});
     sleigh::client::ClientOptions co;
     co.domain = o.domain;
     co.timeout = 30s;
@@ -188,16 +203,18 @@ int main(int argc, char** argv) {
                                     std::vector<double>(kbs.begin() + half, kbs.end()));
     out["rss_hwm_kb"] = sleigh::bench::StatusKb(server.pid(), "VmHWM");
     out["mappings_that_grew"] = Growth(mappings_at_start, ReadMappings(server.pid()));
-    out["states_received_per_s"] = run_s > 0 ? static_cast<double>(received - received0) / run_s : 0.0;
+    out["states_received_per_s"] =
+        run_s > 0 ? static_cast<double>(received - received0) / run_s : 0.0;
     if (info) {
       out["server_ticks"] = info->ticks;
       out["server_missed_ticks"] = info->missed_ticks;
       out["server_lateness_p99_ms"] = info->lateness_p99 * 1e3;
     }
     out["loadavg_after"] = sleigh::bench::LoadAverage();
-    std::fprintf(stderr, "memory N=%d: %.1f kB/instance, slope %.1f kB/min over %.0f s (growth %.0f kB)\n",
-                 o.instances, out["rss_per_instance_kb"].get<double>(), out["rss_slope_kb_per_min"].get<double>(),
-                 run_s, out["rss_growth_kb"].get<double>());
+    std::fprintf(
+        stderr, "memory N=%d: %.1f kB/instance, slope %.1f kB/min over %.0f s (growth %.0f kB)\n",
+        o.instances, out["rss_per_instance_kb"].get<double>(),
+        out["rss_slope_kb_per_min"].get<double>(), run_s, out["rss_growth_kb"].get<double>());
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -13,9 +13,9 @@
 //   recorder_cpu            the recorder's user + system CPU seconds / wall seconds
 // A run is lossless when recorded_fraction is exactly 1. N doubles from --start to --max for
 // each compression until a run loses a state; the answer per compression is the lossless run
-// with the highest recorded rate, beside the fleet's rate in that run. Missed ticks are the server's (they
-// lower the fleet's rate and the recorder's alike) and do not end the sweep: on a loaded machine
-// the server misses ticks long before the recorder loses a state.
+// with the highest recorded rate, beside the fleet's rate in that run. Missed ticks are the
+// server's (they lower the fleet's rate and the recorder's alike) and do not end the sweep: on a
+// loaded machine the server misses ticks long before the recorder loses a state.
 //
 //   sleigh-record-bench --domain D [--start 100] [--max 1600] [--window 10] [--warmup 3]
 //                       [--compression none,zstd]
@@ -83,9 +83,12 @@ Clock::duration Seconds(double s) {
 json RunRecording(int n, const std::string& compression, const Options& o) {
   json fleet = json::array();
   for (int i = 0; i < n; ++i)
-    fleet.push_back({{"id", "v" + std::to_string(i)}, {"model", "viscous"}, {"goal", "periodic:A=2,Omega=1"}});
-  TempFile config(json{{"name", "bench"}, {"rate_hz", 100}, {"capacity", n}, {"fleet", fleet}}.dump());
-  Process server({Bin("sleighd"), "--config", config.path(), "--domain", std::to_string(o.domain), "--log-level", "warn"});
+    fleet.push_back(
+        {{"id", "v" + std::to_string(i)}, {"model", "viscous"}, {"goal", "periodic:A=2,Omega=1"}});
+  TempFile config(
+      json{{"name", "bench"}, {"rate_hz", 100}, {"capacity", n}, {"fleet", fleet}}.dump());
+  Process server({Bin("sleighd"), "--config", config.path(), "--domain", std::to_string(o.domain),
+                  "--log-level", "warn"});
 
   sleigh::client::ClientOptions co;
   co.domain = o.domain;
@@ -106,8 +109,9 @@ json RunRecording(int n, const std::string& compression, const Options& o) {
   if (!clock) throw std::runtime_error("no clock from sleighd");
 
   const std::string path = "/tmp/sleigh-record-bench-" + std::to_string(getpid()) + ".mcap";
-  Process recorder({Bin("sleigh-record"), "--domain", std::to_string(o.domain), "--topics", "state,clock",
-                    "--compression", compression, "--progress", "0", "--force", path});
+  Process recorder({Bin("sleigh-record"), "--domain", std::to_string(o.domain), "--topics",
+                    "state,clock", "--compression", compression, "--progress", "0", "--force",
+                    path});
   pump(Clock::now() + 2s);  // the recorder matched the server's writers
   const sleigh::client::Clock c0 = *clock;
   const double cpu0 = CpuSeconds(recorder.pid());
@@ -120,7 +124,9 @@ json RunRecording(int n, const std::string& compression, const Options& o) {
   recorder.Signal(SIGINT);
   const int status = recorder.Wait(30s);
   pump(Clock::now() + 300ms);  // the client's last states in flight
-  if (status != 0) throw std::runtime_error("sleigh-record exited " + std::to_string(status) + ": " + recorder.err());
+  if (status != 0)
+    throw std::runtime_error("sleigh-record exited " + std::to_string(status) + ": " +
+                             recorder.err());
 
   std::map<uint64_t, uint32_t> recorded_per_tick;
   uint64_t first_log = 0, last_log = 0, recorded = 0;
@@ -136,9 +142,11 @@ json RunRecording(int n, const std::string& compression, const Options& o) {
       last_log = m->log_time;
     }
   }
-  const long file_bytes = static_cast<long>(std::ifstream(path, std::ios::binary | std::ios::ate).tellg());
+  const long file_bytes =
+      static_cast<long>(std::ifstream(path, std::ios::binary | std::ios::ate).tellg());
   std::remove(path.c_str());
-  if (recorded_per_tick.size() < 3) throw std::runtime_error("the recording holds fewer than 3 ticks");
+  if (recorded_per_tick.size() < 3)
+    throw std::runtime_error("the recording holds fewer than 3 ticks");
 
   const uint64_t k0 = recorded_per_tick.begin()->first, k1 = recorded_per_tick.rbegin()->first;
   uint64_t inside = 0, client_inside = 0;
@@ -157,12 +165,18 @@ json RunRecording(int n, const std::string& compression, const Options& o) {
   r["client_fraction"] = static_cast<double>(client_inside) / expected;
   r["lost_states"] = expected - static_cast<double>(inside);
   r["recorded_states_per_s"] =
-      last_log > first_log ? static_cast<double>(recorded) / (static_cast<double>(last_log - first_log) * 1e-9) : 0.0;
-  r["fleet_states_per_s"] = fleet_wall > 0 ? static_cast<double>(n) * static_cast<double>(executed) / fleet_wall : 0.0;
-  r["missed_fraction"] = executed + missed > 0 ? static_cast<double>(missed) / static_cast<double>(executed + missed) : 1.0;
+      last_log > first_log
+          ? static_cast<double>(recorded) / (static_cast<double>(last_log - first_log) * 1e-9)
+          : 0.0;
+  r["fleet_states_per_s"] =
+      fleet_wall > 0 ? static_cast<double>(n) * static_cast<double>(executed) / fleet_wall : 0.0;
+  r["missed_fraction"] = executed + missed > 0
+                             ? static_cast<double>(missed) / static_cast<double>(executed + missed)
+                             : 1.0;
   r["recorder_cpu"] = cpu0 >= 0 && cpu1 >= 0 ? (cpu1 - cpu0) / wall : -1.0;
   r["file_bytes"] = file_bytes;
-  r["bytes_per_state"] = recorded > 0 ? static_cast<double>(file_bytes) / static_cast<double>(recorded) : 0.0;
+  r["bytes_per_state"] =
+      recorded > 0 ? static_cast<double>(file_bytes) / static_cast<double>(recorded) : 0.0;
   r["recorder_last_line"] = [&] {
     const std::string e = recorder.err();
     const size_t at = e.rfind("sleigh-record: wrote");
@@ -171,9 +185,13 @@ json RunRecording(int n, const std::string& compression, const Options& o) {
   r["loadavg_1min_before"] = load0;
   r["loadavg_1min_after"] = sleigh::bench::LoadAverage1();
   r["lossless"] = inside == static_cast<uint64_t>(expected);
-  std::fprintf(stderr, "record N=%d %s: recorded %.4f %% (client %.4f %%) of %llu ticks, %.0f states/s (fleet %.0f/s), "
-               "recorder cpu %.2f, missed %.2f %%\n", n, compression.c_str(), 100.0 * r["recorded_fraction"].get<double>(),
-               100.0 * r["client_fraction"].get<double>(), static_cast<unsigned long long>(k1 - k0 - 1),
+  std::fprintf(stderr,
+               "record N=%d %s: recorded %.4f %% (client %.4f %%) of %llu ticks, %.0f states/s "
+               "(fleet %.0f/s), "
+               "recorder cpu %.2f, missed %.2f %%\n",
+               n, compression.c_str(), 100.0 * r["recorded_fraction"].get<double>(),
+               100.0 * r["client_fraction"].get<double>(),
+               static_cast<unsigned long long>(k1 - k0 - 1),
                r["recorded_states_per_s"].get<double>(), r["fleet_states_per_s"].get<double>(),
                r["recorder_cpu"].get<double>(), 100.0 * r["missed_fraction"].get<double>());
   return r;
@@ -182,8 +200,10 @@ json RunRecording(int n, const std::string& compression, const Options& o) {
 std::vector<std::string> Split(const std::string& s) {
   std::vector<std::string> out(1);
   for (char c : s) {
-    if (c == ',') out.emplace_back();
-    else out.back() += c;
+    if (c == ',')
+      out.emplace_back();
+    else
+      out.back() += c;
   }
   return out;
 }
@@ -194,12 +214,18 @@ int main(int argc, char** argv) {
   Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--domain") o.domain = std::stoi(v);
-    else if (a == "--start") o.start = std::stoi(v);
-    else if (a == "--max") o.max = std::stoi(v);
-    else if (a == "--window") o.window = std::stod(v);
-    else if (a == "--warmup") o.warmup = std::stod(v);
-    else if (a == "--compression") o.compressions = Split(v);
+    if (a == "--domain")
+      o.domain = std::stoi(v);
+    else if (a == "--start")
+      o.start = std::stoi(v);
+    else if (a == "--max")
+      o.max = std::stoi(v);
+    else if (a == "--window")
+      o.window = std::stod(v);
+    else if (a == "--warmup")
+      o.warmup = std::stod(v);
+    else if (a == "--compression")
+      o.compressions = Split(v);
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -221,13 +247,15 @@ int main(int argc, char** argv) {
       for (int n = o.start; n <= o.max; n *= 2) {
         runs.push_back(RunRecording(n, c, o));
         if (!runs.back()["lossless"]) break;
-        if (good.is_null() || runs.back()["recorded_states_per_s"] > good["recorded_states_per_s"]) good = runs.back();
+        if (good.is_null() || runs.back()["recorded_states_per_s"] > good["recorded_states_per_s"])
+          good = runs.back();
       }
-      best[c] = good.is_null() ? json() : json{{"instances", good["instances"]},
-                                               {"recorded_states_per_s", good["recorded_states_per_s"]},
-                                               {"fleet_states_per_s", good["fleet_states_per_s"]},
-                                               {"recorder_cpu", good["recorder_cpu"]},
-                                               {"bytes_per_state", good["bytes_per_state"]}};
+      best[c] = good.is_null() ? json()
+                               : json{{"instances", good["instances"]},
+                                      {"recorded_states_per_s", good["recorded_states_per_s"]},
+                                      {"fleet_states_per_s", good["fleet_states_per_s"]},
+                                      {"recorder_cpu", good["recorder_cpu"]},
+                                      {"bytes_per_state", good["bytes_per_state"]}};
     }
     out["fastest_lossless"] = best;
     out["runs"] = runs;

@@ -51,7 +51,8 @@ std::string MakeFrame(uint64_t seq, int n, double t) {
     s.seq = seq * 5;
     s.t = t;
     const double a = 0.02 * t + i;
-    s.x = {10 * std::cos(a) + i % 40, 10 * std::sin(a) + i / 40, a + 1.5708, 0.2 + 0.1 * std::sin(3 * t), 0.02};
+    s.x = {10 * std::cos(a) + i % 40, 10 * std::sin(a) + i / 40, a + 1.5708,
+           0.2 + 0.1 * std::sin(3 * t), 0.02};
     s.tau = std::sin(t + i);
     s.lambda = 0.1 * std::cos(t);
     s.energy = 0.02 + 0.01 * std::sin(2 * t);
@@ -109,8 +110,10 @@ int main(int argc, char** argv) {
   double hz = 20.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--instances") n = std::atoi(argv[i + 1]);
-    else if (a == "--hz") hz = std::atof(argv[i + 1]);
+    if (a == "--instances")
+      n = std::atoi(argv[i + 1]);
+    else if (a == "--hz")
+      hz = std::atof(argv[i + 1]);
   }
   signal(SIGPIPE, SIG_IGN);
 
@@ -137,7 +140,8 @@ int main(int argc, char** argv) {
   });
   ws.set_tcp_post_init_handler([&](websocketpp::connection_hdl h) {  // accepted: the socket is open
     asio::error_code ignored;
-    ws.get_con_from_hdl(h)->get_raw_socket().set_option(asio::ip::tcp::no_delay(true), ignored);  // as sleigh-web
+    ws.get_con_from_hdl(h)->get_raw_socket().set_option(asio::ip::tcp::no_delay(true),
+                                                        ignored);  // as sleigh-web
   });
   ws.listen(asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0));
   ws.start_accept();
@@ -147,37 +151,42 @@ int main(int argc, char** argv) {
 
   httplib::Server http;
   http.set_tcp_nodelay(true);
-  http.Get("/channel.html", [](const httplib::Request&, httplib::Response& res) { res.set_content(kPage, "text/html"); });
+  http.Get("/channel.html", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content(kPage, "text/html");
+  });
   http.Get("/cpu", [](const httplib::Request&, httplib::Response& res) {
     res.set_content("{\"cpu\":" + std::to_string(CpuSeconds()) + "}", "application/json");
   });
   http.Get("/sse", [&](const httplib::Request&, httplib::Response& res) {
     auto last = std::make_shared<uint64_t>(0);
-    res.set_chunked_content_provider("text/event-stream", [&, last](size_t, httplib::DataSink& sink) {
-      std::unique_lock<std::mutex> lock(mu);
-      cv.wait_for(lock, std::chrono::seconds(1), [&] { return stop || seq != *last; });
-      if (stop) {
-        sink.done();
-        return true;
-      }
-      if (seq == *last) return sink.write(": idle\n\n", 8);
-      *last = seq;
-      const std::string text = "event: frame\ndata: " + frame + "\n\n";
-      lock.unlock();
-      return sink.write(text.data(), text.size());
-    });
+    res.set_chunked_content_provider(
+        "text/event-stream", [&, last](size_t, httplib::DataSink& sink) {
+          std::unique_lock<std::mutex> lock(mu);
+          cv.wait_for(lock, std::chrono::seconds(1), [&] { return stop || seq != *last; });
+          if (stop) {
+            sink.done();
+            return true;
+          }
+          if (seq == *last) return sink.write(": idle\n\n", 8);
+          *last = seq;
+          const std::string text = "event: frame\ndata: " + frame + "\n\n";
+          lock.unlock();
+          return sink.write(text.data(), text.size());
+        });
   });
   const int http_port = http.bind_to_any_port("127.0.0.1");
   std::thread http_thread([&] { http.listen_after_bind(); });
 
   std::thread producer([&] {
     const auto start = std::chrono::steady_clock::now();
-    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / hz));
+    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(1.0 / hz));
     auto next = start;
     for (uint64_t k = 1; !stop; ++k) {
       next += period;
       std::this_thread::sleep_until(next);
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double t =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::string f = MakeFrame(k, n, t);
       std::vector<websocketpp::connection_hdl> to;
       {

@@ -38,7 +38,8 @@ ClientOptions Options() {
 }
 
 template <class T>
-std::optional<T> NextWhere(Stream<T>& s, std::function<bool(const T&)> ok, std::chrono::milliseconds limit = 3000ms) {
+std::optional<T> NextWhere(Stream<T>& s, std::function<bool(const T&)> ok,
+                           std::chrono::milliseconds limit = 3000ms) {
   const auto end = std::chrono::steady_clock::now() + limit;
   while (std::chrono::steady_clock::now() < end)
     if (auto v = s.Next(100ms); v && ok(*v)) return v;
@@ -103,7 +104,8 @@ TEST_F(ClientTest, RejectedRequestsCarryTheServersCode) {
   EXPECT_EQ(CodeOf([&] { client_.Torque("v", std::nan("")); }), ErrorCode::kInvalidTorque);
   EXPECT_EQ(CodeOf([&] { client_.Torque("c", 1.0); }), ErrorCode::kNotActuated);
   EXPECT_EQ(CodeOf([&] { client_.Step(1); }), ErrorCode::kBadRequest);  // running
-  EXPECT_EQ(CodeOf([&] { client_.Kill(std::string(64, 'x')); }), ErrorCode::kInvalidParameter);  // client-side bound
+  EXPECT_EQ(CodeOf([&] { client_.Kill(std::string(64, 'x')); }),
+            ErrorCode::kInvalidParameter);  // client-side bound
   EXPECT_EQ(client_.List(), (std::vector<std::string>{"v", "c"}));
 }
 
@@ -112,8 +114,10 @@ TEST_F(ClientTest, StatesArriveEveryTickInOrder) {
   ASSERT_TRUE(states->Next(3000ms));
   std::vector<State> got;
   while (got.size() < 50)
-    if (auto s = states->Next(1000ms)) got.push_back(*s);
-    else break;
+    if (auto s = states->Next(1000ms))
+      got.push_back(*s);
+    else
+      break;
   ASSERT_EQ(got.size(), 50u);
   for (size_t i = 1; i < got.size(); ++i) {
     EXPECT_EQ(got[i].seq, got[i - 1].seq + 1);
@@ -136,7 +140,9 @@ TEST_F(ClientTest, TorqueWriterAndItsFailSafe) {
     ASSERT_TRUE(info);
     EXPECT_EQ(info->mode, ControlMode::kExternal);
   }
-  ASSERT_TRUE(NextWhere<Event>(*events, [](const Event& e) { return e.kind == EventKind::kTorqueWriterLost && e.id == "v"; }));
+  ASSERT_TRUE(NextWhere<Event>(*events, [](const Event& e) {
+    return e.kind == EventKind::kTorqueWriterLost && e.id == "v";
+  }));
   EXPECT_TRUE(NextWhere<State>(*states, [](const State& s) { return s.tau == 0.0; }));
 }
 
@@ -146,30 +152,36 @@ TEST_F(ClientTest, GoalsOnTheTopic) {
   control::SpeedHeadingGoal bad;
   bad.speed = -1.0;
   client_.SendGoal("v", bad);
-  const auto rejected = NextWhere<Event>(*events, [](const Event& e) {
-    return e.kind == EventKind::kCommandRejected && e.id == "v";
-  });
+  const auto rejected = NextWhere<Event>(
+      *events, [](const Event& e) { return e.kind == EventKind::kCommandRejected && e.id == "v"; });
   ASSERT_TRUE(rejected);
   EXPECT_EQ(rejected->code, ErrorCode::kInvalidGoal);
   client_.SendGoal("v", control::PeriodicGoal{{1.0, 2.0}});
-  ASSERT_TRUE(NextWhere<Event>(*events, [](const Event& e) { return e.kind == EventKind::kGoalSet && e.id == "v"; }));
+  ASSERT_TRUE(NextWhere<Event>(
+      *events, [](const Event& e) { return e.kind == EventKind::kGoalSet && e.id == "v"; }));
   EXPECT_EQ(client_.Info("v", 1000ms)->mode, ControlMode::kPeriodic);
 }
 
 // The generic subscription reaches every stream type of the protocol, each with its topic's data.
 TEST_F(ClientTest, SubscribeReachesEveryStreamType) {
   auto servers = client_.Subscribe<ServerInfo>();
-  const auto info = NextWhere<ServerInfo>(*servers, [](const ServerInfo& s) { return s.name == "sleighd"; });
+  const auto info =
+      NextWhere<ServerInfo>(*servers, [](const ServerInfo& s) { return s.name == "sleighd"; });
   ASSERT_TRUE(info);
   EXPECT_EQ(info->instances, 2u);
   auto clocks = client_.Subscribe<Clock>();
-  EXPECT_TRUE(NextWhere<Clock>(*clocks, [](const Clock& c) { return c.server == "sleighd" && c.tick > 0; }));
-  auto entries = client_.Subscribe<InstanceInfo>();  // transient-local: the fleet as a late joiner sees it
-  EXPECT_TRUE(NextWhere<InstanceInfo>(*entries, [](const InstanceInfo& i) { return i.id == "c" && i.model == "chaplygin"; }));
+  EXPECT_TRUE(NextWhere<Clock>(*clocks,
+                               [](const Clock& c) { return c.server == "sleighd" && c.tick > 0; }));
+  auto entries =
+      client_.Subscribe<InstanceInfo>();  // transient-local: the fleet as a late joiner sees it
+  EXPECT_TRUE(NextWhere<InstanceInfo>(
+      *entries, [](const InstanceInfo& i) { return i.id == "c" && i.model == "chaplygin"; }));
   auto states = client_.Subscribe<State>();
-  EXPECT_TRUE(NextWhere<State>(*states, [](const State& s) { return s.id == "v" && s.x.size() == 5; }));
+  EXPECT_TRUE(
+      NextWhere<State>(*states, [](const State& s) { return s.id == "v" && s.x.size() == 5; }));
   auto events = client_.Subscribe<Event>();
-  EXPECT_TRUE(NextWhere<Event>(*events, [](const Event& e) { return e.kind == EventKind::kSpawned && e.id == "v"; }));
+  EXPECT_TRUE(NextWhere<Event>(
+      *events, [](const Event& e) { return e.kind == EventKind::kSpawned && e.id == "v"; }));
 }
 
 TEST_F(ClientTest, PauseStepResume) {
@@ -178,7 +190,8 @@ TEST_F(ClientTest, PauseStepResume) {
   EXPECT_EQ(client_.Step(3), at + 3);
   auto clock = client_.SubscribeClock();
   client_.Resume();
-  ASSERT_TRUE(NextWhere<Clock>(*clock, [&](const Clock& c) { return !c.paused && c.tick > at + 10; }));
+  ASSERT_TRUE(
+      NextWhere<Clock>(*clock, [&](const Clock& c) { return !c.paused && c.tick > at + 10; }));
 }
 
 // Two servers on one domain share one fleet: a client without a server name lists both,
@@ -196,7 +209,8 @@ TEST(TwoServers, OneFleetAcrossBoth) {
     }
     return c;
   };
-  sleigh::testing::InProcessServer alpha(config("alpha", {"a1", "a2"}), sleigh::testing::TestDomain());
+  sleigh::testing::InProcessServer alpha(config("alpha", {"a1", "a2"}),
+                                         sleigh::testing::TestDomain());
   sleigh::testing::InProcessServer beta(config("beta", {"b1"}), sleigh::testing::TestDomain());
   ClientOptions named = Options();
   named.server = "alpha";
@@ -205,7 +219,8 @@ TEST(TwoServers, OneFleetAcrossBoth) {
 
   Client any(Options());
   const auto until = std::chrono::steady_clock::now() + 5s;
-  while (any.Servers(1000ms).size() < 2 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
+  while (any.Servers(1000ms).size() < 2 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(10ms);
   ASSERT_EQ(any.Servers(0ms).size(), 2u);
   EXPECT_EQ(any.List(), (std::vector<std::string>{"a1", "a2", "b1"}));  // servers by name
   // beta holds fewer instances for the same capacity: the spawn goes there.
@@ -220,11 +235,12 @@ TEST(TwoServers, OneFleetAcrossBoth) {
   EXPECT_EQ(any.server(), "alpha");
   std::map<std::string, std::string> where;
   for (const auto& info : any.Catalogue()) where[info.id] = info.server;
-  EXPECT_EQ(where, (std::map<std::string, std::string>{{"a1", "alpha"}, {"a2", "alpha"}, {"b1", "beta"}, {"x", "beta"}}));
+  EXPECT_EQ(where, (std::map<std::string, std::string>{
+                       {"a1", "alpha"}, {"a2", "alpha"}, {"b1", "beta"}, {"x", "beta"}}));
   // World control needs a name with two servers; nothing is sent without one.
   EXPECT_EQ(CodeOf([&] { any.Pause(); }), ErrorCode::kBadRequest);
   any.Pause("beta");
-  EXPECT_GT(any.Step(2, "beta"), 0u);                                      // beta is paused
+  EXPECT_GT(any.Step(2, "beta"), 0u);                                        // beta is paused
   EXPECT_EQ(CodeOf([&] { any.Step(2, "alpha"); }), ErrorCode::kBadRequest);  // alpha still runs
   // The named client sees its server only.
   for (const auto& info : to_alpha.Catalogue()) EXPECT_EQ(info.server, "alpha") << info.id;

@@ -5,9 +5,9 @@
 
 #include <thread>
 
-#include "sleigh/server/server_loop.h"
 #include "sleigh/server/dds/dds_inputs.h"
 #include "sleigh/server/dds/dds_transport.h"
+#include "sleigh/server/server_loop.h"
 #include "sleigh/wire/participant.h"
 
 namespace sleigh::testing {
@@ -20,7 +20,8 @@ class InProcessServer {
         participant_(domain),
         transport_(participant_.handle()),
         loop_(config_, transport_),
-        inputs_(participant_.handle(), config_.name, [this](server::Envelope e) { loop_.Post(std::move(e)); }) {
+        inputs_(participant_.handle(), config_.name,
+                [this](server::Envelope e) { loop_.Post(std::move(e)); }) {
     loop_.world().SpawnFleet(loop_.Now());
     inputs_.Start();
     thread_ = std::thread([this] { loop_.Run(); });

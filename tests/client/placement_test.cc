@@ -35,7 +35,7 @@ TEST(Placement, SpreadsSpawnsEvenly) {
 
 TEST(Placement, AFullServerOnlyWhenAllAreFull) {
   EXPECT_EQ(PickServer({{"a", 10, 10, 0.0}, {"b", 99, 100, 0.9}}), "b");
-  EXPECT_EQ(PickServer({{"a", 0, 0, 0.0}, {"b", 5, 6, 0.0}}), "b");  // capacity 0 is full
+  EXPECT_EQ(PickServer({{"a", 0, 0, 0.0}, {"b", 5, 6, 0.0}}), "b");    // capacity 0 is full
   EXPECT_EQ(PickServer({{"b", 10, 10, 0.0}, {"a", 3, 3, 0.0}}), "a");  // all full: by load, name
   EXPECT_EQ(PickServer({}), std::nullopt);
 }

@@ -1,6 +1,7 @@
 // The routing rules of several servers (client/lib/routing.h), as pure functions: which server
 // a request goes to, what the client must look at before it can tell, and the refusals. The
-// same rules on real DDS: tests/client/client_test.cc (TwoServers) and tests/e2e/multi_server_test.cc.
+// same rules on real DDS: tests/client/client_test.cc (TwoServers) and
+// tests/e2e/multi_server_test.cc.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -21,7 +22,8 @@ InstanceInfo Entry(const std::string& id, const std::string& server) {
   return i;
 }
 
-ServerInfo Server(const std::string& name, uint32_t instances = 0, uint32_t capacity = 100, double load = 0.0) {
+ServerInfo Server(const std::string& name, uint32_t instances = 0, uint32_t capacity = 100,
+                  double load = 0.0) {
   ServerInfo s;
   s.name = name;
   s.instances = instances;
@@ -125,7 +127,8 @@ TEST(InstanceTarget, AnOwnSpawnOfAnyAgeWhenTheCatalogueLacksIt) {
 }
 
 TEST(InstanceTarget, UnknownToTheClientTheOnlyServerWithoutAList) {
-  const Routed r = Instance("x", World({{{"y", Entry("y", "a")}}, {{"z", {"a", 0ms}}}}, Of({Server("a")})));
+  const Routed r =
+      Instance("x", World({{{"y", Entry("y", "a")}}, {{"z", {"a", 0ms}}}}, Of({Server("a")})));
   EXPECT_EQ(r.outcome, "a");
   EXPECT_EQ(r.asked, "fleet, servers");
 }
@@ -157,7 +160,8 @@ TEST(SpawnTarget, TheNamedServerAskingNothing) {
 TEST(SpawnTarget, ANameOtherThanClientOptionsServerIsABadRequest) {
   View w = World({}, Of({Server("a"), Server("b")}));
   w.only_server = "a";
-  EXPECT_EQ(SpawnOn("b", w).outcome, "BAD_REQUEST: server: this client talks to 'a' only, not to 'b'");
+  EXPECT_EQ(SpawnOn("b", w).outcome,
+            "BAD_REQUEST: server: this client talks to 'a' only, not to 'b'");
   EXPECT_EQ(SpawnOn("a", w).outcome, "a");
   const Routed unnamed = SpawnOn("", w);
   EXPECT_EQ(unnamed.outcome, "a");
@@ -166,7 +170,8 @@ TEST(SpawnTarget, ANameOtherThanClientOptionsServerIsABadRequest) {
 
 TEST(SpawnTarget, LeastLoadedReadsTheServersThenTheFleet) {
   // The catalogue is read once the view has settled, so that it is as fresh as the servers.
-  const Routed r = SpawnOn("", World({{{"a1", Entry("a1", "a")}}, {}}, Of({Server("a"), Server("b")})));
+  const Routed r =
+      SpawnOn("", World({{{"a1", Entry("a1", "a")}}, {}}, Of({Server("a"), Server("b")})));
   EXPECT_EQ(r.outcome, "b");
   EXPECT_EQ(r.asked, "servers, fleet");
 }
@@ -212,8 +217,10 @@ TEST(SpawnTarget, AtLeastServerInfosCount) {
 
 TEST(SpawnTarget, ThenPlacementsOrderOnTheCounts) {
   // Equal counts for equal capacity: the lower load, then the name (placement.h).
-  EXPECT_EQ(SpawnOn("", World({}, Of({Server("a", 1, 10, 0.5), Server("b", 1, 10, 0.2)}))).outcome, "b");
-  EXPECT_EQ(SpawnOn("", World({}, Of({Server("b", 1, 10, 0.2), Server("a", 1, 10, 0.2)}))).outcome, "a");
+  EXPECT_EQ(SpawnOn("", World({}, Of({Server("a", 1, 10, 0.5), Server("b", 1, 10, 0.2)}))).outcome,
+            "b");
+  EXPECT_EQ(SpawnOn("", World({}, Of({Server("b", 1, 10, 0.2), Server("a", 1, 10, 0.2)}))).outcome,
+            "a");
   // A server unknown to the catalogue still counts: it is one of the servers.
   const Catalogue cat{{"a1", Entry("a1", "a")}};
   EXPECT_EQ(SpawnOn("", World({cat, {}}, Of({Server("a"), Server("c")}))).outcome, "c");
@@ -243,7 +250,9 @@ TEST(WorldTarget, TheOnlyServer) {
 
 TEST(WorldTarget, SeveralServersAndNoNameIsABadRequestNamingThem) {
   const Routed r = WorldControl("", World({}, Of({Server("beta"), Server("alpha")})));
-  EXPECT_EQ(r.outcome, "BAD_REQUEST: world control needs a server name: 2 servers on DDS domain 7 (alpha, beta)");
+  EXPECT_EQ(
+      r.outcome,
+      "BAD_REQUEST: world control needs a server name: 2 servers on DDS domain 7 (alpha, beta)");
   EXPECT_EQ(r.asked, "servers");  // the fleet plays no part
   const Decision d = WorldTarget("", World({}, Of({Server("beta"), Server("alpha")})));
   ASSERT_TRUE(std::holds_alternative<RequestError>(d));

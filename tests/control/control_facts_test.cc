@@ -29,7 +29,8 @@ std::string ErrorOf(F&& make) {
 TEST(ControlFacts, AgreeWithTheCatalogueEntry) {
   for (const auto& info : models::Catalogue()) {
     const auto model = models::MakeModel(info.id);
-    EXPECT_EQ(models::ShapeWells(*model).has_value(), info.control.well_gains.has_value()) << info.id;
+    EXPECT_EQ(models::ShapeWells(*model).has_value(), info.control.well_gains.has_value())
+        << info.id;
     if (info.control.path_goals) {
       EXPECT_EQ(info.control.speed, SpeedPlan::kHarmonicBalance) << info.id;
     }
@@ -52,12 +53,15 @@ TEST(ControlFacts, SpeedGoalsGoToThePlanTheEntryNames) {
     if (!model->actuated()) continue;
     if (info.control.speed == SpeedPlan::kHarmonicBalance) {
       ++harmonic;
-      EXPECT_EQ(control::MakeController(*model, goal)->Status().method, "harmonic_balance_ch4") << info.id;
+      EXPECT_EQ(control::MakeController(*model, goal)->Status().method, "harmonic_balance_ch4")
+          << info.id;
     } else {
       ++shooting;
-      EXPECT_EQ(ErrorOf([&] { control::MakeController(*model, goal); }),
-                "parameter 'heading': heading control is available for the viscous sleigh only; give a "
-                "speed alone for model '" + info.id + "'");
+      EXPECT_EQ(
+          ErrorOf([&] { control::MakeController(*model, goal); }),
+          "parameter 'heading': heading control is available for the viscous sleigh only; give a "
+          "speed alone for model '" +
+              info.id + "'");
     }
   }
   // The loop saw the catalogue's actuated models: viscous; elastic_rotor, two_link, one_link,
@@ -70,13 +74,15 @@ TEST(ControlFacts, SpeedGoalsGoToThePlanTheEntryNames) {
 TEST(ControlFacts, RefusalsKeepTheirMessages) {
   const auto viscous = models::MakeModel("viscous");
   const auto compliant = models::MakeModel("compliant");
-  EXPECT_EQ(ErrorOf([&] { control::MakeController(*viscous, control::WellGoal{}); }),
-            "parameter 'goal': well goals need a bistable model (compliant, kresling); 'viscous' is not");
+  EXPECT_EQ(
+      ErrorOf([&] { control::MakeController(*viscous, control::WellGoal{}); }),
+      "parameter 'goal': well goals need a bistable model (compliant, kresling); 'viscous' is not");
   control::PathGoal path;
   path.path = control::LinePath{};
-  EXPECT_EQ(ErrorOf([&] { control::MakeController(*compliant, path); }),
-            "parameter 'goal': path goals are available for the viscous sleigh only (vector pursuit on "
-            "Chapter 4's harmonic balance); 'compliant' takes speed goals");
+  EXPECT_EQ(
+      ErrorOf([&] { control::MakeController(*compliant, path); }),
+      "parameter 'goal': path goals are available for the viscous sleigh only (vector pursuit on "
+      "Chapter 4's harmonic balance); 'compliant' takes speed goals");
   EXPECT_EQ(ErrorOf([&] { control::MakeController(*viscous, path); }), "");
 }
 
@@ -94,7 +100,8 @@ TEST(ControlFacts, WellGoalsTakeTheDefaultGains) {
     std::vector<double> x = model->DefaultInitialState();
     x[wells->shape_index] = wells->upper + 0.01;
     x[wells->rate_index] = 0.0;
-    EXPECT_EQ(controller->Torque(0.0, x.data()), -gains.Kp * (x[wells->shape_index] - wells->upper)) << id;
+    EXPECT_EQ(controller->Torque(0.0, x.data()), -gains.Kp * (x[wells->shape_index] - wells->upper))
+        << id;
     x[wells->shape_index] = wells->upper;
     x[wells->rate_index] = 0.01;
     EXPECT_EQ(controller->Torque(0.0, x.data()), -gains.Kd * 0.01) << id;

@@ -27,7 +27,8 @@ TEST(HarmonicBalance, ReproducesTheCoefficientsPrintedForFig31) {
   EXPECT_NEAR(sol.cycle.B_w, -0.7689, 5e-5);
   EXPECT_LE(sol.report.iterations, 6);  // the text: "after just 4 iterations"
   EXPECT_LT(sol.report.residual, 1e-10);
-  for (double r : control::ForwardResiduals(kFig31, 2.0, 1.0, sol.cycle)) EXPECT_LT(std::abs(r), 1e-10);
+  for (double r : control::ForwardResiduals(kFig31, 2.0, 1.0, sol.cycle))
+    EXPECT_LT(std::abs(r), 1e-10);
 }
 
 // Steady-state harmonics of a simulation under tau = A sin(Omega t): mean of u, and the
@@ -76,9 +77,9 @@ TEST(HarmonicBalance, ErrorAgainstSimulationMatchesTheTextForFig31) {
 // slow heading transient (rate m b u_c / alpha) short enough to settle in the simulated time.
 TEST(HarmonicBalance, LimitCycleErrorBelowOnePercentOnAGrid) {
   const auto model = models::MakeModel("viscous");
-  const std::vector<std::pair<double, double>> grid{
-      {0.5, 0.5}, {1.0, 1.0}, {2.0, 1.0}, {2.0, 2.0}, {3.0, 2.0},
-      {5.0, 2.0}, {3.0, 4.0}, {5.0, 4.0}, {8.0, 4.0}};
+  const std::vector<std::pair<double, double>> grid{{0.5, 0.5}, {1.0, 1.0}, {2.0, 1.0},
+                                                    {2.0, 2.0}, {3.0, 2.0}, {5.0, 2.0},
+                                                    {3.0, 4.0}, {5.0, 4.0}, {8.0, 4.0}};
   const double alpha = kFig31.I + kFig31.m * kFig31.b * kFig31.b;
   for (const auto& [A, Omega] : grid) {
     const auto hb = control::SolveForward(kFig31, A, Omega);
@@ -101,8 +102,9 @@ TEST(HarmonicBalance, SpeedInverseReachesTheTargetInSimulation) {
     EXPECT_NEAR(control::AverageSpeed(plan.cycle, 1.0), target, 1e-9);
     const double T = 2.0 * kPi;
     control::PeriodMeter meter(0.0, T);
-    const auto traj = testing::Simulate(*model, model->DefaultInitialState(), 80 * T, T / 200,
-                                        [&](double t, const double*) { return plan.A * std::sin(t); });
+    const auto traj =
+        testing::Simulate(*model, model->DefaultInitialState(), 80 * T, T / 200,
+                          [&](double t, const double*) { return plan.A * std::sin(t); });
     for (const auto& s : traj) meter.Add(s.t, s.x[0], s.x[1], s.x[2]);
     EXPECT_NEAR(meter.Speed() / target, 1.0, 0.02) << "target " << target << " A " << plan.A;
   }
@@ -122,8 +124,9 @@ TEST(HarmonicBalance, SpeedInverseRefusesSpeedsBeyondTheEfficientBranch) {
 // two different formulations (explicit (3.6) + Bessel speed vs projection + Simpson chord).
 TEST(HarmonicBalance, ChapterFourReducesToChapterThree) {
   const auto ch3 = control::SolveSpeed(kFig31, 0.3, 1.0);
-  const auto ch4 = control::SolveTracking(kFig31, 0.3, 1.0, 0.0, 0.0, control::SineExpansion::kCubic,
-                                          control::HeadingPhase::MeanOffset(0.0));
+  const auto ch4 =
+      control::SolveTracking(kFig31, 0.3, 1.0, 0.0, 0.0, control::SineExpansion::kCubic,
+                             control::HeadingPhase::MeanOffset(0.0));
   ASSERT_TRUE(ch3.report.converged && ch4.report.converged) << ch4.report.message;
   EXPECT_NEAR(ch4.A, ch3.A, 1e-7);
   EXPECT_NEAR(ch4.tau0, 0.0, 1e-9);
@@ -137,8 +140,9 @@ TEST(HarmonicBalance, ChapterFourReducesToChapterThree) {
 
 TEST(HarmonicBalance, MeanAlignedLinePlanNeedsNoConstantTorque) {
   const models::ViscousParams fig42{1.0, 1.0, 1.0, 1.0};
-  const auto aligned = control::SolveTracking(fig42, 0.2, 1.0, -1.0, 0.0, control::SineExpansion::kCubic,
-                                              control::HeadingPhase::MeanOffset(0.0));
+  const auto aligned =
+      control::SolveTracking(fig42, 0.2, 1.0, -1.0, 0.0, control::SineExpansion::kCubic,
+                             control::HeadingPhase::MeanOffset(0.0));
   ASSERT_TRUE(aligned.report.converged);
   EXPECT_NEAR(aligned.tau0, 0.0, 1e-9);  // the symmetric cycle: <u omega> = 0, <sin e> = 0
   // The text's (4.7) convention pins theta(0) = theta_r(0) and needs a large tau0 on a line.

@@ -20,22 +20,24 @@ struct TrackRun {
 };
 
 TrackRun Track(const control::PathGoal& goal, control::PathFollowerOptions options,
-          std::vector<double> x0, double t_end) {
+               std::vector<double> x0, double t_end) {
   const auto model = models::MakeModel("viscous", {{"m", 1.0}, {"I", 1.0}, {"b", 1.0}, {"c", 1.0}});
   control::PathFollower follower(kFig42, goal, 0.0, options);
   TrackRun run;
   // (4.8) depends on where the period starts: chords over [t, t + T] for t across a late period.
   const double T = 2.0 * kPi;
   std::vector<std::pair<double, double>> late;
-  const auto r = sim::RunClosedLoop(*model, follower, x0, 0.0, t_end, {}, [&](double t, const double* x, double tau) {
-    run.max_torque = std::max(run.max_torque, std::abs(tau));
-    if (t >= t_end - 2.0 * T) late.emplace_back(x[0], x[1]);
-  });
+  const auto r = sim::RunClosedLoop(*model, follower, x0, 0.0, t_end, {},
+                                    [&](double t, const double* x, double tau) {
+                                      run.max_torque = std::max(run.max_torque, std::abs(tau));
+                                      if (t >= t_end - 2.0 * T) late.emplace_back(x[0], x[1]);
+                                    });
   EXPECT_TRUE(r.ok()) << r.reason;
   const size_t per_period = static_cast<size_t>(std::round(T / 0.01));
   for (size_t i = 0; i + per_period < late.size(); i += 10) {
     const double chord = std::hypot(late[i + per_period].first - late[i].first,
-                                    late[i + per_period].second - late[i].second) / T;
+                                    late[i + per_period].second - late[i].second) /
+                         T;
     run.chord_min = std::min(run.chord_min, chord);
     run.chord_max = std::max(run.chord_max, chord);
   }
@@ -126,18 +128,20 @@ TEST(PathFollowing, WaypointsEndStopsThePropulsion) {
   control::PathFollower follower(kFig42, g, 0.0);
   double worst_lateral = 0.0, t_finished = NAN;
   std::vector<double> end(5);
-  const auto r = sim::RunClosedLoop(*model, follower, {0.0, 0.5, 0.0, 0.0, 0.0}, 0.0, 250.0, {},
-                                    [&](double t, const double* x, double tau) {
-    if (follower.Status().finished && std::isnan(t_finished)) t_finished = t;
-    if (follower.Status().finished) {
-      EXPECT_NEAR(tau, -2.0 * x[4], 1e-12);  // propulsion off, spin damped: tau = -alpha omega
-    }
-    // distance to the polyline: the two segments
-    const double d1 = x[0] <= 10.0 ? std::abs(x[1]) : std::hypot(x[0] - 10.0, x[1]);
-    const double d2 = x[1] >= 0.0 ? std::abs(x[0] - 10.0) : std::hypot(x[0] - 10.0, x[1]);
-    if (t > 40.0 && std::isnan(t_finished)) worst_lateral = std::max(worst_lateral, std::min(d1, d2));
-    std::copy(x, x + 5, end.begin());
-  });
+  const auto r = sim::RunClosedLoop(
+      *model, follower, {0.0, 0.5, 0.0, 0.0, 0.0}, 0.0, 250.0, {},
+      [&](double t, const double* x, double tau) {
+        if (follower.Status().finished && std::isnan(t_finished)) t_finished = t;
+        if (follower.Status().finished) {
+          EXPECT_NEAR(tau, -2.0 * x[4], 1e-12);  // propulsion off, spin damped: tau = -alpha omega
+        }
+        // distance to the polyline: the two segments
+        const double d1 = x[0] <= 10.0 ? std::abs(x[1]) : std::hypot(x[0] - 10.0, x[1]);
+        const double d2 = x[1] >= 0.0 ? std::abs(x[0] - 10.0) : std::hypot(x[0] - 10.0, x[1]);
+        if (t > 40.0 && std::isnan(t_finished))
+          worst_lateral = std::max(worst_lateral, std::min(d1, d2));
+        std::copy(x, x + 5, end.begin());
+      });
   ASSERT_TRUE(r.ok());
   ASSERT_FALSE(std::isnan(t_finished)) << "never reached the end";
   // Measured: within 1.3 m of the polyline while following (the corner is cut by the look-ahead).

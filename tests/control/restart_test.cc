@@ -22,24 +22,27 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Runs `controller` from the model's default state over [t0, t_end] (updates every 0.01 s, as
 // the server's ticks) and returns the final state.
-std::vector<double> RunFromRest(const models::Model& model, control::Controller& controller, double t0,
-                        double t_end) {
+std::vector<double> RunFromRest(const models::Model& model, control::Controller& controller,
+                                double t0, double t_end) {
   std::vector<double> x = model.DefaultInitialState();
-  const auto r = sim::RunClosedLoop(model, controller, x, t0, t_end, {},
-                                    [&](double, const double* state, double) { x.assign(state, state + x.size()); });
+  const auto r = sim::RunClosedLoop(
+      model, controller, x, t0, t_end, {},
+      [&](double, const double* state, double) { x.assign(state, state + x.size()); });
   EXPECT_TRUE(r.ok()) << r.reason;
   return x;
 }
 
 // States to evaluate at: the run's final state and the model's default state.
-std::vector<std::vector<double>> Probes(const models::Model& model, const std::vector<double>& end) {
+std::vector<std::vector<double>> Probes(const models::Model& model,
+                                        const std::vector<double>& end) {
   return {end, model.DefaultInitialState()};
 }
 
 // `restarted` and `reference` give the same torque at the same (t, x) over one forcing period
 // after t1, and the same plan in their status.
-void ExpectSameController(const control::Controller& restarted, const control::Controller& reference,
-                          double t1, double period, const std::vector<std::vector<double>>& states) {
+void ExpectSameController(const control::Controller& restarted,
+                          const control::Controller& reference, double t1, double period,
+                          const std::vector<std::vector<double>>& states) {
   for (const auto& x : states)
     for (int k = 0; k <= 8; ++k) {
       const double t = t1 + k * period / 8.0;
@@ -62,8 +65,8 @@ void ExpectSameController(const control::Controller& restarted, const control::C
 }
 
 // The running controller is no longer what a restart gives: its torque differs somewhere.
-bool DiffersSomewhere(const control::Controller& running, const control::Controller& restarted, double t1,
-                      double period, const std::vector<std::vector<double>>& states) {
+bool DiffersSomewhere(const control::Controller& running, const control::Controller& restarted,
+                      double t1, double period, const std::vector<std::vector<double>>& states) {
   for (const auto& x : states)
     for (int k = 0; k <= 8; ++k) {
       const double t = t1 + k * period / 8.0;
@@ -73,8 +76,8 @@ bool DiffersSomewhere(const control::Controller& running, const control::Control
 }
 
 // Made at t0, run to t1, restarted at t1; compared with MakeController at t1.
-void ExpectRestartIsFresh(const models::Model& model, const control::Goal& goal, double t0, double t1,
-                          double period, bool state_changes = true) {
+void ExpectRestartIsFresh(const models::Model& model, const control::Goal& goal, double t0,
+                          double t1, double period, bool state_changes = true) {
   auto running = control::MakeController(model, goal, t0);
   const std::vector<double> end = RunFromRest(model, *running, t0, t1);
   const auto restarted = running->Restart(t1);

@@ -50,7 +50,8 @@ TEST(Shooting, SpeedGoalOnTheCompliantSleigh) {
   goal.Omega = 1.5;
   auto controller = control::MakeController(*model, goal, 0.0);
   EXPECT_EQ(controller->Status().method, "shooting");
-  const auto r = sim::RunClosedLoop(*model, *controller, model->DefaultInitialState(), 0.0, 600.0, {}, nullptr);
+  const auto r = sim::RunClosedLoop(*model, *controller, model->DefaultInitialState(), 0.0, 600.0,
+                                    {}, nullptr);
   ASSERT_TRUE(r.ok()) << r.reason;
   EXPECT_NEAR(controller->Status().speed_error, 0.0, 0.01);
 }

@@ -37,7 +37,8 @@ TurnResult Turn(control::HeadingLaw law) {
   EXPECT_TRUE(sim::ContinueClosedLoop(&integrator, *second, 300.0, options,
                                       [&](double, const double*, double tau) {
                                         r.max_torque = std::max(r.max_torque, std::abs(tau));
-                                      }).ok());
+                                      })
+                  .ok());
   r.after = second->Status();
   return r;
 }
@@ -93,7 +94,7 @@ TEST(SpeedHeading, IntegralLawTorqueIsContinuousAcrossUpdates) {
     tau_I_max = std::max(tau_I_max, controller->Status().tau0);
   }
   EXPECT_GT(tau_I_max - tau_I_min, 1e-3);  // the integral term did move
-  EXPECT_LE(replans, 5);                     // 30 s: at most one re-plan per 2 pi s period
+  EXPECT_LE(replans, 5);                   // 30 s: at most one re-plan per 2 pi s period
 }
 
 TEST(SpeedHeading, RejectsBadGoalsWithMessages) {

@@ -37,7 +37,8 @@ TEST(SurrogateFit, IsStableUnderSmallMeasurementNoise) {
   std::normal_distribution<double> noise(0.0, 1e-4);
   for (int trial = 0; trial < 20; ++trial) {
     control::SinCycle h = clean;
-    h.u_c += noise(rng), h.A_u += noise(rng), h.B_u += noise(rng), h.A_w += noise(rng), h.B_w += noise(rng);
+    h.u_c += noise(rng), h.A_u += noise(rng), h.B_u += noise(rng), h.A_w += noise(rng),
+        h.B_w += noise(rng);
     const auto fit = control::FitSurrogate(h, 2.0, 1.0);
     ASSERT_TRUE(fit.converged);
     // Noise of 1e-4 on harmonics of size 0.1-0.8 moves the parameters by well under 1 %.
@@ -71,7 +72,8 @@ TEST(Nnls, MatchesBruteForceOverActiveSets) {
         for (size_t k = 0; k < idx.size(); ++k) Cs.col(k) = C.col(idx[k]);
         const Eigen::VectorXd zs = Cs.colPivHouseholderQr().solve(d);
         bool feasible = true;
-        for (size_t k = 0; k < idx.size(); ++k) feasible = feasible && zs(k) >= 0.0, z(idx[k]) = zs(k);
+        for (size_t k = 0; k < idx.size(); ++k)
+          feasible = feasible && zs(k) >= 0.0, z(idx[k]) = zs(k);
         if (!feasible) continue;
       }
       best = std::min(best, (C * z - d).norm());

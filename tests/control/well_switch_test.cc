@@ -21,13 +21,16 @@ SwitchRun Switch(const std::string& id, const control::WellGoal& goal, double t_
   EXPECT_TRUE(wells.has_value());
   auto controller = control::MakeController(*model, goal, 0.0);
   SwitchRun run;
-  const auto r = sim::RunClosedLoop(*model, *controller, model->DefaultInitialState(), 0.0, t_end, {},
-                                    [&](double t, const double* x, double tau) {
-    const auto s = controller->Status();
-    if (!s.converged) run.max_pd_torque = std::max(run.max_pd_torque, std::abs(tau));
-    if (s.converged && std::isnan(run.switch_time)) run.switch_time = t;
-    run.final_shape = x[wells->shape_index];
-  });
+  const auto r = sim::RunClosedLoop(*model, *controller, model->DefaultInitialState(), 0.0, t_end,
+                                    {}, [&](double t, const double* x, double tau) {
+                                      const auto s = controller->Status();
+                                      if (!s.converged)
+                                        run.max_pd_torque =
+                                            std::max(run.max_pd_torque, std::abs(tau));
+                                      if (s.converged && std::isnan(run.switch_time))
+                                        run.switch_time = t;
+                                      run.final_shape = x[wells->shape_index];
+                                    });
   EXPECT_TRUE(r.ok()) << r.reason;
   run.status = controller->Status();
   return run;
@@ -39,7 +42,7 @@ SwitchRun Switch(const std::string& id, const control::WellGoal& goal, double t_
 // magnitude, as the text says (it shows no number).
 TEST(WellSwitch, KreslingGoesFromContractedToExtendedWithinFiveSeconds) {
   control::WellGoal goal;
-  goal.well = 0;  // alpha_e < alpha_c; gains: the Kresling default K_p = K_d = 400
+  goal.well = 0;          // alpha_e < alpha_c; gains: the Kresling default K_p = K_d = 400
   goal.tolerance = 0.07;  // 4 degrees: inside the extended well's basin
   goal.resume.A = 100.0;
   goal.resume.Omega = 1.0;
@@ -59,7 +62,7 @@ TEST(WellSwitch, KreslingGoesFromContractedToExtendedWithinFiveSeconds) {
 // sleigh then stays in the open well under Fig. 8.4's input 1.5 cos(1.5 t).
 TEST(WellSwitch, CompliantOpensFromTheClosedWell) {
   control::WellGoal goal;
-  goal.well = 1;  // phi2, open; gains: the compliant default K_p = 2, K_d = 0.5
+  goal.well = 1;         // phi2, open; gains: the compliant default K_p = 2, K_d = 0.5
   goal.tolerance = 0.1;  // and |phi_dot| < 0.1 rad/s
   goal.resume.A = 1.5;
   goal.resume.Omega = 1.5;

@@ -30,14 +30,18 @@ TEST(Commands, TorqueFromAnotherProcessChangesOnlyThatInstance) {
   client::Client client(TestClientOptions());
   auto states = client.SubscribeState("", 64);
   ASSERT_EQ(Ctl({"torque", "a", "0.5"}).status, 0);
-  ASSERT_TRUE(NextWhere<client::State>(*states, [](const client::State& s) { return s.id == "a" && s.tau == 0.5; }));
+  ASSERT_TRUE(NextWhere<client::State>(
+      *states, [](const client::State& s) { return s.id == "a" && s.tau == 0.5; }));
   // One second later: a turns and moves; b, identical but untouched, is still exactly at rest.
   std::this_thread::sleep_for(1s);
   while (states->Next(0ms)) {
   }
-  const auto a = NextWhere<client::State>(*states, [](const client::State& s) { return s.id == "a"; });
-  const auto b = NextWhere<client::State>(*states, [](const client::State& s) { return s.id == "b"; });
-  const auto c = NextWhere<client::State>(*states, [](const client::State& s) { return s.id == "c"; });
+  const auto a =
+      NextWhere<client::State>(*states, [](const client::State& s) { return s.id == "a"; });
+  const auto b =
+      NextWhere<client::State>(*states, [](const client::State& s) { return s.id == "b"; });
+  const auto c =
+      NextWhere<client::State>(*states, [](const client::State& s) { return s.id == "c"; });
   ASSERT_TRUE(a && b && c);
   EXPECT_GT(a->x[4], 0.1);  // omega [rad/s]: 0.5 N m on I + m b^2 = 2.5 kg m^2 for ~1 s
   EXPECT_EQ(a->mode, client::ControlMode::kExternal);
@@ -109,7 +113,8 @@ TEST(Commands, EchoWaitsThroughAPauseAndEndsWhenItsInstanceIsKilled) {
   EXPECT_EQ(paused.out, "");  // no tick, no state
   ASSERT_EQ(Ctl({"resume"}).status, 0);
 
-  Process echo({Bin("sleighctl"), "--domain", std::to_string(TestDomain()), "--timeout", "1", "echo", "b"});
+  Process echo(
+      {Bin("sleighctl"), "--domain", std::to_string(TestDomain()), "--timeout", "1", "echo", "b"});
   const auto started = std::chrono::steady_clock::now();
   while (Lines(echo.out()).size() < 5 && std::chrono::steady_clock::now() - started < 10s)
     std::this_thread::sleep_for(20ms);
@@ -126,19 +131,22 @@ TEST(Commands, EchoWaitsThroughAPauseAndEndsWhenItsInstanceIsKilled) {
 // killed instance's last state forever).
 TEST(Commands, WatchDropsAKilledInstance) {
   Sleighd server(kConfig);
-  Process watch({Bin("sleighctl"), "--domain", std::to_string(TestDomain()), "watch", "--period", "0.2",
-                 "--duration", "3"});
+  Process watch({Bin("sleighctl"), "--domain", std::to_string(TestDomain()), "watch", "--period",
+                 "0.2", "--duration", "3"});
   // Tables: a header line "ID ..." and one row per instance.
   auto tables = [&] {
     std::vector<std::vector<std::string>> out;
     for (const auto& line : Lines(watch.out())) {
-      if (line.rfind("ID ", 0) == 0) out.emplace_back();
-      else if (!out.empty()) out.back().push_back(line.substr(0, line.find(' ')));
+      if (line.rfind("ID ", 0) == 0)
+        out.emplace_back();
+      else if (!out.empty())
+        out.back().push_back(line.substr(0, line.find(' ')));
     }
     return out;
   };
   const auto started = std::chrono::steady_clock::now();
-  while (tables().size() < 2 && std::chrono::steady_clock::now() - started < 10s) std::this_thread::sleep_for(20ms);
+  while (tables().size() < 2 && std::chrono::steady_clock::now() - started < 10s)
+    std::this_thread::sleep_for(20ms);
   ASSERT_GE(tables().size(), 2u) << watch.err();
   EXPECT_EQ(tables()[1], (std::vector<std::string>{"a", "b", "c"}));
   ASSERT_EQ(Ctl({"kill", "b"}).status, 0);

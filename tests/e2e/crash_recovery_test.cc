@@ -116,7 +116,9 @@ class CrashRecovery : public ::testing::Test {
                 {"id": "base-free", "model": "chaplygin", "init": {"u": 0.2, "omega": 0.1}}]})";
   }
 
-  double Uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+  double Uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng_);
+  }
 
   // One churn command; records it with its outcome.
   void Churn(client::Client& c, int cycle, int n) {
@@ -185,7 +187,8 @@ class CrashRecovery : public ::testing::Test {
     op.sent = Clock::now();
     {
       std::lock_guard<std::mutex> lock(mu_);
-      if (op.kind == Op::kSpawn) models_[id] = op.mode == ControlMode::kNone ? "chaplygin" : "viscous";
+      if (op.kind == Op::kSpawn)
+        models_[id] = op.mode == ControlMode::kNone ? "chaplygin" : "viscous";
       ops_[id].push_back(op);
     }
     std::optional<Clock::time_point> acked;
@@ -194,7 +197,8 @@ class CrashRecovery : public ::testing::Test {
       call();
       acked = Clock::now();
     } catch (const client::RequestError& e) {
-      rejected = e.code() != protocol::ErrorCode::kTimeout;  // a timeout may or may not have applied
+      rejected =
+          e.code() != protocol::ErrorCode::kTimeout;  // a timeout may or may not have applied
     } catch (const std::exception&) {
     }
     std::lock_guard<std::mutex> lock(mu_);
@@ -220,7 +224,8 @@ TEST_F(CrashRecovery, AKilledServerLosesNoInstance) {
   observer_options.server = kName;
   client::Client observer(observer_options);
   client::Subscription recorder(observer.SubscribeState("", 64),
-                                std::function<void(const protocol::State&)>([&](const protocol::State& s) { states.Add(s); }));
+                                std::function<void(const protocol::State&)>(
+                                    [&](const protocol::State& s) { states.Add(s); }));
 
   auto server = std::make_unique<Sleighd>(Config());
   {
@@ -243,7 +248,8 @@ TEST_F(CrashRecovery, AKilledServerLosesNoInstance) {
       client::Client c(o);
       for (int n = 0; !stop; ++n) {
         Churn(c, cycle, n);
-        std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(Uniform(20.0, 120.0))));
+        std::this_thread::sleep_for(
+            std::chrono::milliseconds(static_cast<int>(Uniform(20.0, 120.0))));
       }
     });
     std::this_thread::sleep_for(std::chrono::duration<double>(run_for));
@@ -287,15 +293,19 @@ TEST_F(CrashRecovery, AKilledServerLosesNoInstance) {
         // checkpoint: the last command was acknowledged before the horizon.
         det = det && certain == static_cast<int>(ops.size()) - 1;
         for (size_t i = certain + 1; i < ops.size(); ++i) {
-          if (ops[i].kind == Op::kKill) uncertain_kill = true;
+          if (ops[i].kind == Op::kKill)
+            uncertain_kill = true;
           else {
             m.insert(ops[i].mode);
             det = det && ops[i].deterministic;
           }
         }
-        if (certain >= 0 && ops[certain].kind == Op::kKill) must_not.insert(id);
-        else if (certain >= 0 && !uncertain_kill) must.insert(id);
-        else may.insert(id);
+        if (certain >= 0 && ops[certain].kind == Op::kKill)
+          must_not.insert(id);
+        else if (certain >= 0 && !uncertain_kill)
+          must.insert(id);
+        else
+          may.insert(id);
         modes[id] = m;
         deterministic[id] = det;
       }
@@ -311,8 +321,10 @@ TEST_F(CrashRecovery, AKilledServerLosesNoInstance) {
       Clock::time_point last_arrival = restart_at;
       for (const auto& id : must) {
         const auto it = first.find(id);
-        if (it == first.end()) all = false;
-        else last_arrival = std::max(last_arrival, it->second.arrived);
+        if (it == first.end())
+          all = false;
+        else
+          last_arrival = std::max(last_arrival, it->second.arrived);
       }
       if (all) {
         recovery = Seconds(last_arrival - kill_at);
@@ -320,31 +332,36 @@ TEST_F(CrashRecovery, AKilledServerLosesNoInstance) {
       }
       std::this_thread::sleep_for(10ms);
     }
-    ASSERT_GE(recovery, 0.0) << "not every instance came back within 10 s; the log: " << server->process().err();
-    std::printf("recovery_time_s %.3f (cycle %d, %zu instances must be back, %zu may)\n", recovery, cycle, must.size(),
-                may.size());
+    ASSERT_GE(recovery, 0.0) << "not every instance came back within 10 s; the log: "
+                             << server->process().err();
+    std::printf("recovery_time_s %.3f (cycle %d, %zu instances must be back, %zu may)\n", recovery,
+                cycle, must.size(), may.size());
 
     // The restored fleet, from the server itself.
     const std::vector<std::string> listed = observer.List();
     const std::set<std::string> fleet(listed.begin(), listed.end());
     for (const auto& id : must) EXPECT_EQ(fleet.count(id), 1u) << id << " is missing";
-    for (const auto& id : must_not) EXPECT_EQ(fleet.count(id), 0u) << id << " was killed and came back";
+    for (const auto& id : must_not)
+      EXPECT_EQ(fleet.count(id), 0u) << id << " was killed and came back";
     for (const auto& id : fleet) EXPECT_EQ(modes.count(id), 1u) << id << " was never spawned";
 
     // The restored simulated time, from the server's log line.
     const std::string log = server->process().err();
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(log, m, std::regex(R"(restored (\d+) instances from .* at t = ([-0-9.e+]+) s)")))
+    ASSERT_TRUE(std::regex_search(
+        log, m, std::regex(R"(restored (\d+) instances from .* at t = ([-0-9.e+]+) s)")))
         << log;
     const double restored_t = std::stod(m[2].str());
     EXPECT_LE(restored_t, last_sim + kDt + 1e-9);
-    EXPECT_GE(restored_t, last_sim - (kPeriod + kWriteAllowance) - kDt) << "the checkpoint is older than a period";
+    EXPECT_GE(restored_t, last_sim - (kPeriod + kWriteAllowance) - kDt)
+        << "the checkpoint is older than a period";
 
     // Modes, and the trajectories of the (t, x)-determined instances.
     int compared = 0;
     for (const auto& [id, s] : first) {
       if (fleet.count(id) == 0) continue;
-      EXPECT_EQ(modes[id].count(s.mode), 1u) << id << " came back in mode " << protocol::ToString(s.mode);
+      EXPECT_EQ(modes[id].count(s.mode), 1u)
+          << id << " came back in mode " << protocol::ToString(s.mode);
       EXPECT_GE(s.t, restored_t - 1e-9) << id;
       if (!deterministic[id]) continue;
       // Every state after the restart at a simulated time that was also published before it.
@@ -355,7 +372,8 @@ TEST_F(CrashRecovery, AKilledServerLosesNoInstance) {
           if (before.arrived > kill_at || std::abs(before.t - after.t) > 0.25 * kDt) continue;
           ASSERT_EQ(before.x.size(), after.x.size());
           for (size_t k = 0; k < before.x.size(); ++k)
-            EXPECT_NEAR(after.x[k], before.x[k], 1e-4) << id << " x[" << k << "] at t = " << after.t;
+            EXPECT_NEAR(after.x[k], before.x[k], 1e-4)
+                << id << " x[" << k << "] at t = " << after.t;
           ++compared;
         }
       }
@@ -369,7 +387,8 @@ TEST_F(CrashRecovery, AKilledServerLosesNoInstance) {
         it = ops_.erase(it);
         continue;
       }
-      const ControlMode now = first.count(it->first) ? first.at(it->first).mode : *modes[it->first].begin();
+      const ControlMode now =
+          first.count(it->first) ? first.at(it->first).mode : *modes[it->first].begin();
       const bool det = deterministic[it->first];
       const auto ready = Clock::now();
       it->second = {{Op::kSpawn, now, det, ready, ready}};

@@ -10,7 +10,8 @@ namespace sleigh::testing {
 
 Sleighd::Sleighd(const std::string& config_json) : config_(config_json) {
   process_ = std::make_unique<Process>(std::vector<std::string>{
-      Bin("sleighd"), "--config", config_.path(), "--domain", std::to_string(TestDomain()), "--log-level", getenv("SLEIGH_E2E_LOG") ? getenv("SLEIGH_E2E_LOG") : "info"});
+      Bin("sleighd"), "--config", config_.path(), "--domain", std::to_string(TestDomain()),
+      "--log-level", getenv("SLEIGH_E2E_LOG") ? getenv("SLEIGH_E2E_LOG") : "info"});
   // Up when it answers a request (discovery on loopback takes well under a second); when the
   // config names the server, that server must answer (other servers may share the domain).
   client::ClientOptions o = TestClientOptions();
@@ -21,7 +22,8 @@ Sleighd::Sleighd(const std::string& config_json) : config_(config_json) {
   try {
     probe.List();
   } catch (const std::exception& e) {
-    throw std::runtime_error(std::string("sleighd did not come up: ") + e.what() + "; its log: " + process_->err());
+    throw std::runtime_error(std::string("sleighd did not come up: ") + e.what() +
+                             "; its log: " + process_->err());
   }
 }
 

@@ -21,12 +21,16 @@ TEST(FailSafe, KilledControllerFallsBackToZeroTorqueWithinItsLease) {
   client::Client client(TestClientOptions());
   auto events = client.SubscribeEvents();
   auto states = client.SubscribeState("a", 64);
-  Process controller({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()), "--id", "a", "--goal",
-                      "speed:v=0.2", "--lease", "0.5"});
+  Process controller({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()),
+                      "--id", "a", "--goal", "speed:v=0.2", "--lease", "0.5"});
   // The controller is driving: a non-zero torque in external mode.
-  ASSERT_TRUE(NextWhere<client::State>(*states, [](const client::State& s) {
-    return s.mode == client::ControlMode::kExternal && s.tau != 0.0;
-  }, 10s)) << controller.err();
+  ASSERT_TRUE(NextWhere<client::State>(
+      *states,
+      [](const client::State& s) {
+        return s.mode == client::ControlMode::kExternal && s.tau != 0.0;
+      },
+      10s))
+      << controller.err();
   // Its torque changes every tick (a periodic law). When a state shows a new torque, received at
   // R, the command behind it was written after R - 0.1 s: it waited at most one 10 ms tick, the
   // tick and the delivery on loopback take microseconds; the rest is slack for scheduling.
@@ -47,8 +51,10 @@ TEST(FailSafe, KilledControllerFallsBackToZeroTorqueWithinItsLease) {
   const auto give_up = SteadyClock::now() + 5s;
   while (!zero && SteadyClock::now() < give_up)
     if (auto s = states->Next(10ms)) {
-      if (s->tau == 0.0) zero = s;
-      else observe(*s);
+      if (s->tau == 0.0)
+        zero = s;
+      else
+        observe(*s);
     }
   const auto zero_at = SteadyClock::now();
   ASSERT_TRUE(zero);
@@ -60,13 +66,17 @@ TEST(FailSafe, KilledControllerFallsBackToZeroTorqueWithinItsLease) {
   // last_change - 0.1 s (above), so its lease could not lapse before last_change - 0.1 s + lease.
   EXPECT_GE(std::chrono::duration<double>(zero_at - last_change).count(), kLease - 0.1);
   EXPECT_EQ(zero->mode, client::ControlMode::kExternal);
-  const auto lost = NextWhere<client::Event>(*events, [](const client::Event& e) {
-    return e.kind == client::EventKind::kTorqueWriterLost && e.id == "a";
-  }, 2s);
+  const auto lost = NextWhere<client::Event>(
+      *events,
+      [](const client::Event& e) {
+        return e.kind == client::EventKind::kTorqueWriterLost && e.id == "a";
+      },
+      2s);
   ASSERT_TRUE(lost);
   EXPECT_EQ(lost->severity, client::Severity::kWarning);
   // And it stays at zero.
-  const auto later = NextWhere<client::State>(*states, [](const client::State& s) { return s.t > 0.0; });
+  const auto later =
+      NextWhere<client::State>(*states, [](const client::State& s) { return s.t > 0.0; });
   ASSERT_TRUE(later);
   EXPECT_EQ(later->tau, 0.0);
 }
@@ -92,7 +102,8 @@ TEST(FailSafe, AFaultyInstanceDoesNotStopTheOthers) {
   // The catalogue entry may still be the spawn-time one for a moment.
   const auto deadline = std::chrono::steady_clock::now() + 2s;
   auto bad = info;
-  while (bad->status != client::InstanceStatus::kFault && std::chrono::steady_clock::now() < deadline) {
+  while (bad->status != client::InstanceStatus::kFault &&
+         std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(20ms);
     bad = client.Info("bad", 1s);
   }

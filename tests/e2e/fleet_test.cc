@@ -37,7 +37,9 @@ TEST(Fleet, SpawnThreeModelsStreamAtTheRateKillAndJoinLate) {
   std::map<std::string, std::vector<client::State>> got;
   // When each instance's first and last sample arrived: the rate counts from the first sample,
   // not from the subscription (discovery of the new reader takes a moment).
-  std::map<std::string, std::pair<std::chrono::steady_clock::time_point, std::chrono::steady_clock::time_point>> arrived;
+  std::map<std::string,
+           std::pair<std::chrono::steady_clock::time_point, std::chrono::steady_clock::time_point>>
+      arrived;
   const auto start = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - start < 2s)
     if (auto s = states->Next(100ms)) {
@@ -52,8 +54,10 @@ TEST(Fleet, SpawnThreeModelsStreamAtTheRateKillAndJoinLate) {
     size_t gaps = 0;
     for (size_t i = 1; i < samples.size(); ++i) {
       EXPECT_GT(samples[i].seq, samples[i - 1].seq) << id;
-      EXPECT_NEAR((samples[i].t - samples[i - 1].t) / static_cast<double>(samples[i].seq - samples[i - 1].seq), 0.01,
-                  1e-9) << id;
+      EXPECT_NEAR((samples[i].t - samples[i - 1].t) /
+                      static_cast<double>(samples[i].seq - samples[i - 1].seq),
+                  0.01, 1e-9)
+          << id;
       gaps += samples[i].seq != samples[i - 1].seq + 1;
     }
     // Loopback best-effort delivery loses next to nothing: at most 2 % of the samples.
@@ -61,7 +65,8 @@ TEST(Fleet, SpawnThreeModelsStreamAtTheRateKillAndJoinLate) {
     // The tick rate seen from outside: 100 Hz, less the ticks a loaded 2-core machine makes the
     // server skip (measured up to 2 % at load 4); 10 % below is a real fault. Above: 1 % allows
     // 20 ms of delivery jitter between the first and the last sample (measured: 100.00 +- 0.02).
-    const double wall = std::chrono::duration<double>(arrived[id].second - arrived[id].first).count();
+    const double wall =
+        std::chrono::duration<double>(arrived[id].second - arrived[id].first).count();
     ASSERT_GT(wall, 1.0) << id;  // most of the 2 s window
     const double rate = static_cast<double>(samples.back().seq - samples.front().seq) / wall;
     EXPECT_GT(rate, 90.0) << id;
@@ -83,7 +88,8 @@ TEST(Fleet, SpawnThreeModelsStreamAtTheRateKillAndJoinLate) {
   ASSERT_EQ(seen.size(), 2u) << late.out;
   EXPECT_EQ(seen["c1"]["model"], "chaplygin");
   EXPECT_EQ(seen["k1"]["model"], "compliant");
-  EXPECT_EQ(seen["k1"]["state"], nlohmann::json({"x", "y", "theta", "phi", "u", "omega1", "omega2"}));
+  EXPECT_EQ(seen["k1"]["state"],
+            nlohmann::json({"x", "y", "theta", "phi", "u", "omega1", "omega2"}));
   EXPECT_EQ(seen["c1"]["params"]["m"], 1.0);
   // And the killed instance stops streaming.
   std::this_thread::sleep_for(100ms);
@@ -100,7 +106,8 @@ TEST(Fleet, SpawnThreeModelsStreamAtTheRateKillAndJoinLate) {
   EXPECT_EQ(server.process().Wait(5s), 0) << server.process().err();
   EXPECT_NE(server.process().err().find("stopped cleanly"), std::string::npos);
   const auto deadline = std::chrono::steady_clock::now() + 3s;
-  while (client.Info("c1", 0ms) && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(20ms);
+  while (client.Info("c1", 0ms) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(20ms);
   EXPECT_FALSE(client.Info("c1", 0ms));
 }
 

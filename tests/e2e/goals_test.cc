@@ -23,7 +23,8 @@ struct Track {
 };
 
 // Feeds the states of `ids` into period meters until every one has reached sim time t_end.
-std::map<std::string, Track> Measure(client::StateStream& states, const std::vector<std::string>& ids, double t_end,
+std::map<std::string, Track> Measure(client::StateStream& states,
+                                     const std::vector<std::string>& ids, double t_end,
                                      std::chrono::seconds limit) {
   std::map<std::string, Track> tracks;
   const auto end = std::chrono::steady_clock::now() + limit;
@@ -36,7 +37,8 @@ std::map<std::string, Track> Measure(client::StateStream& states, const std::vec
     auto s = states.Next(100ms);
     if (!s) continue;
     auto it = tracks.find(s->id);
-    if (it == tracks.end()) it = tracks.emplace(s->id, Track{control::PeriodMeter(s->t, kPeriod), -1.0, {}}).first;
+    if (it == tracks.end())
+      it = tracks.emplace(s->id, Track{control::PeriodMeter(s->t, kPeriod), -1.0, {}}).first;
     Track& tr = it->second;
     if (s->t <= tr.last_t) continue;
     tr.meter.Add(s->t, s->x[0], s->x[1], s->x[2]);
@@ -56,8 +58,8 @@ TEST(Goals, ServerSpeedGoalAndExternalControllerReachTheSameSpeed) {
     {"id": "external", "model": "viscous"}]})");
   client::Client client(TestClientOptions());
   auto states = client.SubscribeState("", 64);
-  Process controller({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()), "--id", "external",
-                      "--goal", "speed:v=0.2", "--report", "5"});
+  Process controller({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()),
+                      "--id", "external", "--goal", "speed:v=0.2", "--report", "5"});
   ASSERT_EQ(Ctl({"resume"}).status, 0);
   auto tracks = Measure(*states, {"served", "external"}, 200.0, 60s);
   ASSERT_TRUE(controller.running()) << controller.err();
@@ -74,7 +76,8 @@ TEST(Goals, ServerSpeedGoalAndExternalControllerReachTheSameSpeed) {
 // two periods is within 1 % of 10 m and the speed within 1 % of 0.2 m/s (the tolerances of the
 // offline path-following tests). As fast as possible, every 10th state published.
 TEST(Goals, PathGoalTracksACircle) {
-  Sleighd server(R"({"name": "e2e", "as_fast_as_possible": true, "paused": true, "state_decimation": 10, "fleet": [
+  Sleighd server(
+      R"({"name": "e2e", "as_fast_as_possible": true, "paused": true, "state_decimation": 10, "fleet": [
     {"id": "circler", "model": "viscous", "params": {"m": 1, "I": 1, "b": 1, "c": 1},
      "init": {"x": 10, "theta": 1.5707963267948966}, "goal": "path:circle:0,0,10"}]})");
   client::Client client(TestClientOptions());

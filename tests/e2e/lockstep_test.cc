@@ -41,15 +41,30 @@ std::vector<std::string> Fields(const std::string& line) {
   return out;
 }
 
-std::vector<std::string> Controller(const std::string& id, const std::string& goal, const std::string& record) {
-  return {Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()), "--id", id, "--goal", goal,
-          "--lockstep", "--record", record, "--until-seq", std::to_string(kLastSeq), "--report", "0"};
+std::vector<std::string> Controller(const std::string& id, const std::string& goal,
+                                    const std::string& record) {
+  return {Bin("sleigh-speed-controller"),
+          "--domain",
+          std::to_string(TestDomain()),
+          "--id",
+          id,
+          "--goal",
+          goal,
+          "--lockstep",
+          "--record",
+          record,
+          "--until-seq",
+          std::to_string(kLastSeq),
+          "--report",
+          "0"};
 }
 
 // Waits for `n` events of `kind`; true when they came.
-bool WaitEvents(client::EventStream& events, client::EventKind kind, int n, std::chrono::milliseconds limit) {
+bool WaitEvents(client::EventStream& events, client::EventKind kind, int n,
+                std::chrono::milliseconds limit) {
   int seen = 0;
-  while (seen < n && NextWhere<client::Event>(events, [&](const client::Event& e) { return e.kind == kind; }, limit))
+  while (seen < n && NextWhere<client::Event>(
+                         events, [&](const client::Event& e) { return e.kind == kind; }, limit))
     ++seen;
   return seen == n;
 }
@@ -62,7 +77,8 @@ std::map<std::string, std::string> RunScenario() {
   TempFile record_a(""), record_b("");
   Process a(Controller("a", "speed:v=0.2", record_a.path()));
   Process b(Controller("b", "speed:v=0.1,heading=1", record_b.path()));
-  EXPECT_TRUE(WaitEvents(*events, client::EventKind::kControllerRegistered, 2, 10s)) << a.err() << b.err();
+  EXPECT_TRUE(WaitEvents(*events, client::EventKind::kControllerRegistered, 2, 10s))
+      << a.err() << b.err();
   client.Resume();
   EXPECT_EQ(a.Wait(60s), 0) << a.err();
   EXPECT_EQ(b.Wait(60s), 0) << b.err();
@@ -100,26 +116,34 @@ TEST(Lockstep, AKilledControllerIsDroppedAfterItsLeaseAndTheFleetStepsOn) {
   auto events = client.SubscribeEvents();
   auto states = client.SubscribeState("a");
   // a, which must survive, gets a 3 s lease: on a loaded machine a 0.5 s lease lapsed for it too.
-  Process a({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()), "--id", "a", "--lockstep",
-             "--report", "0", "--lease", "3"});
-  Process b({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()), "--id", "b", "--lockstep",
-             "--report", "0", "--lease", "0.5"});
+  Process a({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()), "--id", "a",
+             "--lockstep", "--report", "0", "--lease", "3"});
+  Process b({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()), "--id", "b",
+             "--lockstep", "--report", "0", "--lease", "0.5"});
   // b is killed in mid-run: after 1 s of ticks that each waited for its answer. (Counting a's
   // states is not enough: the controller that registers first drives the world alone until the
   // other joins, hundreds of ticks on a loaded machine, and b was then often killed before its
   // first answer; that case is the next test.)
   std::map<std::string, double> joined;  // id -> simulated time of its registration [s]
-  while (joined.size() < 2 && NextWhere<client::Event>(*events, [&](const client::Event& e) {
-    if (e.kind == client::EventKind::kControllerRegistered) joined[e.id] = e.sim_time;
-    return e.kind == client::EventKind::kControllerRegistered;
-  }, 10s)) {
+  while (joined.size() < 2 && NextWhere<client::Event>(
+                                  *events,
+                                  [&](const client::Event& e) {
+                                    if (e.kind == client::EventKind::kControllerRegistered)
+                                      joined[e.id] = e.sim_time;
+                                    return e.kind == client::EventKind::kControllerRegistered;
+                                  },
+                                  10s)) {
   }
   ASSERT_EQ(joined.size(), 2u) << a.err() << b.err();
   uint64_t seq_at_kill = 0;
-  ASSERT_TRUE(NextWhere<client::State>(*states, [&](const client::State& s) {
-    seq_at_kill = s.seq;
-    return s.t >= joined.at("b") + 1.0;
-  }, 20s)) << b.err();
+  ASSERT_TRUE(NextWhere<client::State>(
+      *states,
+      [&](const client::State& s) {
+        seq_at_kill = s.seq;
+        return s.t >= joined.at("b") + 1.0;
+      },
+      20s))
+      << b.err();
 
   b.Signal(SIGKILL);
   const auto killed = std::chrono::steady_clock::now();
@@ -128,10 +152,11 @@ TEST(Lockstep, AKilledControllerIsDroppedAfterItsLeaseAndTheFleetStepsOn) {
   // (0.5 s) for b, so a pause of 0.2 s ends the pre-kill states (50 ms was too short on a
   // loaded machine: states delayed by more arrived after it and looked like a world running on).
   while (auto s = states->Next(200ms)) seq_at_kill = s->seq;
-  const auto dropped = NextWhere<client::Event>(*events, [](const client::Event& e) {
-    return e.kind == client::EventKind::kControllerDropped;
-  }, 5s);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  const auto dropped = NextWhere<client::Event>(
+      *events,
+      [](const client::Event& e) { return e.kind == client::EventKind::kControllerDropped; }, 5s);
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
   ASSERT_TRUE(dropped);
   EXPECT_EQ(dropped->id, "b");
   // When its torque writer's lease lapses (Cyclone checks leases on its own thread; measured
@@ -144,7 +169,8 @@ TEST(Lockstep, AKilledControllerIsDroppedAfterItsLeaseAndTheFleetStepsOn) {
   ASSERT_TRUE(next);
   EXPECT_LE(next->seq, seq_at_kill + 2);
   // ...and steps on without it: a (alive, asserting liveliness while it waited) is still driving.
-  EXPECT_TRUE(NextWhere<client::State>(*states, [&](const client::State& s) { return s.seq >= seq_at_kill + 200; }, 20s));
+  EXPECT_TRUE(NextWhere<client::State>(
+      *states, [&](const client::State& s) { return s.seq >= seq_at_kill + 200; }, 20s));
   EXPECT_TRUE(a.running()) << a.err();
   // ServerInfo comes once a second: the first one after the drop counts one controller.
   std::optional<client::ServerInfo> info;
@@ -170,21 +196,26 @@ TEST(Lockstep, AControllerGoneBeforeItsFirstAnswerIsDroppedAfterItsLease) {
   client::Client client(TestClientOptions());
   auto events = client.SubscribeEvents();
   auto states = client.SubscribeState("a");
-  Process a({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()), "--id", "a", "--lockstep",
-             "--report", "0", "--lease", "3"});
+  Process a({Bin("sleigh-speed-controller"), "--domain", std::to_string(TestDomain()), "--id", "a",
+             "--lockstep", "--report", "0", "--lease", "3"});
   ASSERT_TRUE(WaitEvents(*events, client::EventKind::kControllerRegistered, 1, 10s)) << a.err();
-  ASSERT_TRUE(NextWhere<client::State>(*states, [](const client::State& s) { return s.seq >= 10; }, 10s)) << a.err();
+  ASSERT_TRUE(NextWhere<client::State>(
+      *states, [](const client::State& s) { return s.seq >= 10; }, 10s))
+      << a.err();
 
   const auto created = std::chrono::steady_clock::now();  // the server discovers the writer later
   auto silent = client.MakeTorqueWriter("b", kLease);
   client.RegisterController("b");
   const auto registered = std::chrono::steady_clock::now();
   std::optional<client::Event> joined, dropped;
-  NextWhere<client::Event>(*events, [&](const client::Event& e) {
-    if (e.kind == client::EventKind::kControllerRegistered && e.id == "b") joined = e;
-    if (e.kind == client::EventKind::kControllerDropped) dropped = e;
-    return dropped.has_value();
-  }, 10s);
+  NextWhere<client::Event>(
+      *events,
+      [&](const client::Event& e) {
+        if (e.kind == client::EventKind::kControllerRegistered && e.id == "b") joined = e;
+        if (e.kind == client::EventKind::kControllerDropped) dropped = e;
+        return dropped.has_value();
+      },
+      10s);
   const auto now = std::chrono::steady_clock::now();
   ASSERT_TRUE(joined);
   ASSERT_TRUE(dropped);
@@ -195,9 +226,9 @@ TEST(Lockstep, AControllerGoneBeforeItsFirstAnswerIsDroppedAfterItsLease) {
   // The world held for b from its registration to its drop (not one tick between: events carry
   // the simulated time), then steps on without it.
   EXPECT_EQ(dropped->sim_time, joined->sim_time);
-  EXPECT_TRUE(NextWhere<client::State>(*states, [&](const client::State& s) {
-    return s.t >= dropped->sim_time + 2.0;
-  }, 20s)) << a.err();
+  EXPECT_TRUE(NextWhere<client::State>(
+      *states, [&](const client::State& s) { return s.t >= dropped->sim_time + 2.0; }, 20s))
+      << a.err();
   EXPECT_TRUE(a.running()) << a.err();
 }
 

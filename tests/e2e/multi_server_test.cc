@@ -29,7 +29,8 @@ std::unique_ptr<Sleighd> Start(const std::string& name) {
 }
 
 // Waits until `client` sees exactly `want` alive servers (by name), within `limit`.
-bool SeeServers(client::Client& client, const std::set<std::string>& want, std::chrono::milliseconds limit) {
+bool SeeServers(client::Client& client, const std::set<std::string>& want,
+                std::chrono::milliseconds limit) {
   const auto end = Clock::now() + limit;
   for (;;) {
     std::set<std::string> seen;
@@ -111,12 +112,14 @@ TEST_F(MultiServer, OneClientSeesEveryServerAndReachesEachInstancesServer) {
     const auto j = nlohmann::json::parse(line);
     where[j["id"].get<std::string>()] = j["server"].get<std::string>();
   }
-  EXPECT_EQ(where, (std::map<std::string, std::string>{{"on-a", "s-a"}, {"on-b", "s-b"}, {"on-c", "s-c"}}));
+  EXPECT_EQ(where, (std::map<std::string, std::string>{
+                       {"on-a", "s-a"}, {"on-b", "s-b"}, {"on-c", "s-c"}}));
   const RunResult echo = Ctl({"echo", "--all", "--duration", "1.5", "--format", "csv"});
   ASSERT_EQ(echo.status, 0) << echo.err;
   std::set<std::string> echoed;
   for (const auto& line : Lines(echo.out))
-    if (line.rfind("id,", 0) != 0) echoed.insert(line.substr(0, line.find(',', line.find(',') + 1)));
+    if (line.rfind("id,", 0) != 0)
+      echoed.insert(line.substr(0, line.find(',', line.find(',') + 1)));
   EXPECT_EQ(echoed, (std::set<std::string>{"on-a,s-a", "on-b,s-b", "on-c,s-c"}));
 
   // A client whose first request went to s-a reaches the instance on s-b: torque, reset, kill.
@@ -128,7 +131,8 @@ TEST_F(MultiServer, OneClientSeesEveryServerAndReachesEachInstancesServer) {
   other.Torque(b, 0.5);
   EXPECT_EQ(other.server(), "s-b");
   auto states = other.SubscribeState(b, 1);
-  ASSERT_TRUE(NextWhere<client::State>(*states, [](const client::State& s) { return s.tau == 0.5; }));
+  ASSERT_TRUE(
+      NextWhere<client::State>(*states, [](const client::State& s) { return s.tau == 0.5; }));
   const auto info = other.Info(b, 1s);
   ASSERT_TRUE(info);
   EXPECT_EQ(info->mode, client::ControlMode::kExternal);
@@ -214,8 +218,10 @@ TEST_F(MultiServer, AKilledServerLeavesWithinTheLeaseTheOthersKeepSteppingAResta
     size_t gaps = 0;
     for (size_t i = 1; i < samples.size(); ++i) {
       ASSERT_GT(samples[i].seq, samples[i - 1].seq) << id;
-      EXPECT_NEAR((samples[i].t - samples[i - 1].t) / static_cast<double>(samples[i].seq - samples[i - 1].seq), 0.01,
-                  1e-9) << id;
+      EXPECT_NEAR((samples[i].t - samples[i - 1].t) /
+                      static_cast<double>(samples[i].seq - samples[i - 1].seq),
+                  0.01, 1e-9)
+          << id;
       gaps += samples[i].seq != samples[i - 1].seq + 1;
     }
     EXPECT_LE(gaps, samples.size() / 50) << id;  // best-effort loopback loses next to nothing
@@ -229,8 +235,10 @@ TEST_F(MultiServer, AKilledServerLeavesWithinTheLeaseTheOthersKeepSteppingAResta
     const double wall = after.back().wall_time - after.front().wall_time;
     ASSERT_GE(wall, 1.0) << server;
     const double rate = static_cast<double>(after.back().tick - after.front().tick) / wall;
-    std::printf("%s: %.1f ticks/s over the %.2f s from 0.5 s after the kill, %llu missed\n", server.c_str(), rate, wall,
-                static_cast<unsigned long long>(after.back().missed_ticks - after.front().missed_ticks));
+    std::printf(
+        "%s: %.1f ticks/s over the %.2f s from 0.5 s after the kill, %llu missed\n", server.c_str(),
+        rate, wall,
+        static_cast<unsigned long long>(after.back().missed_ticks - after.front().missed_ticks));
     EXPECT_GT(rate, 90.0) << server;
     EXPECT_LT(rate, 101.0) << server;
   }

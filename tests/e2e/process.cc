@@ -45,7 +45,8 @@ Process::Process(std::vector<std::string> argv) {
   args.push_back(nullptr);
   // fork + exec rather than posix_spawn, for PR_SET_PDEATHSIG: when ctest kills a test that hit
   // its TIMEOUT, the servers and clients it started die with it instead of staying on the domain.
-  // Between fork and exec the child calls only async-signal-safe functions (the parent has threads).
+  // Between fork and exec the child calls only async-signal-safe functions (the parent has
+  // threads).
   const pid_t parent = getpid();
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error("cannot start " + argv[0]);

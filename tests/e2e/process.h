@@ -43,7 +43,8 @@ struct RunResult {
   std::string out, err;
 };
 // Runs a program to its end (killed after `timeout`, status -1 then).
-RunResult Run(std::vector<std::string> argv, std::chrono::milliseconds timeout = std::chrono::seconds(20));
+RunResult Run(std::vector<std::string> argv,
+              std::chrono::milliseconds timeout = std::chrono::seconds(20));
 
 // The e2e config file is written here and removed with the object.
 class TempFile {

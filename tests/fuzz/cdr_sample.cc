@@ -17,8 +17,14 @@ namespace {
 // deserializer (the first finding of this target; README.md says what is known about it).
 bool ValidIdentifier(uint16_t id) {
   switch (id) {
-    case CDR_LE: case CDR_BE: case CDR2_LE: case CDR2_BE: case D_CDR2_LE: case D_CDR2_BE:
-    case PL_CDR2_LE: case PL_CDR2_BE:
+    case CDR_LE:
+    case CDR_BE:
+    case CDR2_LE:
+    case CDR2_BE:
+    case D_CDR2_LE:
+    case D_CDR2_BE:
+    case PL_CDR2_LE:
+    case PL_CDR2_BE:
       return true;
     // PL_CDR_LE/BE: ddsi_sertype_enc_id_enc_format of 0.10.2 aborts on them (found by this target,
     // corpus/wire/crash-pl-cdr-id); whether a real reader checks them before is not verified.
@@ -68,7 +74,8 @@ long KnownCycloneAborts() { return g_known_aborts; }
 
 CdrType::CdrType(const dds_topic_descriptor_t* desc) : desc_(desc) {
   // As ddsi_sertype_default_init fills it from the descriptor.
-  for (uint32_t i = 0; i < desc->m_nkeys; ++i) keys_.push_back({desc->m_keys[i].m_offset, desc->m_keys[i].m_idx});
+  for (uint32_t i = 0; i < desc->m_nkeys; ++i)
+    keys_.push_back({desc->m_keys[i].m_offset, desc->m_keys[i].m_idx});
   type_.type.size = desc->m_size;
   type_.type.align = desc->m_align;
   type_.type.flagset = desc->m_flagset;
@@ -100,7 +107,8 @@ bool CdrType::Read(const uint8_t* data, size_t size, void* sample) const {
   if (ddsi_sertype_enc_id_enc_format(identifier) != type_.encoding_format) return false;
   if (payload_size < pad) return false;
   uint32_t actual_size = 0;
-  if (!dds_stream_normalize(payload, payload_size - pad, needs_bswap, xcdr_version, &type_, false, &actual_size))
+  if (!dds_stream_normalize(payload, payload_size - pad, needs_bswap, xcdr_version, &type_, false,
+                            &actual_size))
     return false;
 
   // The key, as the reader's serdata extracts it (an instance handle is looked up from it).
@@ -120,8 +128,10 @@ bool CdrType::Read(const uint8_t* data, size_t size, void* sample) const {
   CatchAbortsInRead();
   if (sigsetjmp(g_in_read_jump, 1) != 0) {
     if (g_known_aborts++ == 0)
-      std::fprintf(stderr, "known finding: libddsc aborted in dds_stream_read_sample (a union member missing "
-                           "from an appendable sample); counted, not fatal (tests/fuzz/README.md)\n");
+      std::fprintf(
+          stderr,
+          "known finding: libddsc aborted in dds_stream_read_sample (a union member missing "
+          "from an appendable sample); counted, not fatal (tests/fuzz/README.md)\n");
     Free(sample);  // what was read before the abort; the rest is still zero
     return false;
   }
@@ -137,7 +147,8 @@ std::vector<uint8_t> CdrType::Write(const void* sample, uint32_t xcdr_version) c
   dds_ostream_t os;
   dds_ostream_init(&os, 0, xcdr_version);
   const bool ok = dds_stream_write_sample(&os, sample, &type_);
-  const uint16_t identifier = ddsi_sertype_get_native_enc_identifier(xcdr_version, type_.encoding_format);
+  const uint16_t identifier =
+      ddsi_sertype_get_native_enc_identifier(xcdr_version, type_.encoding_format);
   std::vector<uint8_t> out(4);
   std::memcpy(out.data(), &identifier, 2);
   if (ok) out.insert(out.end(), os.m_buffer, os.m_buffer + os.m_index);

@@ -25,7 +25,8 @@ namespace cli = sleigh::cli;
 }
 
 void CheckNumber(const std::string& text) {
-  if (!std::isfinite(cli::ParseNumber("--n", text))) Finding("ParseNumber returned a non-finite number");
+  if (!std::isfinite(cli::ParseNumber("--n", text)))
+    Finding("ParseNumber returned a non-finite number");
 }
 void CheckCount(const std::string& text) {
   if (cli::ParseCount("--count", text) < 0) Finding("ParseCount returned a negative count");
@@ -75,11 +76,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Refusable([&] {
     while (!scanner.done()) {
       const std::string a = scanner.Next();
-      if (a == "--n") CheckNumber(scanner.Value(a));
-      else if (a == "--count") CheckCount(scanner.Value(a));
-      else if (a == "--param") CheckAssignments(scanner.Value(a));
-      else if (a == "--split") CheckSplit(scanner.Value(a));
-      else if (a == "models") (void)cli::ModelsCommand(scanner);
+      if (a == "--n")
+        CheckNumber(scanner.Value(a));
+      else if (a == "--count")
+        CheckCount(scanner.Value(a));
+      else if (a == "--param")
+        CheckAssignments(scanner.Value(a));
+      else if (a == "--split")
+        CheckSplit(scanner.Value(a));
+      else if (a == "models")
+        (void)cli::ModelsCommand(scanner);
       else {
         Refusable([&] { CheckNumber(a); });
         Refusable([&] { CheckCount(a); });

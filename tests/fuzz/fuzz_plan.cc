@@ -23,9 +23,12 @@ namespace server = sleigh::server;
 double Field(FuzzedDataProvider& in, double usual) {
   if (in.ConsumeIntegral<uint8_t>() < 192) return usual;
   switch (in.ConsumeIntegralInRange<int>(0, 2)) {
-    case 0: return in.ConsumeFloatingPoint<double>();
-    case 1: return usual * in.ConsumeFloatingPointInRange<double>(-4.0, 4.0);
-    default: return control::kUnset;
+    case 0:
+      return in.ConsumeFloatingPoint<double>();
+    case 1:
+      return usual * in.ConsumeFloatingPointInRange<double>(-4.0, 4.0);
+    default:
+      return control::kUnset;
   }
 }
 
@@ -41,12 +44,15 @@ control::PeriodicTorque Periodic(FuzzedDataProvider& in) {
 
 control::Path PathOf(FuzzedDataProvider& in) {
   switch (in.ConsumeIntegralInRange<int>(0, 2)) {
-    case 0: return control::LinePath{Field(in, 0.0), Field(in, 0.0), Field(in, 0.0)};
-    case 1: return control::CirclePath{Field(in, 0.0), Field(in, 0.0), Field(in, 1.0), in.ConsumeBool()};
+    case 0:
+      return control::LinePath{Field(in, 0.0), Field(in, 0.0), Field(in, 0.0)};
+    case 1:
+      return control::CirclePath{Field(in, 0.0), Field(in, 0.0), Field(in, 1.0), in.ConsumeBool()};
     default: {
       control::WaypointPath w;
       const int n = in.ConsumeIntegralInRange<int>(0, 8);
-      for (int i = 0; i < n; ++i) w.points.push_back({Field(in, 2.0 * i), Field(in, (i % 2) * 1.0)});
+      for (int i = 0; i < n; ++i)
+        w.points.push_back({Field(in, 2.0 * i), Field(in, (i % 2) * 1.0)});
       return w;
     }
   }
@@ -54,13 +60,15 @@ control::Path PathOf(FuzzedDataProvider& in) {
 
 control::Goal GoalOf(FuzzedDataProvider& in) {
   switch (in.ConsumeIntegralInRange<int>(1, 4)) {  // NoGoal never reaches the planner
-    case 1: return control::PeriodicGoal{Periodic(in)};
+    case 1:
+      return control::PeriodicGoal{Periodic(in)};
     case 2: {
       control::SpeedHeadingGoal g;
       g.speed = Field(in, 0.2);
       g.heading = in.ConsumeBool() ? control::kUnset : Field(in, 1.0);
       g.Omega = Field(in, 1.0);
-      g.law = in.ConsumeBool() ? control::HeadingLaw::kProportional : control::HeadingLaw::kIntegral;
+      g.law =
+          in.ConsumeBool() ? control::HeadingLaw::kProportional : control::HeadingLaw::kIntegral;
       g.gain = Field(in, control::kUnset);
       return g;
     }

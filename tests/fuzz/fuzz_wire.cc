@@ -39,7 +39,8 @@ const CdrType& TypeOf(int topic) {
   static std::unique_ptr<CdrType> types[sleigh::fuzz::kTopicCount];
   static const bool reported = std::atexit(ReportKnownAborts) == 0;
   (void)reported;
-  if (!types[topic]) types[topic] = std::make_unique<CdrType>(sleigh::fuzz::kWireTopics[topic].desc);
+  if (!types[topic])
+    types[topic] = std::make_unique<CdrType>(sleigh::fuzz::kWireTopics[topic].desc);
   return *types[topic];
 }
 
@@ -104,17 +105,44 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const uint8_t* cdr = data + 1;
   const size_t n = size - 1;
   switch (topic) {
-    case 0: WithSample<sleigh_Request>(type, cdr, n, [](const auto& s) { ServerReads(s); }); break;
-    case 1: WithSample<sleigh_TorqueCommand>(type, cdr, n, [](const auto& s) { ServerReads(s); ClientReads(s); }); break;
-    case 2: WithSample<sleigh_Goal>(type, cdr, n, [](const auto& s) { ServerReads(s); ClientReads(s); }); break;
-    case 3: WithSample<sleigh_InstanceInfo>(type, cdr, n, [](const auto& s) { ClientReads(s); }); break;
-    case 4: WithSample<sleigh_Reply>(type, cdr, n, [](const auto& s) { ClientReads(s); }); break;
-    case 5: WithSample<sleigh_State>(type, cdr, n, [](const auto& s) { ClientReads(s); }); break;
-    case 6: WithSample<sleigh_Event>(type, cdr, n, [](const auto& s) { ClientReads(s); }); break;
-    case 7: WithSample<sleigh_Clock>(type, cdr, n, [](const auto& s) { ClientReads(s); }); break;
-    case 8: WithSample<sleigh_ControllerStatus>(type, cdr, n, [](const auto& s) { ClientReads(s); }); break;
-    case 9: WithSample<sleigh_ServerInfo>(type, cdr, n, [](const auto& s) { ClientReads(s); }); break;
-    default: break;
+    case 0:
+      WithSample<sleigh_Request>(type, cdr, n, [](const auto& s) { ServerReads(s); });
+      break;
+    case 1:
+      WithSample<sleigh_TorqueCommand>(type, cdr, n, [](const auto& s) {
+        ServerReads(s);
+        ClientReads(s);
+      });
+      break;
+    case 2:
+      WithSample<sleigh_Goal>(type, cdr, n, [](const auto& s) {
+        ServerReads(s);
+        ClientReads(s);
+      });
+      break;
+    case 3:
+      WithSample<sleigh_InstanceInfo>(type, cdr, n, [](const auto& s) { ClientReads(s); });
+      break;
+    case 4:
+      WithSample<sleigh_Reply>(type, cdr, n, [](const auto& s) { ClientReads(s); });
+      break;
+    case 5:
+      WithSample<sleigh_State>(type, cdr, n, [](const auto& s) { ClientReads(s); });
+      break;
+    case 6:
+      WithSample<sleigh_Event>(type, cdr, n, [](const auto& s) { ClientReads(s); });
+      break;
+    case 7:
+      WithSample<sleigh_Clock>(type, cdr, n, [](const auto& s) { ClientReads(s); });
+      break;
+    case 8:
+      WithSample<sleigh_ControllerStatus>(type, cdr, n, [](const auto& s) { ClientReads(s); });
+      break;
+    case 9:
+      WithSample<sleigh_ServerInfo>(type, cdr, n, [](const auto& s) { ClientReads(s); });
+      break;
+    default:
+      break;
   }
   return 0;
 }

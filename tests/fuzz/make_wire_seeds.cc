@@ -23,12 +23,14 @@ std::string g_dir;
 
 void Save(int topic, const std::string& label, const void* sample) {
   const CdrType type(sleigh::fuzz::kWireTopics[topic].desc);
-  const uint32_t version = dds_stream_minimum_xcdr_version(sleigh::fuzz::kWireTopics[topic].desc->m_ops);
+  const uint32_t version =
+      dds_stream_minimum_xcdr_version(sleigh::fuzz::kWireTopics[topic].desc->m_ops);
   std::vector<uint8_t> bytes = type.Write(sample, version);
   bytes.insert(bytes.begin(), static_cast<uint8_t>(topic));
   const std::string path = g_dir + "/" + sleigh::fuzz::kWireTopics[topic].name + "-" + label;
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                              static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
 }
 
 void SaveRequest(const std::string& label, const protocol::Request& r) {
@@ -68,7 +70,8 @@ int main(int argc, char** argv) {
   SaveRequest("rate", protocol::SetRateRequest{100.0, 1.0, protocol::TimeMode::kRealtime});
   SaveRequest("list", protocol::ListRequest{});
   SaveRequest("torque", protocol::TorqueRequest{"v1", 0.5});
-  SaveRequest("goal-path", protocol::GoalRequest{"v1", ParseGoal("path:waypoints:0,0;2,1;4,0,v=0.2,end=hold")});
+  SaveRequest("goal-path",
+              protocol::GoalRequest{"v1", ParseGoal("path:waypoints:0,0;2,1;4,0,v=0.2,end=hold")});
   SaveRequest("goal-circle", protocol::GoalRequest{"v1", ParseGoal("path:circle:0,0,2,cw=1")});
   SaveRequest("goal-well", protocol::GoalRequest{"v1", ParseGoal("well:to=0,A=100")});
   SaveRequest("register", protocol::RegisterControllerRequest{"v1"});

@@ -14,8 +14,8 @@ using testing::Simulate;
 
 TEST(Chaplygin, EnergyIsConstantOverHundredSeconds) {
   const auto model = models::MakeModel("chaplygin");
-  const auto traj = Simulate(*model, model->DefaultInitialState(), 100.0, 0.5,
-                             testing::NoTorque, testing::Tight());
+  const auto traj = Simulate(*model, model->DefaultInitialState(), 100.0, 0.5, testing::NoTorque,
+                             testing::Tight());
   const double e0 = model->Energy(traj.front().x.data());
   ASSERT_GT(e0, 0.0);
   double worst = 0.0;
@@ -43,8 +43,8 @@ TEST(Chaplygin, MatchesTheExactSolutionAndSettlesOnAStraightLine) {
   const auto model = models::MakeModel("chaplygin", params);
   const double m = 2.0, J = 0.5, b = 0.8, w0 = 1.0;
   const double k = m * b / (J + m * b * b), U = w0 * std::sqrt(b / k);
-  const auto traj = Simulate(*model, {0, 0, 0, 0.0, w0}, 100.0, 1.0, testing::NoTorque,
-                             testing::Tight());
+  const auto traj =
+      Simulate(*model, {0, 0, 0, 0.0, w0}, 100.0, 1.0, testing::NoTorque, testing::Tight());
   for (const auto& s : traj) EXPECT_NEAR(s.x[3], U * std::tanh(k * U * s.t), 1e-9) << s.t;
   const auto& end = traj.back().x;
   EXPECT_LT(std::abs(end[4]), 1e-12);  // omega decays like exp(-k U t): e^-93 at t = 100
@@ -55,8 +55,8 @@ TEST(Chaplygin, MatchesTheExactSolutionAndSettlesOnAStraightLine) {
 // The engine's multiplier, computed from (2.5) with W as in the header, equals (2.15).
 TEST(Chaplygin, EngineConstraintForceEqualsEquation215) {
   const double m = 1.3, J = 0.7, b = 0.9;
-  const auto engine = models::MakeModel("chaplygin", {{"m", m}, {"J", J}, {"b", b}},
-                                        models::EvalPath::kEngine);
+  const auto engine =
+      models::MakeModel("chaplygin", {{"m", m}, {"J", J}, {"b", b}}, models::EvalPath::kEngine);
   std::mt19937 rng(215);
   std::uniform_real_distribution<double> d(-3.0, 3.0);
   for (int i = 0; i < 100; ++i) {

@@ -150,7 +150,8 @@ TEST(Kresling, LambdaIsTheLateralForceOnTheCentreOfMass) {
   KreslingParams p;
   p.c_u = p.c_k = 0.0;
   const kresling::Geometry g = kresling::MakeGeometry(p);
-  testing::ExpectLambdaIsLateralForceOnCentreOfMass<KreslingSystem>(p, g.alpha_e, g.alpha_c, 100.0, 816);
+  testing::ExpectLambdaIsLateralForceOnCentreOfMass<KreslingSystem>(p, g.alpha_e, g.alpha_c, 100.0,
+                                                                    816);
 }
 
 // Where l^2 <= 0 the segment does not exist: Derivatives reports a non-finite derivative

@@ -76,9 +76,11 @@ TEST(PlanarBody, EveryModelMovesWithinItsConstraint) {
       const auto model = models::MakeModel(info.id, {}, path);
       std::vector<double> x(model->nx());
       for (int trial = 0; trial < 50; ++trial) {
-        for (int i = 0; i < model->nx(); ++i) x[i] = i < model->nq() ? coordinate(rng) : velocity(rng);
+        for (int i = 0; i < model->nx(); ++i)
+          x[i] = i < model->nq() ? coordinate(rng) : velocity(rng);
         // Terms of size |v| (1 + a) <= ~30 (kresling's a = 10) cancel: round-off of 1e-13.
-        EXPECT_NEAR(model->ConstraintVelocity(x.data()), 0.0, 1e-13) << info.id << " " << ToString(path);
+        EXPECT_NEAR(model->ConstraintVelocity(x.data()), 0.0, 1e-13)
+            << info.id << " " << ToString(path);
       }
     }
   }

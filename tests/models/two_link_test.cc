@@ -123,8 +123,9 @@ TEST(TwoLink, HingeParameterSelectsThePrintedEquations) {
       std::vector<double> xdot(7);
       ASSERT_TRUE(printed->Derivatives(x.data(), tau, xdot.data(), nullptr));
       const Eigen::Vector3d v(x[kU], x[kW1], x[kW2]);
-      const Eigen::Vector3d expected =
-          TwoLinkSystem::LockedInertia(g3, x[kDelta]).ldlt().solve(TwoLinkSystem::Rhs(g3, p, x[kDelta], v, tau));
+      const Eigen::Vector3d expected = TwoLinkSystem::LockedInertia(g3, x[kDelta])
+                                           .ldlt()
+                                           .solve(TwoLinkSystem::Rhs(g3, p, x[kDelta], v, tau));
       // a 3 x 3 solve of O(1-10) numbers, the engine's via a 4 x 4 mass matrix: round-off
       for (int k = 0; k < 3; ++k) EXPECT_NEAR(xdot[kU + k], expected(k), 1e-10) << "state " << i;
     }

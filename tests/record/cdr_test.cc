@@ -17,7 +17,8 @@ namespace sleigh::record {
 namespace {
 
 // The encapsulation header (identifier big-endian, options 0), then the payload.
-std::vector<uint8_t> Serialize(const void* sample, const dds_topic_descriptor_t& desc, uint32_t xcdr, uint16_t id) {
+std::vector<uint8_t> Serialize(const void* sample, const dds_topic_descriptor_t& desc,
+                               uint32_t xcdr, uint16_t id) {
   dds_ostream_t os;
   dds_ostream_init(&os, 0, xcdr);
   dds_stream_write(&os, static_cast<const char*>(sample), desc.m_ops);
@@ -89,8 +90,8 @@ TEST(Decode, BytesThatAreNotASampleAreACdrError) {
   wire::WireBuffer<protocol::State> b;
   wire::ToWire(s, &b);
   auto bytes = Serialize(&b.sample, sleigh_State_desc, CDR_ENC_VERSION_1, 0x0001);
-  EXPECT_THROW(Decode<protocol::State>(bytes.data(), 3), CdrError);                  // no header
-  EXPECT_THROW(Decode<protocol::State>(bytes.data(), bytes.size() - 9), CdrError);   // cut short
+  EXPECT_THROW(Decode<protocol::State>(bytes.data(), 3), CdrError);                 // no header
+  EXPECT_THROW(Decode<protocol::State>(bytes.data(), bytes.size() - 9), CdrError);  // cut short
   auto pl = bytes;
   pl[1] = 0x03;  // PL_CDR_LE: a parameter list, which no sleigh type uses
   EXPECT_THROW(Decode<protocol::State>(pl.data(), pl.size()), CdrError);

@@ -63,13 +63,16 @@ std::vector<Written> Messages(int n) {
   return out;
 }
 
-std::vector<uint8_t> Record(const std::vector<Written>& messages, WriterOptions options, bool close = true) {
+std::vector<uint8_t> Record(const std::vector<Written>& messages, WriterOptions options,
+                            bool close = true) {
   MemorySink sink;
   McapWriter w(sink, options);
-  const uint16_t s = w.AddSchema("sleigh::State", "omgidl", "module sleigh { struct State { double t; }; };");
+  const uint16_t s =
+      w.AddSchema("sleigh::State", "omgidl", "module sleigh { struct State { double t; }; };");
   EXPECT_EQ(w.AddChannel(s, "sleigh/state", "cdr", {{"qos", "best-effort"}}), 1);
   EXPECT_EQ(w.AddChannel(s, "sleigh/clock", "cdr"), 2);
-  for (const Written& m : messages) w.Write(m.channel, m.log_time, m.log_time - 5, m.data.data(), m.data.size());
+  for (const Written& m : messages)
+    w.Write(m.channel, m.log_time, m.log_time - 5, m.data.data(), m.data.size());
   if (close) w.Close();
   return sink.bytes;
 }
@@ -102,7 +105,9 @@ TEST(Crc32, CheckValueOfTheIsoHdlcCrc) {
   const char* s = "123456789";
   EXPECT_EQ(Crc32(0, reinterpret_cast<const uint8_t*>(s), 9), 0xCBF43926u);
   // Incremental: the CRC of a then b from the CRC of a.
-  EXPECT_EQ(Crc32(Crc32(0, reinterpret_cast<const uint8_t*>(s), 4), reinterpret_cast<const uint8_t*>(s) + 4, 5), 0xCBF43926u);
+  EXPECT_EQ(Crc32(Crc32(0, reinterpret_cast<const uint8_t*>(s), 4),
+                  reinterpret_cast<const uint8_t*>(s) + 4, 5),
+            0xCBF43926u);
 }
 
 TEST(McapWriter, StartsWithMagicAndHeaderAtOnce) {
@@ -120,7 +125,8 @@ TEST(McapWriter, RoundTripsEveryMessageInOrder) {
   Save(path, bytes, bytes.size());
   McapReader r(path);
   std::vector<Written> read;
-  while (auto m = r.Next()) read.push_back({m->channel_id, m->log_time, std::vector<uint8_t>(m->data, m->data + m->size)});
+  while (auto m = r.Next())
+    read.push_back({m->channel_id, m->log_time, std::vector<uint8_t>(m->data, m->data + m->size)});
   EXPECT_FALSE(r.truncated());
   EXPECT_TRUE(r.complete());
   ASSERT_EQ(read.size(), messages.size());
@@ -229,7 +235,8 @@ TEST(McapWriter, EveryPrefixReadsUpToItsLastCompleteChunk) {
   }();
   const std::string path = TempPath("prefix");
   size_t checked = 0;
-  for (size_t cut = 8; cut < b.size(); cut += 23) {  // 23: prime, so cuts land everywhere in records
+  for (size_t cut = 8; cut < b.size();
+       cut += 23) {  // 23: prime, so cuts land everywhere in records
     Save(path, b, cut);
     size_t in_complete_chunks = 0;  // messages of the chunks that end before the cut
     for (const McapChunkInfo& ci : summary.chunks)
@@ -332,7 +339,9 @@ TEST(FileSink, AnUnwritablePathFailsWithItsReason) {
     FileSink f("/nonexistent-directory/x.mcap");
     FAIL() << "opened a file in a directory that does not exist";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot open '/nonexistent-directory/x.mcap': No such file"), std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("cannot open '/nonexistent-directory/x.mcap': No such file"),
+        std::string::npos)
         << e.what();
   }
 }

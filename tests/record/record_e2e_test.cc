@@ -9,9 +9,9 @@
 //   Crash      kill -9 of the recorder: the file reads up to its last complete chunk, within the
 //              chunk period of the kill, and holds every message the recorder had reported
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -48,17 +48,20 @@ std::string TempMcap(const std::string& name) {
 // node tests/record/mcap_check.js FILE [flags]: the official readers' view of a file, as JSON.
 json OfficialRead(const std::string& path, const std::vector<std::string>& flags = {}) {
   setenv("NODE_PATH", SLEIGH_NODE_MODULES, 1);
-  std::vector<std::string> argv{SLEIGH_NODE, std::string(SLEIGH_SOURCE_DIR) + "/tests/record/mcap_check.js", path};
+  std::vector<std::string> argv{
+      SLEIGH_NODE, std::string(SLEIGH_SOURCE_DIR) + "/tests/record/mcap_check.js", path};
   argv.insert(argv.end(), flags.begin(), flags.end());
   const RunResult r = Run(argv, 60s);
-  if (r.status != 0) throw std::runtime_error("mcap_check.js failed (" + std::to_string(r.status) + "): " + r.err);
+  if (r.status != 0)
+    throw std::runtime_error("mcap_check.js failed (" + std::to_string(r.status) + "): " + r.err);
   return json::parse(r.out);
 }
 
 // The messages of `topic` as this project's own reader and decoder see them (for the checks the
 // official decoder cannot make, see mcap_check.js).
 template <class C>
-std::vector<std::unique_ptr<record::CdrSample<C>>> OwnDecoded(const std::string& path, const std::string& topic,
+std::vector<std::unique_ptr<record::CdrSample<C>>> OwnDecoded(const std::string& path,
+                                                              const std::string& topic,
                                                               const dds_topic_descriptor_t& desc) {
   std::vector<std::unique_ptr<record::CdrSample<C>>> out;
   record::McapReader r(path);
@@ -72,7 +75,8 @@ std::vector<std::unique_ptr<record::CdrSample<C>>> OwnDecoded(const std::string&
 long LastProgressCount(const std::string& err) {
   static const std::regex line(R"(sleigh-record: [0-9.]+ s  ([0-9]+) messages)");
   long n = -1;
-  for (std::sregex_iterator it(err.begin(), err.end(), line), end; it != end; ++it) n = std::stol((*it)[1]);
+  for (std::sregex_iterator it(err.begin(), err.end(), line), end; it != end; ++it)
+    n = std::stol((*it)[1]);
   return n;
 }
 
@@ -89,14 +93,18 @@ bool WaitForRecorded(Process& recorder, long messages, std::chrono::seconds limi
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> out(1);
   for (char c : line) {
-    if (c == ',') out.emplace_back();
-    else out.back() += c;
+    if (c == ',')
+      out.emplace_back();
+    else
+      out.back() += c;
   }
   return out;
 }
 
 uint64_t NowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -109,8 +117,8 @@ struct Seen {  // what the test's client saw, from before the recorder started t
   std::map<uint64_t, client::Event> events;                         // seq -> event
 };
 
-struct Commands {  // what the test sent while recording
-  int requests = 0;  // each one request and one reply
+struct Commands {               // what the test sent while recording
+  int requests = 0;             // each one request and one reply
   std::vector<double> torques;  // on the torque topic, in order
   int goals = 0;                // on the goal topic
   std::vector<int> ops;         // the requests' Op values, in order
@@ -133,20 +141,26 @@ class RoundTrip : public ::testing::Test {
       c.Pause();
       c.Resume();
       std::vector<std::unique_ptr<client::Subscription>> subs;
-      subs.push_back(std::make_unique<client::Subscription>(c.SubscribeState("", 256), std::function<void(const client::State&)>([](const client::State& s) {
-        std::lock_guard<std::mutex> lock(seen_->mu);
-        seen_->states[s.id][s.seq] = s;
-      })));
-      subs.push_back(std::make_unique<client::Subscription>(c.SubscribeClock(256), std::function<void(const client::Clock&)>([](const client::Clock& k) {
-        std::lock_guard<std::mutex> lock(seen_->mu);
-        seen_->clocks[k.tick] = k;
-      })));
-      subs.push_back(std::make_unique<client::Subscription>(c.SubscribeEvents(), std::function<void(const client::Event&)>([](const client::Event& e) {
-        std::lock_guard<std::mutex> lock(seen_->mu);
-        seen_->events[e.seq] = e;
-      })));
-      Process recorder({Bin("sleigh-record"), "--domain", std::to_string(TestDomain()), "--compression", "zstd",
-                        "--progress", "0.1", path_});
+      subs.push_back(std::make_unique<client::Subscription>(
+          c.SubscribeState("", 256),
+          std::function<void(const client::State&)>([](const client::State& s) {
+            std::lock_guard<std::mutex> lock(seen_->mu);
+            seen_->states[s.id][s.seq] = s;
+          })));
+      subs.push_back(std::make_unique<client::Subscription>(
+          c.SubscribeClock(256),
+          std::function<void(const client::Clock&)>([](const client::Clock& k) {
+            std::lock_guard<std::mutex> lock(seen_->mu);
+            seen_->clocks[k.tick] = k;
+          })));
+      subs.push_back(std::make_unique<client::Subscription>(
+          c.SubscribeEvents(),
+          std::function<void(const client::Event&)>([](const client::Event& e) {
+            std::lock_guard<std::mutex> lock(seen_->mu);
+            seen_->events[e.seq] = e;
+          })));
+      Process recorder({Bin("sleigh-record"), "--domain", std::to_string(TestDomain()),
+                        "--compression", "zstd", "--progress", "0.1", path_});
       // Recording: the server's samples are in the file; the recorder has discovered every
       // participant of the domain, the test's client among them, by then.
       ASSERT_TRUE(WaitForRecorded(recorder, 200, 20s)) << recorder.err();
@@ -181,7 +195,8 @@ class RoundTrip : public ::testing::Test {
       request(protocol::Op::kStep, [&] { c.Step(5); });
       request(protocol::Op::kResume, [&] { c.Resume(); });
       commands_->rejected_op = static_cast<int>(protocol::Op::kTorque);
-      request(protocol::Op::kTorque, [&] { EXPECT_THROW(c.Torque("nobody", 1.0), client::RequestError); });
+      request(protocol::Op::kTorque,
+              [&] { EXPECT_THROW(c.Torque("nobody", 1.0), client::RequestError); });
       request(protocol::Op::kKill, [&] { c.Kill("c"); });
       std::this_thread::sleep_for(700ms);
 
@@ -200,7 +215,8 @@ class RoundTrip : public ::testing::Test {
     delete recorder_err_;
   }
   void SetUp() override {
-    if (official_ == nullptr) GTEST_SKIP() << "the recording run failed (see the first test's output)";
+    if (official_ == nullptr)
+      GTEST_SKIP() << "the recording run failed (see the first test's output)";
   }
 
   static const json& Messages(const std::string& topic) { return (*official_)["messages"][topic]; }
@@ -228,11 +244,13 @@ TEST_F(RoundTrip, TheOfficialReadersReadEveryMessageThroughTheIndexAndTheStream)
   for (const auto& [topic, n] : o["stream"]["counts"].items()) total += n.get<long>();
   EXPECT_EQ(o["indexed"]["message_count"].get<long>(), total);
   // Every default topic, and the kill as a catalogue entry leaving.
-  for (const char* topic : {"sleigh/state", "sleigh/clock", "sleigh/instances", "sleigh/events", "sleigh/torque",
-                            "sleigh/goal", "sleigh/request", "sleigh/admin", "sleigh/reply", "sleigh/instances/disposed"})
+  for (const char* topic : {"sleigh/state", "sleigh/clock", "sleigh/instances", "sleigh/events",
+                            "sleigh/torque", "sleigh/goal", "sleigh/request", "sleigh/admin",
+                            "sleigh/reply", "sleigh/instances/disposed"})
     EXPECT_TRUE(o["stream"]["counts"].contains(topic)) << topic;
   // The recorder's own account of what it wrote, on its last line, is what the readers found.
-  EXPECT_NE(recorder_err_->find("wrote " + path_ + ": " + std::to_string(total) + " messages"), std::string::npos)
+  EXPECT_NE(recorder_err_->find("wrote " + path_ + ": " + std::to_string(total) + " messages"),
+            std::string::npos)
       << *recorder_err_;
   // The CDR as it came off the wire: XCDR1 for the @final types, delimited XCDR2 (0x0009) for the
   // @appendable ones.
@@ -247,8 +265,8 @@ TEST_F(RoundTrip, TheOfficialReadersReadEveryMessageThroughTheIndexAndTheStream)
   // union case without a member (LIST, PAUSE, RESUME requests). Only those messages may fail,
   // with those errors; our own decoder checks them (CommandsRequestsAndReplies...).
   for (const auto& [topic, u] : o["undecoded"].items()) {
-    EXPECT_TRUE(topic == "sleigh/instances" || topic == "sleigh/instances/disposed" || topic == "sleigh/reply" ||
-                topic == "sleigh/request" || topic == "sleigh/admin")
+    EXPECT_TRUE(topic == "sleigh/instances" || topic == "sleigh/instances/disposed" ||
+                topic == "sleigh/reply" || topic == "sleigh/request" || topic == "sleigh/admin")
         << topic << ": " << u.dump();
     for (const json& m : Messages(topic))
       if (m.contains("error")) {
@@ -372,10 +390,12 @@ TEST_F(RoundTrip, CommandsRequestsAndRepliesAreEachRecordedOnce) {
   EXPECT_EQ(Messages("sleigh/goal")[0]["value"]["spec"]["speed_heading"]["speed"], 0.3);
   // The catalogue: both configured instances from its history, both spawns, and the kill.
   std::set<std::string> ids;
-  for (const auto& e : OwnDecoded<sleigh_InstanceInfo>(path_, "sleigh/instances", sleigh_InstanceInfo_desc))
+  for (const auto& e :
+       OwnDecoded<sleigh_InstanceInfo>(path_, "sleigh/instances", sleigh_InstanceInfo_desc))
     ids.insert(e->get().id);
   EXPECT_EQ(ids, (std::set<std::string>{"c", "r", "t", "v"}));
-  const auto gone = OwnDecoded<sleigh_InstanceInfo>(path_, record::kInstancesDisposed, sleigh_InstanceInfo_desc);
+  const auto gone =
+      OwnDecoded<sleigh_InstanceInfo>(path_, record::kInstancesDisposed, sleigh_InstanceInfo_desc);
   ASSERT_EQ(gone.size(), 1u);
   EXPECT_STREQ(gone[0]->get().id, "c");
 }
@@ -394,16 +414,18 @@ TEST_F(RoundTrip, EventsAreTheClientsOverTheRecordedSpan) {
     EXPECT_EQ(e["kind"].get<int>(), static_cast<int>(it->second.kind));
   }
   ASSERT_FALSE(seqs.empty());
-  for (size_t i = 1; i < seqs.size(); ++i) EXPECT_EQ(seqs[i], seqs[i - 1] + 1) << "an event missing";
+  for (size_t i = 1; i < seqs.size(); ++i)
+    EXPECT_EQ(seqs[i], seqs[i - 1] + 1) << "an event missing";
   EXPECT_EQ(seqs.back(), seen_->events.rbegin()->first);
-  for (auto k : {protocol::EventKind::kSpawned, protocol::EventKind::kKilled, protocol::EventKind::kGoalSet,
-                 protocol::EventKind::kTorqueWriterLost, protocol::EventKind::kWorldChanged,
-                 protocol::EventKind::kCommandRejected})
+  for (auto k : {protocol::EventKind::kSpawned, protocol::EventKind::kKilled,
+                 protocol::EventKind::kGoalSet, protocol::EventKind::kTorqueWriterLost,
+                 protocol::EventKind::kWorldChanged, protocol::EventKind::kCommandRejected})
     EXPECT_TRUE(kinds.count(static_cast<int>(k))) << protocol::ToString(k);
 }
 
 std::vector<std::string> ExportRows(const std::string& path, const std::string& id) {
-  const RunResult r = testing::Run({Bin("sleigh-analyze"), "export", path, "--id", id, "--format", "csv"});
+  const RunResult r =
+      testing::Run({Bin("sleigh-analyze"), "export", path, "--id", id, "--format", "csv"});
   EXPECT_EQ(r.status, 0) << r.err;
   return Lines(r.out);
 }
@@ -421,9 +443,13 @@ TEST_F(RoundTrip, ExportPrintsEveryRecordedStateInTheColumnsOfSimulate) {
     for (const auto& f : SplitCsv(rows[i + 1])) v.push_back(std::stod(f));
     ASSERT_EQ(v.size(), 9u);
     const json& s = recorded[i];
-    const double expect[] = {s["t"], s["x"], s["y"], std::remainder(s["theta"].get<double>(), 2 * M_PI),
-                             s["velocity"][0], s["velocity"][1], s["tau"], s["lambda"], s["energy"]};
-    for (int k = 0; k < 9; ++k) ASSERT_NEAR(v[k], expect[k], 1e-9 * (1 + std::fabs(expect[k]))) << rows[i + 1];
+    const double expect[] = {s["t"],           s["x"],
+                             s["y"],           std::remainder(s["theta"].get<double>(), 2 * M_PI),
+                             s["velocity"][0], s["velocity"][1],
+                             s["tau"],         s["lambda"],
+                             s["energy"]};
+    for (int k = 0; k < 9; ++k)
+      ASSERT_NEAR(v[k], expect[k], 1e-9 * (1 + std::fabs(expect[k]))) << rows[i + 1];
   }
 }
 
@@ -448,7 +474,8 @@ TEST_F(RoundTrip, ReplayIsSeenBySleighctlAsTheRecording) {
   const auto start = std::find(twice.begin(), twice.end(), seen[1]);
   ASSERT_NE(start, twice.end()) << "echoed a state that is not in the recording: " << seen[1];
   ASSERT_LE(static_cast<size_t>(start - twice.begin()) + 60, twice.size());
-  EXPECT_EQ(std::vector<std::string>(seen.begin() + 1, seen.end()), std::vector<std::string>(start, start + 60));
+  EXPECT_EQ(std::vector<std::string>(seen.begin() + 1, seen.end()),
+            std::vector<std::string>(start, start + 60));
 
   const RunResult torque = Ctl({"torque", "v", "1"});
   EXPECT_EQ(torque.status, 10 + static_cast<int>(protocol::ErrorCode::kBadRequest)) << torque.err;
@@ -462,7 +489,8 @@ TEST_F(RoundTrip, ReplayIsSeenBySleighctlAsTheRecording) {
 TEST(Crash, KillNineLeavesAFileReadableUpToItsLastCompleteChunk) {
   const std::string path = TempMcap("crash");
   Sleighd server(kConfig);
-  Process recorder({Bin("sleigh-record"), "--domain", std::to_string(TestDomain()), "--progress", "0.05", path});
+  Process recorder(
+      {Bin("sleigh-record"), "--domain", std::to_string(TestDomain()), "--progress", "0.05", path});
   ASSERT_TRUE(WaitForRecorded(recorder, 1500, 30s)) << recorder.err();  // a few chunks in
   std::this_thread::sleep_for(700ms);
   const long acknowledged = LastProgressCount(recorder.err());
@@ -480,8 +508,10 @@ TEST(Crash, KillNineLeavesAFileReadableUpToItsLastCompleteChunk) {
   }
   EXPECT_GE(messages, acknowledged) << "a message the recorder had reported is missing";
   const double lost_window = static_cast<double>(killed_at - last) * 1e-9;
-  std::printf("kill -9: %ld messages readable (%ld reported before the kill), the last %.3f s before the kill\n",
-              messages, acknowledged, lost_window);
+  std::printf(
+      "kill -9: %ld messages readable (%ld reported before the kill), the last %.3f s before the "
+      "kill\n",
+      messages, acknowledged, lost_window);
   EXPECT_LT(lost_window, 1.0);
   // The official stream reader finds the same messages and stops cleanly at the cut.
   const json o = OfficialRead(path, {"--no-index"});

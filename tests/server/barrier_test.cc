@@ -23,7 +23,7 @@ TEST(Barrier, EmptyIsCompleteAndEveryEntryMustAnswerTheCurrentTick) {
   EXPECT_FALSE(b.Complete(7));
   b.Answer("b", 7, 7, 0.1);
   EXPECT_TRUE(b.Complete(7));
-  EXPECT_FALSE(b.Complete(8));  // the next tick needs new answers
+  EXPECT_FALSE(b.Complete(8));                  // the next tick needs new answers
   EXPECT_EQ(b.Unanswered(8), (Ids{"a", "b"}));  // in id order
   b.Answer("a", 9, 8, 0.1);  // a seq from the future (another run) answers nothing
   EXPECT_EQ(b.Unanswered(8), (Ids{"a", "b"}));

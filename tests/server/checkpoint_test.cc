@@ -13,8 +13,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "fake_transport.h"
@@ -32,7 +32,8 @@ using namespace std::chrono_literals;
 
 constexpr double kDt = 0.01;  // [s] one tick
 
-InstanceSpec Spec(const std::string& id, const std::string& model, control::Goal goal = control::NoGoal{}) {
+InstanceSpec Spec(const std::string& id, const std::string& model,
+                  control::Goal goal = control::NoGoal{}) {
   InstanceSpec s;
   s.id = id;
   s.model = model;
@@ -66,7 +67,8 @@ class CheckpointTest : public ::testing::Test {
     free2.torque_limit = 7.0;
     Request(world_, SpawnCommand{free2});
     Ticks(20);
-    Request(world_, SpawnCommand{Spec("open", "viscous", control::PeriodicGoal{{2.0, 1.3, 0.1, 0.4}})});
+    Request(world_,
+            SpawnCommand{Spec("open", "viscous", control::PeriodicGoal{{2.0, 1.3, 0.1, 0.4}})});
     Request(world_, SpawnCommand{Spec("reset", "viscous", control::PeriodicGoal{{1.0, 2.0}})});
     Request(world_, SpawnCommand{Spec("held", "viscous")});
     Request(world_, TorqueCommand{"held", 0.3, TorqueSource::kRequest});
@@ -195,7 +197,8 @@ TEST_F(CheckpointTest, ADamagedOrNewerCheckpointIsRefusedWhole) {
     target.Restore(c, 0.0);
     ADD_FAILURE() << "restored a state of the wrong size";
   } catch (const CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("instances[1].x: has 4 entries, the model has 5"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("instances[1].x: has 4 entries, the model has 5"),
+              std::string::npos)
         << e.what();
   }
   EXPECT_EQ(target.fleet().size(), 0u);
@@ -240,7 +243,8 @@ TEST_F(CheckpointTest, TheStateDirWritesWholeCheckpointsAndHasOneOwner) {
       StateDir other(dir);
       ADD_FAILURE() << "two owners";
     } catch (const CheckpointError& e) {
-      EXPECT_NE(std::string(e.what()).find("in use by another sleighd (pid " + std::to_string(getpid()) + ")"),
+      EXPECT_NE(std::string(e.what()).find("in use by another sleighd (pid " +
+                                           std::to_string(getpid()) + ")"),
                 std::string::npos)
           << e.what();
     }
@@ -276,14 +280,18 @@ TEST_F(CheckpointTest, TheStateDirWritesWholeCheckpointsAndHasOneOwner) {
 }
 
 TEST(CheckpointConfig, StateDirIsRelativeToTheConfigAndThePeriodIsBounded) {
-  EXPECT_EQ(ParseConfig(R"({"state_dir": "s", "fleet": []})", "/etc/sleigh").state_dir, "/etc/sleigh/s");
-  EXPECT_EQ(ParseConfig(R"({"state_dir": "/var/s", "checkpoint_period": 0.5})", ".").checkpoint_period, 0.5);
+  EXPECT_EQ(ParseConfig(R"({"state_dir": "s", "fleet": []})", "/etc/sleigh").state_dir,
+            "/etc/sleigh/s");
+  EXPECT_EQ(
+      ParseConfig(R"({"state_dir": "/var/s", "checkpoint_period": 0.5})", ".").checkpoint_period,
+      0.5);
   for (const char* bad : {R"({"checkpoint_period": 2})", R"({"checkpoint_period": 0})"}) {
     try {
       ParseConfig(bad, ".");
       ADD_FAILURE() << bad;
     } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("checkpoint_period: must be in [0.01, 1] s"), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("checkpoint_period: must be in [0.01, 1] s"),
+                std::string::npos)
           << e.what();
     }
   }

@@ -27,7 +27,8 @@ TEST(ConfigJson, ReadsEveryField) {
       {"id": "v1", "model": "viscous", "params": {"c": 1}, "init": {"u": 0.1}, "torque_limit": 2,
        "command_timeout": 0, "goal": "periodic:A=1,Omega=2"},
       {"model": "chaplygin"}
-    ]})", "/etc/sleigh");
+    ]})",
+                                     "/etc/sleigh");
   EXPECT_EQ(c.name, "lab");
   EXPECT_EQ(c.rate_hz, 50.0);
   EXPECT_EQ(c.rtf, 2.0);
@@ -39,7 +40,8 @@ TEST(ConfigJson, ReadsEveryField) {
   EXPECT_EQ(c.defaults.integrator.max_steps_per_call, 500);
   EXPECT_EQ(c.domain, 3);
   EXPECT_EQ(c.dds_config, "/etc/sleigh/loop.xml");
-  EXPECT_EQ(c.security_dir, "/etc/sleigh/identities/sim1");  // relative to the file, like dds.config
+  EXPECT_EQ(c.security_dir,
+            "/etc/sleigh/identities/sim1");  // relative to the file, like dds.config
   ASSERT_EQ(c.fleet.size(), 2u);
   EXPECT_EQ(c.fleet[0].params.at("c"), 1.0);
   EXPECT_EQ(c.fleet[0].init.at("u"), 0.1);
@@ -50,33 +52,50 @@ TEST(ConfigJson, ReadsEveryField) {
 }
 
 TEST(ConfigJson, ErrorsNameTheField) {
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous"}, {"model": "viscous", "params": {"m": -1}}]})"),
-            "fleet[1].params.m: must be > 0, got -1");
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "parms": {}}]})").rfind("fleet[0].parms: unknown key", 0), 0u);
+  EXPECT_EQ(
+      ErrorOf(R"({"fleet": [{"model": "viscous"}, {"model": "viscous", "params": {"m": -1}}]})"),
+      "fleet[1].params.m: must be > 0, got -1");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "parms": {}}]})")
+                .rfind("fleet[0].parms: unknown key", 0),
+            0u);
   EXPECT_EQ(ErrorOf(R"({"rate_hz": "fast"})"), "rate_hz: must be a number");
   EXPECT_EQ(ErrorOf(R"({"rate_hz": 0})"), "rate_hz: must be in [1, 10000] Hz, got 0");
-  EXPECT_EQ(ErrorOf(R"({"defaults": {"rtol": 3}})"), "defaults.rtol: must be in [1e-12, 0.1], got 3");
+  EXPECT_EQ(ErrorOf(R"({"defaults": {"rtol": 3}})"),
+            "defaults.rtol: must be in [1e-12, 0.1], got 3");
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a"}]})"), "fleet[0].model: is required");
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "hovercraft"}]})").rfind("fleet[0].model: unknown model 'hovercraft'", 0), 0u);
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "init": {"q": 1}}]})").rfind("fleet[0].init.q:", 0), 0u);
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "speed:v=-1"}]})").rfind("fleet[0].goal:", 0), 0u);
-  EXPECT_EQ(ErrorOf(R"({"time_mode": "warp"})"), "time_mode: must be realtime, lockstep or synchronous, got 'warp'");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "hovercraft"}]})")
+                .rfind("fleet[0].model: unknown model 'hovercraft'", 0),
+            0u);
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "init": {"q": 1}}]})")
+                .rfind("fleet[0].init.q:", 0),
+            0u);
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "speed:v=-1"}]})")
+                .rfind("fleet[0].goal:", 0),
+            0u);
+  EXPECT_EQ(ErrorOf(R"({"time_mode": "warp"})"),
+            "time_mode: must be realtime, lockstep or synchronous, got 'warp'");
   EXPECT_EQ(ErrorOf(R"({"time_mode": "lockstep", "as_fast_as_possible": true})"),
             "as_fast_as_possible: cannot be combined with a lockstep time_mode");
   EXPECT_EQ(ErrorOf(R"({"lockstep_timeout": -1})").rfind("lockstep_timeout:", 0), 0u);
   {
-    const ServerConfig c = ParseConfig(R"({"time_mode": "synchronous", "lockstep_timeout": 0})", "/etc/sleigh");
+    const ServerConfig c =
+        ParseConfig(R"({"time_mode": "synchronous", "lockstep_timeout": 0})", "/etc/sleigh");
     EXPECT_EQ(c.time_mode, protocol::TimeMode::kSynchronous);
     EXPECT_EQ(c.lockstep_timeout, 0.0);
   }
   // A config has no command line: its grammar errors name the field, never sleighctl's --goal.
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "speed:w=1"}]})").rfind("fleet[0].goal speed:", 0), 0u);
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "orbit"}]})").find("--goal"), std::string::npos);
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "speed:w=1"}]})")
+                .rfind("fleet[0].goal speed:", 0),
+            0u);
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "goal": "orbit"}]})").find("--goal"),
+            std::string::npos);
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "chaplygin", "goal": "periodic:A=1,Omega=1"}]})"),
             "fleet[0].goal: model 'chaplygin' has no actuator");
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a", "model": "viscous"}, {"id": "a", "model": "viscous"}]})"),
-            "fleet[1].id: 'a' appears twice in the fleet");
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a b", "model": "viscous"}]})").rfind("fleet[0].id:", 0), 0u);
+  EXPECT_EQ(
+      ErrorOf(R"({"fleet": [{"id": "a", "model": "viscous"}, {"id": "a", "model": "viscous"}]})"),
+      "fleet[1].id: 'a' appears twice in the fleet");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a b", "model": "viscous"}]})").rfind("fleet[0].id:", 0),
+            0u);
   EXPECT_EQ(ErrorOf(R"({"dds": {"domain": 300}})"), "domain: must be in 0..230");
   EXPECT_EQ(ErrorOf("{").rfind("not valid JSON", 0), 0u);
 }
@@ -89,11 +108,15 @@ TEST(ConfigJson, IntegersOutOfRangeNameTheField) {
   EXPECT_EQ(ErrorOf(R"({"status_decimation": -4294967295})"),
             "status_decimation: must be an integer in -2147483648..2147483647, got -4294967295");
   EXPECT_EQ(ErrorOf(R"({"capacity": 4294967296})").rfind("capacity: must be an integer in", 0), 0u);
-  EXPECT_EQ(ErrorOf(R"({"dds": {"domain": 4294967303}})").rfind("dds.domain: must be an integer in", 0), 0u);
-  EXPECT_EQ(ErrorOf(R"({"defaults": {"max_steps": 18446744073709551615}})"),
-            "defaults.max_steps: must be an integer in -9223372036854775808..9223372036854775807, got "
-            "18446744073709551615");
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "max_steps": 1.5}]})"), "fleet[0].max_steps: must be an integer");
+  EXPECT_EQ(
+      ErrorOf(R"({"dds": {"domain": 4294967303}})").rfind("dds.domain: must be an integer in", 0),
+      0u);
+  EXPECT_EQ(
+      ErrorOf(R"({"defaults": {"max_steps": 18446744073709551615}})"),
+      "defaults.max_steps: must be an integer in -9223372036854775808..9223372036854775807, got "
+      "18446744073709551615");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "max_steps": 1.5}]})"),
+            "fleet[0].max_steps: must be an integer");
   // In range for the type, out of range for the field: Validate's message.
   EXPECT_EQ(ErrorOf(R"({"state_decimation": 0})"), "state_decimation: must be >= 1");
 }
@@ -101,7 +124,8 @@ TEST(ConfigJson, IntegersOutOfRangeNameTheField) {
 // Issue 11, defects 1 and 2: the config's rate and rtf take the same bounds as `rate`.
 TEST(ConfigJson, RateAndRtfMakeTicksOfAtMostOneSecond) {
   EXPECT_EQ(ErrorOf(R"({"rate_hz": 0.001})"), "rate_hz: must be in [1, 10000] Hz, got 0.001");
-  EXPECT_EQ(ErrorOf(R"({"rtf": 1e6})").rfind("rtf: 1e+06 at 100 Hz makes a tick of 10000 s", 0), 0u);
+  EXPECT_EQ(ErrorOf(R"({"rtf": 1e6})").rfind("rtf: 1e+06 at 100 Hz makes a tick of 10000 s", 0),
+            0u);
   EXPECT_EQ(ErrorOf(R"({"rtf": 1e-300})"), "rtf: must be in [0.001, 10000], got 1e-300");
   EXPECT_EQ(ErrorOf(R"({"rate_hz": 10, "rtf": 10})"), "no error");
 }
@@ -115,11 +139,14 @@ TEST(ConfigJson, OverflowDuplicatesAndHugeValuesAreCleanErrors) {
   EXPECT_NO_THROW(error = ErrorOf(R"({"fleet": [{"model": "viscous", "params": {"c": -1e400}}]})"));
   EXPECT_EQ(error, "fleet[0].params.c: number out of range (beyond +-1.8e308)");
   EXPECT_EQ(ErrorOf(R"({"rtf": 1, "rtf": 2})"), "rtf: duplicate key");
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "model": "chaplygin"}]})"), "fleet[0].model: duplicate key");
+  EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "model": "chaplygin"}]})"),
+            "fleet[0].model: duplicate key");
   EXPECT_EQ(ErrorOf(R"({"fleet": [{"model": "viscous", "params": {"c": 1, "c": 2}}]})"),
             "fleet[0].params.c: duplicate key");
   // The same key in two objects is not a duplicate.
-  EXPECT_EQ(ErrorOf(R"({"fleet": [{"id": "a", "model": "viscous"}, {"id": "b", "model": "viscous"}]})"), "no error");
+  EXPECT_EQ(
+      ErrorOf(R"({"fleet": [{"id": "a", "model": "viscous"}, {"id": "b", "model": "viscous"}]})"),
+      "no error");
   const std::string huge(10 * 1024 * 1024, 'x');
   error = ErrorOf(R"({"fleet": [{"model": ")" + huge + R"("}]})");
   EXPECT_LT(error.size(), 400u) << error.size();
@@ -134,7 +161,8 @@ TEST(ConfigJson, AConfigFileIsBoundedInSize) {
     LoadConfig("/dev/zero");
     FAIL() << "expected a ConfigError";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), "/dev/zero: larger than 1 MiB; a config is a small JSON object");
+    EXPECT_EQ(std::string(e.what()),
+              "/dev/zero: larger than 1 MiB; a config is a small JSON object");
   }
 }
 

@@ -13,9 +13,9 @@
 #include <thread>
 #include <vector>
 
-#include "sleigh/server/dds/dds_inputs.h"
 #include "dds_test_env.h"
 #include "sleigh.h"
+#include "sleigh/server/dds/dds_inputs.h"
 #include "sleigh/wire/participant.h"
 #include "sleigh/wire/topics.h"
 
@@ -37,7 +37,8 @@ struct Posted {
 
 dds_entity_t RequestWriter(dds_entity_t pp, wire::Topic t = wire::Topic::kRequest) {
   auto tq = wire::MakeQos(t, wire::Endpoint::kTopic);
-  const dds_entity_t topic = dds_create_topic(pp, &sleigh_Request_desc, wire::TopicName(t), tq.get(), nullptr);
+  const dds_entity_t topic =
+      dds_create_topic(pp, &sleigh_Request_desc, wire::TopicName(t), tq.get(), nullptr);
   auto wq = wire::MakeQos(t, wire::Endpoint::kWriter);
   return dds_create_writer(pp, topic, wq.get(), nullptr);
 }
@@ -45,7 +46,8 @@ dds_entity_t RequestWriter(dds_entity_t pp, wire::Topic t = wire::Topic::kReques
 // A torque writer as the client library makes one (MANUAL_BY_TOPIC, `lease` seconds).
 dds_entity_t TorqueWriter(dds_entity_t pp, double lease) {
   auto tq = wire::MakeQos(wire::Topic::kTorque, wire::Endpoint::kTopic);
-  const dds_entity_t topic = dds_create_topic(pp, &sleigh_TorqueCommand_desc, wire::TopicName(wire::Topic::kTorque), tq.get(), nullptr);
+  const dds_entity_t topic = dds_create_topic(
+      pp, &sleigh_TorqueCommand_desc, wire::TopicName(wire::Topic::kTorque), tq.get(), nullptr);
   auto wq = wire::MakeQos(wire::Topic::kTorque, wire::Endpoint::kWriter, lease);
   return dds_create_writer(pp, topic, wq.get(), nullptr);
 }
@@ -72,7 +74,8 @@ TEST(DdsInputs, AnExceptionForOneSampleBecomesATypedErrorAndReadingGoesOn) {
   const dds_entity_t writer = RequestWriter(participant.handle());
   ASSERT_GT(writer, 0);
   const auto end = std::chrono::steady_clock::now() + 5s;
-  while (!Matched(writer) && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+  while (!Matched(writer) && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(5ms);
   for (uint64_t seq : {1u, 2u}) {
     sleigh_Request r{};
     r.seq = seq;
@@ -108,14 +111,16 @@ TEST(DdsInputs, ARegisteredInstanceWhoseWriterNeverWroteLosesItAtTheLease) {
     posted.cv.notify_all();
   });
   inputs.Start();
-  const dds_entity_t controller = dds_create_participant(static_cast<dds_domainid_t>(sleigh::testing::TestDomain()), nullptr, nullptr);
+  const dds_entity_t controller = dds_create_participant(
+      static_cast<dds_domainid_t>(sleigh::testing::TestDomain()), nullptr, nullptr);
   ASSERT_GT(controller, 0);
   const dds_entity_t requests = RequestWriter(controller);
   const dds_entity_t torque = TorqueWriter(controller, 0.3);
   ASSERT_GT(requests, 0);
   ASSERT_GT(torque, 0);
   const auto end = std::chrono::steady_clock::now() + 5s;
-  while (!(Matched(requests) && Matched(torque)) && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+  while (!(Matched(requests) && Matched(torque)) && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(5ms);
   sleigh_Request r{};
   r.seq = 1;
   r.body._d = sleigh_OP_REGISTER_CONTROLLER;
@@ -153,7 +158,8 @@ TEST(DdsInputs, AnAdminRequestIsTakenOnlyFromTheAdminTopic) {
   ASSERT_GT(instance_writer, 0);
   ASSERT_GT(admin_writer, 0);
   const auto end = std::chrono::steady_clock::now() + 5s;
-  while (!(Matched(instance_writer) && Matched(admin_writer)) && std::chrono::steady_clock::now() < end)
+  while (!(Matched(instance_writer) && Matched(admin_writer)) &&
+         std::chrono::steady_clock::now() < end)
     std::this_thread::sleep_for(5ms);
   auto write = [](dds_entity_t w, uint64_t seq, sleigh_Op op) {
     sleigh_Request r{};
@@ -189,16 +195,19 @@ TEST(DdsInputs, AnAdminRequestIsTakenOnlyFromTheAdminTopic) {
 // reports it through `fatal` and ends. Before, it logged and ended silently, and sleighd went on
 // stepping without reading another command.
 TEST(DdsInputs, AFailedWaitsetIsReported) {
-  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(sleigh::testing::TestDomain()), nullptr, nullptr);
+  const dds_entity_t pp = dds_create_participant(
+      static_cast<dds_domainid_t>(sleigh::testing::TestDomain()), nullptr, nullptr);
   ASSERT_GT(pp, 0);
   std::mutex mu;
   std::condition_variable cv;
   std::string reason;
-  DdsInputs inputs(pp, "sleighd", [](Envelope) {}, [&](const std::string& why) {
-    std::lock_guard<std::mutex> lock(mu);
-    reason = why;
-    cv.notify_all();
-  });
+  DdsInputs inputs(
+      pp, "sleighd", [](Envelope) {},
+      [&](const std::string& why) {
+        std::lock_guard<std::mutex> lock(mu);
+        reason = why;
+        cv.notify_all();
+      });
   inputs.Start();
   std::this_thread::sleep_for(50ms);
   dds_delete(pp);

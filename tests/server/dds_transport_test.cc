@@ -9,9 +9,9 @@
 #include <string>
 #include <thread>
 
-#include "sleigh/server/dds/dds_transport.h"
 #include "dds_test_env.h"
 #include "sleigh.h"
+#include "sleigh/server/dds/dds_transport.h"
 #include "sleigh/wire/goal_wire.h"
 #include "sleigh/wire/participant.h"
 #include "sleigh/wire/topics.h"
@@ -32,7 +32,7 @@ dds_entity_t Reader(dds_entity_t pp, wire::Topic t, const dds_topic_descriptor_t
 struct Seen {
   int samples = 0;
   bool disposed = false;
-  bool unregistered = false;  // no writer left (NOT_ALIVE_NO_WRITERS)
+  bool unregistered = false;   // no writer left (NOT_ALIVE_NO_WRITERS)
   bool last_was_gone = false;  // the latest thing taken for the id was a dispose or unregister
 };
 
@@ -59,8 +59,10 @@ Seen TakeUntil(dds_entity_t reader, const dds_topic_descriptor_t* desc, const st
         }
       } else if (infos[i].instance_state != DDS_IST_ALIVE) {
         Sample key{};
-        if (dds_instance_get_key(reader, infos[i].instance_handle, &key) == DDS_RETCODE_OK && id == key.id) {
-          (infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? seen.disposed : seen.unregistered) = true;
+        if (dds_instance_get_key(reader, infos[i].instance_handle, &key) == DDS_RETCODE_OK &&
+            id == key.id) {
+          (infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? seen.disposed
+                                                                 : seen.unregistered) = true;
           seen.last_was_gone = true;
         }
         dds_sample_free(&key, desc, DDS_FREE_CONTENTS);
@@ -111,11 +113,13 @@ class DdsTransportTest : public ::testing::Test {
   wire::Participant participant_{sleigh::testing::TestDomain()};
   DdsTransport transport_{participant_.handle()};
   dds_entity_t states_ = Reader(participant_.handle(), wire::Topic::kState, &sleigh_State_desc);
-  dds_entity_t statuses_ = Reader(participant_.handle(), wire::Topic::kController, &sleigh_ControllerStatus_desc);
+  dds_entity_t statuses_ =
+      Reader(participant_.handle(), wire::Topic::kController, &sleigh_ControllerStatus_desc);
   uint64_t seq_ = 0;
 };
 
-TEST_F(DdsTransportTest, AKilledInstanceIsDisposedOnBothWritersAndItsIdPublishesAgainWhenSpawnedAgain) {
+TEST_F(DdsTransportTest,
+       AKilledInstanceIsDisposedOnBothWritersAndItsIdPublishesAgainWhenSpawnedAgain) {
   ASSERT_GT(states_, 0);
   ASSERT_GT(statuses_, 0);
   transport_.PublishInstance(Snapshot("a"));

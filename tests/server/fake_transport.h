@@ -28,8 +28,8 @@ struct ReplyCopy {
 class FakeTransport : public Transport {
  public:
   void PublishState(const StateView& s) override {
-    states.push_back({*s.id, s.seq, s.t, std::vector<double>(s.x, s.x + s.nq + s.nv), s.tau, s.lambda,
-                      s.energy, s.mode, s.status});
+    states.push_back({*s.id, s.seq, s.t, std::vector<double>(s.x, s.x + s.nq + s.nv), s.tau,
+                      s.lambda, s.energy, s.mode, s.status});
   }
   void PublishInstance(const protocol::InstanceInfo& i) override {
     catalogue[i.id] = i;
@@ -43,7 +43,8 @@ class FakeTransport : public Transport {
     catalogue.erase(id);
     withdrawn.push_back(id);
   }
-  void PublishControllerStatus(const std::string& id, double, const control::ControllerStatus&) override {
+  void PublishControllerStatus(const std::string& id, double,
+                               const control::ControllerStatus&) override {
     controller_status.push_back(id);
   }
   void PublishClock(const protocol::Clock& c) override { clocks.push_back(c); }
@@ -52,7 +53,9 @@ class FakeTransport : public Transport {
     records.push_back(r);
     if (const auto* s = std::get_if<protocol::ServerInfo>(&r)) infos.push_back(*s);
   }
-  void Reply(const RequestOrigin& o, const protocol::Reply& r) override { replies.push_back({o, r}); }
+  void Reply(const RequestOrigin& o, const protocol::Reply& r) override {
+    replies.push_back({o, r});
+  }
 
   // States of one instance, in publishing order.
   std::vector<StateCopy> StatesOf(const std::string& id) const {
@@ -71,13 +74,13 @@ class FakeTransport : public Transport {
 
   std::vector<StateCopy> states;
   std::map<std::string, protocol::InstanceInfo> catalogue;  // the newest entry of each id
-  size_t instance_publishes = 0;                       // PublishInstance calls (catalogue changes)
-  std::vector<std::string> removed;                    // killed: disposed
-  std::vector<std::string> withdrawn;                  // given up to another server: not disposed
+  size_t instance_publishes = 0;       // PublishInstance calls (catalogue changes)
+  std::vector<std::string> removed;    // killed: disposed
+  std::vector<std::string> withdrawn;  // given up to another server: not disposed
   std::vector<std::string> controller_status;
   std::vector<protocol::Clock> clocks;
   std::vector<protocol::Event> events;
-  std::vector<protocol::Record> records;  // everything Publish got, in order
+  std::vector<protocol::Record> records;    // everything Publish got, in order
   std::vector<protocol::ServerInfo> infos;  // the ServerInfo records among them
   std::vector<ReplyCopy> replies;
 };

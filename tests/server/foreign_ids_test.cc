@@ -17,7 +17,8 @@ TEST(SettleRace, TheNameThatSortsFirstKeepsTheId) {
   EXPECT_EQ(SettleRace("Z", "a"), RaceVerdict::kKeep);
   EXPECT_EQ(SettleRace("lab", "lab-2"), RaceVerdict::kKeep);
   // Whatever the pair, exactly one side keeps it.
-  for (const auto& [x, y] : {std::pair{"a", "b"}, std::pair{"sleighd-h-12", "sleighd-h-3"}, std::pair{"B", "b"}})
+  for (const auto& [x, y] :
+       {std::pair{"a", "b"}, std::pair{"sleighd-h-12", "sleighd-h-3"}, std::pair{"B", "b"}})
     EXPECT_NE(SettleRace(x, y), SettleRace(y, x)) << x << " " << y;
 }
 
@@ -56,7 +57,8 @@ TEST(ForeignIds, OnlySamplesForAnInstanceThisServerLacksAreIgnored) {
   ids.Learn({"theirs", "a"});
   EXPECT_TRUE(ids.IgnoresSample("theirs", /*here=*/false));
   EXPECT_FALSE(ids.IgnoresSample("theirs", /*here=*/true));  // a race not settled yet: ours counts
-  EXPECT_FALSE(ids.IgnoresSample("nobody", /*here=*/false));  // no server holds it: rejected as usual
+  EXPECT_FALSE(
+      ids.IgnoresSample("nobody", /*here=*/false));  // no server holds it: rejected as usual
 }
 
 }  // namespace

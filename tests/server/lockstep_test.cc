@@ -7,12 +7,12 @@
 #include <chrono>
 #include <mutex>
 #include <optional>
-#include <tuple>
 #include <thread>
+#include <tuple>
 
+#include "fake_transport.h"
 #include "sleigh/server/server_loop.h"
 #include "sleigh/server/world.h"
-#include "fake_transport.h"
 
 namespace sleigh::server {
 namespace {
@@ -105,7 +105,8 @@ TEST_F(LockstepWorld, KillLostWriterAndTimeoutTakeAControllerOut) {
   world_.LockstepWait(wall_ + 0.1, 2.0);
   ASSERT_EQ(transport_.StatesOf("b").size(), states + 1);
   EXPECT_EQ(transport_.StatesOf("b").back().seq, world_.tick());
-  EXPECT_EQ(transport_.StatesOf("free").size(), free_states);  // only the unanswered are re-published
+  EXPECT_EQ(transport_.StatesOf("free").size(),
+            free_states);  // only the unanswered are re-published
   world_.LockstepWait(wall_ + 2.5, 2.0);
   EXPECT_EQ(Events(EventKind::kControllerDropped), 2u);
   EXPECT_TRUE(world_.BarrierComplete());
@@ -212,7 +213,8 @@ TEST(LockstepLoop, SynchronousTicksOncePerRoundOfAnswers) {
   EXPECT_EQ(transport.Tick(), 20u);
   loop.Post({UnregisterControllerCommand{"a"}, RequestOrigin{}});
   loop.Post({UnregisterControllerCommand{"b"}, RequestOrigin{}});
-  ASSERT_TRUE(WaitFor([&] { return transport.Tick() == 21; }));  // the step, with nobody to wait for
+  ASSERT_TRUE(
+      WaitFor([&] { return transport.Tick() == 21; }));  // the step, with nobody to wait for
   std::this_thread::sleep_for(20ms);
   EXPECT_EQ(transport.Tick(), 21u);
   loop.Stop();

@@ -10,7 +10,8 @@ namespace {
 TEST(LogLimiter, AFloodOfOneKeyWritesABurstPerWindowAndCountsTheRest) {
   LogLimiter limiter;
   size_t logged = 0;
-  for (int i = 0; i < 10000; ++i) logged += limiter.Admit("command_rejected/v1", i * 1e-4).log;  // 10 kHz for 1 s
+  for (int i = 0; i < 10000; ++i)
+    logged += limiter.Admit("command_rejected/v1", i * 1e-4).log;  // 10 kHz for 1 s
   EXPECT_EQ(logged, LogLimiter::kBurst);
   // Another key is not held up by the flood.
   EXPECT_TRUE(limiter.Admit("command_rejected/v2", 0.5).log);

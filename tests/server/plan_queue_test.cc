@@ -11,7 +11,8 @@
 namespace sleigh::server {
 namespace {
 
-PlanQueue::Pending Planning(const std::string& id, PlanQueue::Pending::Kind kind = PlanQueue::Pending::Kind::kGoal) {
+PlanQueue::Pending Planning(const std::string& id,
+                            PlanQueue::Pending::Kind kind = PlanQueue::Pending::Kind::kGoal) {
   PlanQueue::Pending p;
   p.kind = kind;
   p.id = id;
@@ -62,7 +63,8 @@ TEST(PlanQueue, AtMostMaxWaitingCommandsWaitBehindOnePlan) {
   PlanQueue q;
   const uint64_t ticket = q.Start(Planning("a"));
   q.Start(Planning("b"));
-  for (uint64_t seq = 1; seq <= PlanQueue::kMaxWaiting; ++seq) ASSERT_TRUE(q.Wait("a", Torque("a", seq))) << seq;
+  for (uint64_t seq = 1; seq <= PlanQueue::kMaxWaiting; ++seq)
+    ASSERT_TRUE(q.Wait("a", Torque("a", seq))) << seq;
   EXPECT_FALSE(q.Wait("a", Torque("a", 9999)));  // refused, and not queued
   EXPECT_EQ(q.waiting("a"), PlanQueue::kMaxWaiting);
   EXPECT_TRUE(q.Wait("b", Torque("b", 1)));  // the bound is per plan

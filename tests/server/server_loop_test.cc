@@ -8,8 +8,8 @@
 #include <mutex>
 #include <thread>
 
-#include "sleigh/server/server_loop.h"
 #include "fake_transport.h"
+#include "sleigh/server/server_loop.h"
 
 namespace sleigh::server {
 namespace {
@@ -146,7 +146,8 @@ TEST(ServerLoop, RefusesARateThatMakesATickTooLong) {
   ASSERT_TRUE(WaitFor([&] { return transport.Clock().tick >= before.tick + 5; }));
   const protocol::Clock after = transport.Clock();
   EXPECT_EQ(after.rate_hz, 200.0);
-  EXPECT_NEAR(after.sim_time - before.sim_time, 0.005 * static_cast<double>(after.tick - before.tick), 1e-9);
+  EXPECT_NEAR(after.sim_time - before.sim_time,
+              0.005 * static_cast<double>(after.tick - before.tick), 1e-9);
   loop.Stop();
   sim.join();
   EXPECT_TRUE(transport.EventsOf(EventKind::kFault).empty());
@@ -169,7 +170,8 @@ TEST(ServerLoop, RefusesARealTimeFactorItCannotStep) {
   loop.Post({SetRateCommand{0.0, 1e6, TimeMode::kKeep}, RequestOrigin{}});
   ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 1; }));
   EXPECT_EQ(transport.LastReply().code, ErrorCode::kInvalidParameter);
-  EXPECT_NE(transport.LastReply().message.find("--afap"), std::string::npos) << transport.LastReply().message;
+  EXPECT_NE(transport.LastReply().message.find("--afap"), std::string::npos)
+      << transport.LastReply().message;
   // As fast as possible does not lift the bound: its ticks have the same dt.
   loop.Post({SetRateCommand{0.0, 101.0, TimeMode::kAsFastAsPossible}, RequestOrigin{}});
   ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 2; }));
@@ -209,7 +211,8 @@ TEST(ServerLoop, PlanningDoesNotHoldUpTheFleet) {
   const auto posted = std::chrono::steady_clock::now();
   loop.Post({GoalCommand{"planned", speed}, RequestOrigin{}});
   ASSERT_TRUE(WaitFor([&] { return transport.ReplyCount() == 1; }, 10s));
-  const double planning = std::chrono::duration<double>(std::chrono::steady_clock::now() - posted).count();
+  const double planning =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - posted).count();
   const protocol::Clock after = transport.Clock();
   loop.Stop();
   sim.join();
@@ -225,7 +228,8 @@ TEST(ServerLoop, PlanningDoesNotHoldUpTheFleet) {
   // them missed.
   const double expected = 100.0 * planning;
   EXPECT_GE(static_cast<double>(after.tick - before.tick), 0.5 * expected) << planning << " s";
-  EXPECT_LE(static_cast<double>(after.missed_ticks - before.missed_ticks), 0.5 * expected) << planning << " s";
+  EXPECT_LE(static_cast<double>(after.missed_ticks - before.missed_ticks), 0.5 * expected)
+      << planning << " s";
   EXPECT_EQ(loop.world().fleet().Find("planned")->mode(), ControlMode::kSpeedHeading);
 }
 

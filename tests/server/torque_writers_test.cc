@@ -121,7 +121,7 @@ TEST(TorqueWriters, UnregisteringOrARegistrationByAnotherParticipantForgetsTheRe
   book.Registered(kP, "b");
   book.Unregistered(kP, "b");
   book.Registered(kP, "c");
-  book.Registered(kQ, "c");  // the last registration of an id counts, as in the barrier
+  book.Registered(kQ, "c");    // the last registration of an id counts, as in the barrier
   book.Unregistered(kP, "c");  // not P's any more
   EXPECT_EQ(book.NotAlive(kW), Ids{});
   EXPECT_EQ(book.registrations(), 1u);

@@ -3,8 +3,8 @@
 // alone, and another server's torque and goal samples are ignored without an event.
 #include <gtest/gtest.h>
 
-#include "sleigh/server/world.h"
 #include "fake_transport.h"
+#include "sleigh/server/world.h"
 
 namespace sleigh::server {
 namespace {
@@ -98,7 +98,8 @@ TEST_F(WorldServersTest, TheOtherServersTorqueAndGoalSamplesAreIgnoredSilently) 
   // An id no server holds is still rejected with an event, and a request still gets its reply.
   world_.Handle(TorqueCommand{"nobody", 0.5, TorqueSource::kTopic}, std::nullopt, 0.0);
   EXPECT_EQ(transport_.events.size(), events + 1);
-  EXPECT_EQ(Request(TorqueCommand{"theirs", 0.5, TorqueSource::kRequest}).code, ErrorCode::kUnknownInstance);
+  EXPECT_EQ(Request(TorqueCommand{"theirs", 0.5, TorqueSource::kRequest}).code,
+            ErrorCode::kUnknownInstance);
 }
 
 }  // namespace

@@ -11,9 +11,9 @@
 #include <memory>
 #include <optional>
 
-#include "sleigh/server/world.h"
 #include "fake_transport.h"
 #include "sleigh/models/model.h"
+#include "sleigh/server/world.h"
 #include "sleigh/sim/integrator.h"
 
 namespace sleigh::server {
@@ -35,12 +35,15 @@ InstanceSpec Spec(const std::string& id, const std::string& model) {
 // the outcome to the world as ServerLoop does.
 class ManualPlanner : public Planner {
  public:
-  void Submit(uint64_t ticket, PlanRequest request) override { jobs.emplace_back(ticket, std::move(request)); }
+  void Submit(uint64_t ticket, PlanRequest request) override {
+    jobs.emplace_back(ticket, std::move(request));
+  }
   void FinishOne(World& world, double wall_now) {
     ASSERT_FALSE(jobs.empty());
     auto [ticket, request] = std::move(jobs.front());
     jobs.pop_front();
-    world.Handle(PlanDone{std::make_shared<PlanOutcome>(RunPlan(ticket, request))}, std::nullopt, wall_now);
+    world.Handle(PlanDone{std::make_shared<PlanOutcome>(RunPlan(ticket, request))}, std::nullopt,
+                 wall_now);
   }
   std::deque<std::pair<uint64_t, PlanRequest>> jobs;
 };
@@ -204,7 +207,8 @@ TEST_F(WorldTest, BadTorqueCommandsAreRejectedAndChangeNothing) {
     EXPECT_EQ(r.code, code) << r.message;
   };
   expect({"a", kNaN, TorqueSource::kRequest}, ErrorCode::kInvalidTorque);
-  expect({"a", std::numeric_limits<double>::infinity(), TorqueSource::kRequest}, ErrorCode::kInvalidTorque);
+  expect({"a", std::numeric_limits<double>::infinity(), TorqueSource::kRequest},
+         ErrorCode::kInvalidTorque);
   expect({"a", 100.5, TorqueSource::kRequest}, ErrorCode::kTorqueLimit);
   expect({"nobody", 1.0, TorqueSource::kRequest}, ErrorCode::kUnknownInstance);
   expect({"c", 1.0, TorqueSource::kRequest}, ErrorCode::kNotActuated);
@@ -306,7 +310,8 @@ TEST_F(WorldTest, AFaultStopsOnlyThatInstance) {
   Ticks(50);
 
   EXPECT_EQ(Get("bad").status(), InstanceStatus::kFault);
-  EXPECT_NE(Get("bad").fault_reason().find("CV_TOO_MUCH_WORK"), std::string::npos) << Get("bad").fault_reason();
+  EXPECT_NE(Get("bad").fault_reason().find("CV_TOO_MUCH_WORK"), std::string::npos)
+      << Get("bad").fault_reason();
   EXPECT_EQ(transport_.catalogue["bad"].status, InstanceStatus::kFault);
   const auto faults = transport_.EventsOf(EventKind::kFault);
   ASSERT_EQ(faults.size(), 1u);
@@ -314,7 +319,7 @@ TEST_F(WorldTest, AFaultStopsOnlyThatInstance) {
   EXPECT_EQ(faults[0].code, ErrorCode::kFaulted);
   EXPECT_EQ(transport_.StatesOf("good").size(), 51u);  // spawn + 50 ticks
   const auto bad_states = transport_.StatesOf("bad");
-  ASSERT_EQ(bad_states.size(), 2u);                   // spawn + the fault
+  ASSERT_EQ(bad_states.size(), 2u);  // spawn + the fault
   EXPECT_EQ(bad_states.back().status, InstanceStatus::kFault);
 
   FakeTransport alone_transport;
@@ -415,7 +420,8 @@ TEST_F(WorldTest, OneInstanceHasAWorkBudgetPerTick) {
   ASSERT_TRUE(Request(SpawnCommand{good}).ok());
   Ticks(1);
   ASSERT_EQ(Get("stiff").status(), InstanceStatus::kFault);
-  EXPECT_NE(Get("stiff").fault_reason().find("CV_TOO_MUCH_WORK"), std::string::npos) << Get("stiff").fault_reason();
+  EXPECT_NE(Get("stiff").fault_reason().find("CV_TOO_MUCH_WORK"), std::string::npos)
+      << Get("stiff").fault_reason();
   EXPECT_EQ(Get("stiff").time(), Get("budget").time());
   EXPECT_EQ(StateOf("stiff"), StateOf("budget"));
   EXPECT_EQ(Get("good").status(), InstanceStatus::kRunning);
@@ -458,7 +464,8 @@ TEST_F(WorldTest, ValuesOutsideTheCatalogueRangesAreRefused) {
   s = Spec("b", "viscous");
   s.max_steps = 100000000;
   expect(s, ErrorCode::kInvalidParameter, "max_steps: must be in [1, 100000], got 1e+08");
-  for (const char* id : {"-x", "..", ".", ".hidden"}) expect(Spec(id, "viscous"), ErrorCode::kInvalidParameter, "id:");
+  for (const char* id : {"-x", "..", ".", ".hidden"})
+    expect(Spec(id, "viscous"), ErrorCode::kInvalidParameter, "id:");
   EXPECT_EQ(Request(ResetCommand{"a", {{"u", 1e300}}}).code, ErrorCode::kInvalidState);
   EXPECT_EQ(Request(SetParamsCommand{"a", {{"c", 1e300}}}).code, ErrorCode::kInvalidParameter);
   EXPECT_EQ(world_.fleet().Ids(), std::vector<std::string>{"a"});
@@ -536,12 +543,14 @@ TEST_F(WorldTest, SetParamsRefusesScaledNamesAndSaysWhy) {
   ASSERT_TRUE(Request(SpawnCommand{scaled}).ok());
   const models::ParamMap spawned = transport_.catalogue["r"].params;
   EXPECT_NEAR(spawned.at("m_r"), 0.2, 1e-12);  // eps m, m = 1
-  for (const models::ParamMap& p : {models::ParamMap{{"eps", 0.3}}, models::ParamMap{{"K", 1.2}, {"b", 1.0}}}) {
+  for (const models::ParamMap& p :
+       {models::ParamMap{{"eps", 0.3}}, models::ParamMap{{"K", 1.2}, {"b", 1.0}}}) {
     const protocol::Reply r = Request(SetParamsCommand{"r", p});
     EXPECT_EQ(r.code, ErrorCode::kInvalidParameter);
-    EXPECT_NE(r.message.find("scaled parameters (eps, K, m) are accepted at spawn only; set takes the "
-                                    "physical names m_c, I_c, m_r, I_r, a, b"),
-              std::string::npos)
+    EXPECT_NE(
+        r.message.find("scaled parameters (eps, K, m) are accepted at spawn only; set takes the "
+                       "physical names m_c, I_c, m_r, I_r, a, b"),
+        std::string::npos)
         << r.message;
   }
   EXPECT_EQ(transport_.catalogue["r"].params, spawned);
@@ -610,19 +619,20 @@ TEST_F(WorldTest, APlannedGoalAppliesWhenItsPlanIsBackAndLaterCommandsWait) {
   EXPECT_TRUE(Request(TorqueCommand{"b", 0.2, TorqueSource::kRequest}).ok());  // b is not held up
   Ticks(5);
   EXPECT_EQ(Get("a").mode(), ControlMode::kNone);  // the previous mode until the plan is back
-  EXPECT_NEAR(Get("a").time(), 5 * kDt, 1e-12);     // and it steps on
+  EXPECT_NEAR(Get("a").time(), 5 * kDt, 1e-12);    // and it steps on
   EXPECT_EQ(transport_.StatesOf("a").back().seq, 5u);
 
   planner.FinishOne(world_, wall_);
   ASSERT_TRUE(ReplyTo(goal));
   EXPECT_TRUE(ReplyTo(goal)->ok());
   EXPECT_EQ(ReplyTo(goal)->tick, 5u);  // replied when applied
-  ASSERT_TRUE(ReplyTo(torque_a));       // then the torque that waited
+  ASSERT_TRUE(ReplyTo(torque_a));      // then the torque that waited
   EXPECT_TRUE(ReplyTo(torque_a)->ok());
   EXPECT_EQ(Get("a").mode(), ControlMode::kExternal);
   ASSERT_EQ(transport_.EventsOf(EventKind::kGoalSet).size(), 1u);
   ASSERT_EQ(transport_.EventsOf(EventKind::kGoalCancelled).size(), 1u);
-  EXPECT_LT(transport_.EventsOf(EventKind::kGoalSet)[0].seq, transport_.EventsOf(EventKind::kGoalCancelled)[0].seq);
+  EXPECT_LT(transport_.EventsOf(EventKind::kGoalSet)[0].seq,
+            transport_.EventsOf(EventKind::kGoalCancelled)[0].seq);
 }
 
 // At most PlanQueue::kMaxWaiting commands wait behind one plan: the next is refused with
@@ -632,13 +642,16 @@ TEST_F(WorldTest, AFloodBehindAPlanIsRefusedBeyondTheBound) {
   world_.SetPlanner(&planner);
   ASSERT_TRUE(Request(SpawnCommand{Spec("a", "viscous")}).ok());
   const uint64_t goal = Send(GoalCommand{"a", control::PeriodicGoal{{2.0, 1.0}}});
-  for (size_t k = 1; k <= PlanQueue::kMaxWaiting; ++k)  // a streamed torque per sample: 0.001, ..., 1.024 N m
-    world_.Handle(TorqueCommand{"a", 0.001 * static_cast<double>(k), TorqueSource::kTopic}, std::nullopt, wall_);
+  for (size_t k = 1; k <= PlanQueue::kMaxWaiting;
+       ++k)  // a streamed torque per sample: 0.001, ..., 1.024 N m
+    world_.Handle(TorqueCommand{"a", 0.001 * static_cast<double>(k), TorqueSource::kTopic},
+                  std::nullopt, wall_);
   EXPECT_EQ(world_.plans().waiting("a"), PlanQueue::kMaxWaiting);
   EXPECT_TRUE(transport_.EventsOf(EventKind::kCommandRejected).empty());
   const protocol::Reply refused = Request(TorqueCommand{"a", 5.0, TorqueSource::kRequest});
   EXPECT_EQ(refused.code, ErrorCode::kBadRequest);
-  EXPECT_NE(refused.message.find("1024 commands waiting behind its plan"), std::string::npos) << refused.message;
+  EXPECT_NE(refused.message.find("1024 commands waiting behind its plan"), std::string::npos)
+      << refused.message;
   ASSERT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 1u);
   EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected)[0].id, "a");
   EXPECT_EQ(world_.plans().waiting("a"), PlanQueue::kMaxWaiting);
@@ -648,7 +661,8 @@ TEST_F(WorldTest, AFloodBehindAPlanIsRefusedBeyondTheBound) {
   EXPECT_TRUE(ReplyTo(goal)->ok());
   EXPECT_EQ(world_.plans().waiting("a"), 0u);
   EXPECT_EQ(Get("a").mode(), ControlMode::kExternal);
-  EXPECT_EQ(Get("a").held_torque(), 0.001 * static_cast<double>(PlanQueue::kMaxWaiting));  // the last one, not 5
+  EXPECT_EQ(Get("a").held_torque(),
+            0.001 * static_cast<double>(PlanQueue::kMaxWaiting));  // the last one, not 5
   EXPECT_EQ(transport_.EventsOf(EventKind::kCommandRejected).size(), 1u);
 }
 
@@ -658,7 +672,8 @@ TEST_F(WorldTest, AFloodBehindAPlanIsRefusedBeyondTheBound) {
 TEST_F(WorldTest, PlansInFlightAreBoundedPerClientAndInAll) {
   ManualPlanner planner;
   world_.SetPlanner(&planner);
-  for (int i = 0; i < 10; ++i) ASSERT_TRUE(Request(SpawnCommand{Spec("v" + std::to_string(i), "viscous")}).ok());
+  for (int i = 0; i < 10; ++i)
+    ASSERT_TRUE(Request(SpawnCommand{Spec("v" + std::to_string(i), "viscous")}).ok());
   auto goal_from = [&](uint8_t client, const std::string& id) {
     RequestOrigin origin;
     origin.client[0] = client;
@@ -704,7 +719,8 @@ TEST_F(WorldTest, APlanAppliedAfterTheClientsTimeoutSaysSo) {
   EXPECT_TRUE(ReplyTo(goal)->ok());
   bool said = false;
   for (const auto& e : transport_.events)
-    said = said || (e.id == "a" && e.severity == Severity::kWarning && e.text.find("16 s after") != std::string::npos);
+    said = said || (e.id == "a" && e.severity == Severity::kWarning &&
+                    e.text.find("16 s after") != std::string::npos);
   EXPECT_TRUE(said);
 }
 
@@ -718,8 +734,8 @@ TEST_F(WorldTest, APlannedSpawnReservesItsId) {
   const uint64_t first = Send(SpawnCommand{periodic});
   InstanceSpec unnamed = periodic;
   unnamed.id.clear();
-  const uint64_t second = Send(SpawnCommand{unnamed});  // viscous-1, planned too
-  const uint64_t again = Send(SpawnCommand{periodic});  // waits behind "s"
+  const uint64_t second = Send(SpawnCommand{unnamed});                    // viscous-1, planned too
+  const uint64_t again = Send(SpawnCommand{periodic});                    // waits behind "s"
   EXPECT_EQ(Request(SpawnCommand{Spec("", "viscous")}).id, "viscous-2");  // viscous-1 is reserved
   EXPECT_EQ(Request(ListCommand{}).ids, std::vector<std::string>{"viscous-2"});
   EXPECT_FALSE(ReplyTo(first) || ReplyTo(second) || ReplyTo(again));
@@ -794,14 +810,15 @@ TEST_F(WorldTest, ResetReusesAShootingPlan) {
   const double plan_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   ASSERT_EQ(Get("k").ControllerStatus().method, "shooting");
   const double planned_A = Get("k").ControllerStatus().A;
-  Ticks(2000);  // 20 s
+  Ticks(2000);                                          // 20 s
   EXPECT_NE(Get("k").ControllerStatus().A, planned_A);  // the outer loop has adjusted it
   const auto t1 = Clock::now();
   ASSERT_TRUE(Request(ResetCommand{"k", {}}).ok());
   const double reset_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
   // Re-planning would take as long as planning did; a copy takes a small part of it, whatever
   // the load of the machine.
-  EXPECT_LT(reset_seconds, plan_seconds / 10.0) << reset_seconds << " s vs " << plan_seconds << " s";
+  EXPECT_LT(reset_seconds, plan_seconds / 10.0)
+      << reset_seconds << " s vs " << plan_seconds << " s";
   EXPECT_EQ(Get("k").ControllerStatus().method, "shooting");
   EXPECT_EQ(Get("k").ControllerStatus().A, planned_A);
   EXPECT_EQ(Get("k").mode(), ControlMode::kSpeedHeading);
@@ -812,7 +829,11 @@ TEST_F(WorldTest, ResetReusesAShootingPlan) {
 bool ValidUtf8(const std::string& s) {
   for (size_t i = 0; i < s.size();) {
     const auto c = static_cast<unsigned char>(s[i]);
-    const size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    const size_t n = c < 0x80           ? 1
+                     : (c >> 5) == 0x6  ? 2
+                     : (c >> 4) == 0xE  ? 3
+                     : (c >> 3) == 0x1E ? 4
+                                        : 0;
     if (n == 0 || i + n > s.size()) return false;
     for (size_t k = 1; k < n; ++k)
       if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return false;

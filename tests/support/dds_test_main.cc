@@ -20,9 +20,10 @@ int TestDomain() {
 int main(int argc, char** argv) {
   const char* uri = std::getenv("CYCLONEDDS_URI");
   if (uri == nullptr || uri[0] == '\0') {
-    std::fprintf(stderr,
-                 "refusing to start DDS: CYCLONEDDS_URI is not set; export "
-                 "CYCLONEDDS_URI=file://<repo>/server/config/cyclonedds-loopback.xml (tests/run.sh does)\n");
+    std::fprintf(
+        stderr,
+        "refusing to start DDS: CYCLONEDDS_URI is not set; export "
+        "CYCLONEDDS_URI=file://<repo>/server/config/cyclonedds-loopback.xml (tests/run.sh does)\n");
     return 2;
   }
   if (std::getenv("SLEIGH_TEST_DOMAIN") == nullptr) {

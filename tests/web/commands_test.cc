@@ -38,21 +38,24 @@ TEST(WebCommands, WorldControl) {
 }
 
 TEST(WebCommands, SpawnTakesTheGoalGrammarAndKeyValueLists) {
-  const auto c = std::get<SpawnCommand>(
-      ParseCommand("spawn", R"({"model":"viscous","id":"v9","params":"c=1,I=2","goal":"path:circle:0,0,5"})"));
+  const auto c = std::get<SpawnCommand>(ParseCommand(
+      "spawn", R"({"model":"viscous","id":"v9","params":"c=1,I=2","goal":"path:circle:0,0,5"})"));
   EXPECT_EQ(c.spawn.model, "viscous");
   EXPECT_EQ(c.spawn.id, "v9");
   EXPECT_EQ(c.spawn.params.at("I"), 2.0);
-  EXPECT_EQ(std::get<control::CirclePath>(std::get<control::PathGoal>(c.spawn.goal).path).radius, 5.0);
+  EXPECT_EQ(std::get<control::CirclePath>(std::get<control::PathGoal>(c.spawn.goal).path).radius,
+            5.0);
   EXPECT_EQ(Refusal("spawn", "{}"), ErrorCode::kBadRequest);  // no model
-  EXPECT_EQ(Refusal("spawn", R"({"model":"viscous","goal":"speed:v=fast"})"), ErrorCode::kInvalidGoal);
+  EXPECT_EQ(Refusal("spawn", R"({"model":"viscous","goal":"speed:v=fast"})"),
+            ErrorCode::kInvalidGoal);
   EXPECT_EQ(Refusal("spawn", R"({"model":"viscous","params":"c"})"), ErrorCode::kInvalidParameter);
   EXPECT_EQ(Refusal("spawn", R"({"model":"viscous","id":")" + std::string(64, 'x') + "\"}"),
             ErrorCode::kInvalidParameter);  // the IDL's bound, as the client library checks it
 }
 
 TEST(WebCommands, AClickedWaypointGoalParses) {
-  const auto c = std::get<GoalCommand>(ParseCommand("goal", R"({"id":"v1","goal":"path:waypoints:0,0;4,1.5;8,-2,v=0.3"})"));
+  const auto c = std::get<GoalCommand>(
+      ParseCommand("goal", R"({"id":"v1","goal":"path:waypoints:0,0;4,1.5;8,-2,v=0.3"})"));
   EXPECT_EQ(c.id, "v1");
   const auto& goal = std::get<control::PathGoal>(c.goal);
   EXPECT_EQ(goal.speed, 0.3);
@@ -60,15 +63,19 @@ TEST(WebCommands, AClickedWaypointGoalParses) {
   ASSERT_EQ(points.size(), 3u);
   EXPECT_EQ(points[2][0], 8.0);
   EXPECT_EQ(points[2][1], -2.0);
-  EXPECT_EQ(Refusal("goal", R"({"id":"v1","goal":"path:waypoints:1,1"})"), ErrorCode::kInvalidGoal);  // one point
-  EXPECT_EQ(Refusal("goal", R"({"goal":"none"})"), ErrorCode::kBadRequest);                         // no id
+  EXPECT_EQ(Refusal("goal", R"({"id":"v1","goal":"path:waypoints:1,1"})"),
+            ErrorCode::kInvalidGoal);                                        // one point
+  EXPECT_EQ(Refusal("goal", R"({"goal":"none"})"), ErrorCode::kBadRequest);  // no id
 }
 
 TEST(WebCommands, TorqueTextIsSentAsTypedSoNanReachesTheServer) {
   EXPECT_EQ(std::get<TorqueCommand>(ParseCommand("torque", R"({"id":"v1","tau":0.25})")).tau, 0.25);
-  EXPECT_EQ(std::get<TorqueCommand>(ParseCommand("torque", R"({"id":"v1","tau":"-1.5"})")).tau, -1.5);
-  EXPECT_TRUE(std::isnan(std::get<TorqueCommand>(ParseCommand("torque", R"({"id":"v1","tau":"nan"})")).tau));
-  EXPECT_TRUE(std::isinf(std::get<TorqueCommand>(ParseCommand("torque", R"({"id":"v1","tau":"inf"})")).tau));
+  EXPECT_EQ(std::get<TorqueCommand>(ParseCommand("torque", R"({"id":"v1","tau":"-1.5"})")).tau,
+            -1.5);
+  EXPECT_TRUE(std::isnan(
+      std::get<TorqueCommand>(ParseCommand("torque", R"({"id":"v1","tau":"nan"})")).tau));
+  EXPECT_TRUE(std::isinf(
+      std::get<TorqueCommand>(ParseCommand("torque", R"({"id":"v1","tau":"inf"})")).tau));
   EXPECT_EQ(Refusal("torque", R"({"id":"v1","tau":"strong"})"), ErrorCode::kInvalidTorque);
   EXPECT_EQ(Refusal("torque", R"({"id":"v1","tau":"1.5x"})"), ErrorCode::kInvalidTorque);
   EXPECT_EQ(Refusal("torque", R"({"id":"v1"})"), ErrorCode::kBadRequest);

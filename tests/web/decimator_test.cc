@@ -81,7 +81,7 @@ TEST(Decimator, PlotSamplesTakeUAndOmegaByNameAndTheNewestControllerErrors) {
   auto h = d.History("rotor");
   ASSERT_EQ(h.size(), 1u);
   EXPECT_DOUBLE_EQ(h[0].u, 0.11);
-  EXPECT_DOUBLE_EQ(h[0].omega, 0.33);  // the body's yaw rate, not the rotor's Omega
+  EXPECT_DOUBLE_EQ(h[0].omega, 0.33);         // the body's yaw rate, not the rotor's Omega
   EXPECT_TRUE(std::isnan(h[0].speed_error));  // no controller yet
 
   protocol::ControllerReport r;

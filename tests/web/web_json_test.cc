@@ -87,7 +87,9 @@ void ExpectSameJson(const T& value) {
   using nlohmann::ordered_json;
   std::string text;
   sleigh::json::AppendFieldsJson(&text, value);
-  EXPECT_EQ(ordered_json::parse(text), ordered_json::parse(sleigh::json::Dump(sleigh::json::FieldsJson(value)))) << text;
+  EXPECT_EQ(ordered_json::parse(text),
+            ordered_json::parse(sleigh::json::Dump(sleigh::json::FieldsJson(value))))
+      << text;
 }
 
 TEST(WebJson, TheTextPrinterParsesAsTheTree) {
@@ -134,8 +136,12 @@ TEST(WebJson, FocusAndErrors) {
   EXPECT_TRUE(f["controller"].is_null());
   EXPECT_EQ(f["samples"][0]["t"], 2.0);
   EXPECT_TRUE(f["samples"][0]["omega"].is_null());
-  const json e = json::parse(ErrorJson(protocol::ErrorCode::kInvalidTorque, "tau: must be finite, got nan", true));
-  EXPECT_EQ(e, json::parse(R"({"ok":false,"code":"INVALID_TORQUE","message":"tau: must be finite, got nan","sent":true})"));
+  const json e = json::parse(
+      ErrorJson(protocol::ErrorCode::kInvalidTorque, "tau: must be finite, got nan", true));
+  EXPECT_EQ(
+      e,
+      json::parse(
+          R"({"ok":false,"code":"INVALID_TORQUE","message":"tau: must be finite, got nan","sent":true})"));
   EXPECT_EQ(JsonArray({}), "[]");
 }
 

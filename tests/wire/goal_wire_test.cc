@@ -53,12 +53,15 @@ TEST(GoalWire, EveryKindRoundTrips) {
   waypoints.path = control::WaypointPath{{{0.0, 0.0}, {5.0, 1.0}, {9.0, -3.0}}};
   waypoints.end = control::PathEnd::kHoldHeading;
   const auto w = std::get<control::PathGoal>(RoundTrip(waypoints));
-  EXPECT_EQ(std::get<control::WaypointPath>(w.path).points, std::get<control::WaypointPath>(waypoints.path).points);
+  EXPECT_EQ(std::get<control::WaypointPath>(w.path).points,
+            std::get<control::WaypointPath>(waypoints.path).points);
   EXPECT_EQ(w.end, control::PathEnd::kHoldHeading);
 
   control::PathGoal line;
   line.path = control::LinePath{1.0, -1.0, 0.5};
-  EXPECT_EQ(std::get<control::LinePath>(std::get<control::PathGoal>(RoundTrip(line)).path).direction, 0.5);
+  EXPECT_EQ(
+      std::get<control::LinePath>(std::get<control::PathGoal>(RoundTrip(line)).path).direction,
+      0.5);
 
   control::WellGoal well;
   well.well = 0;
@@ -100,7 +103,7 @@ TEST(GoalWire, NamedValuesRefuseDuplicates) {
 
 // Bounded strings are cut on a UTF-8 character boundary (a cut inside one leaves invalid text).
 TEST(GoalWire, CopyBoundedCutsOnCharacterBoundaries) {
-  char out[8];  // string<7>
+  char out[8];                         // string<7>
   CopyBounded(out, "abcdef\xc3\xa9");  // the 2-byte character would end at byte 8: left out
   EXPECT_STREQ(out, "abcdef");
   CopyBounded(out, "ab\xe2\x82\xac\xe2\x82\xac");  // "ab" + two 3-byte euro signs: one fits

@@ -24,10 +24,16 @@ struct Filler {
   void operator()(const char*, Code& v) {
     v = static_cast<Code>(1 + (++n % 2));  // 1 or 2: valid for every code
   }
-  void operator()(const char*, std::vector<std::string>& v) { v = {"a" + std::to_string(++n), "b"}; }
+  void operator()(const char*, std::vector<std::string>& v) {
+    v = {"a" + std::to_string(++n), "b"};
+  }
   void operator()(const char*, std::vector<double>& v) { v = {++n + 0.5, -1.0, 2.0, 3.0, 4.0}; }
-  void operator()(const char*, models::ParamMap& v) { v = {{"k" + std::to_string(++n), 1.5}, {"z", -2.0}}; }
-  void operator()(const char*, std::vector<std::pair<std::string, double>>& v) { v = {{"p" + std::to_string(++n), 0.5}}; }
+  void operator()(const char*, models::ParamMap& v) {
+    v = {{"k" + std::to_string(++n), 1.5}, {"z", -2.0}};
+  }
+  void operator()(const char*, std::vector<std::pair<std::string, double>>& v) {
+    v = {{"p" + std::to_string(++n), 0.5}};
+  }
   void operator()(const char*, control::Goal& v) {
     control::PathGoal goal;
     goal.path = control::WaypointPath{{{++n + 0.5, -1.0}, {3.0, 4.0}}};
@@ -55,13 +61,18 @@ struct Printer {
   template <class V>
   void operator()(const char* name, const V& v) {
     out << name << "=";
-    if constexpr (std::is_enum_v<V>) out << static_cast<int>(v);
-    else if constexpr (std::is_same_v<V, control::Goal>) out << GoalText(v);
-    else if constexpr (std::is_same_v<V, models::ParamMap> || std::is_same_v<V, std::vector<std::pair<std::string, double>>>)
+    if constexpr (std::is_enum_v<V>)
+      out << static_cast<int>(v);
+    else if constexpr (std::is_same_v<V, control::Goal>)
+      out << GoalText(v);
+    else if constexpr (std::is_same_v<V, models::ParamMap> ||
+                       std::is_same_v<V, std::vector<std::pair<std::string, double>>>)
       for (const auto& [k, x] : v) out << k << ":" << x << ",";
-    else if constexpr (std::is_same_v<V, std::vector<std::string>> || std::is_same_v<V, std::vector<double>>)
+    else if constexpr (std::is_same_v<V, std::vector<std::string>> ||
+                       std::is_same_v<V, std::vector<double>>)
       for (const auto& x : v) out << x << ",";
-    else out << v;
+    else
+      out << v;
     out << ";";
   }
 };
@@ -83,13 +94,14 @@ T Filled() {
 
 template <class T>
 class PublishedTypes : public ::testing::Test {};
-using Types = ::testing::Types<protocol::State, protocol::InstanceInfo, protocol::Event, protocol::Clock,
-                               protocol::ControllerReport, protocol::ServerInfo>;
+using Types = ::testing::Types<protocol::State, protocol::InstanceInfo, protocol::Event,
+                               protocol::Clock, protocol::ControllerReport, protocol::ServerInfo>;
 TYPED_TEST_SUITE(PublishedTypes, Types);
 
 TYPED_TEST(PublishedTypes, RoundTripKeepsEveryField) {
   TypeParam in = Filled<TypeParam>();
-  if constexpr (std::is_same_v<TypeParam, protocol::State>) in.nq = 4;  // pose + one shape coordinate
+  if constexpr (std::is_same_v<TypeParam, protocol::State>)
+    in.nq = 4;  // pose + one shape coordinate
   WireBuffer<TypeParam> buffer;
   ToWire(in, &buffer);
   const TypeParam out = FromWire(buffer.sample);
@@ -139,7 +151,8 @@ TEST(Translate, EveryRequestKindRoundTrips) {
                    [&](const protocol::KillRequest& r) { EXPECT_EQ(r.id, "a"); },
                    [&](const protocol::ResetRequest& r) { EXPECT_EQ(r.init.at("u"), 0.2); },
                    [&](const protocol::SetParamsRequest& r) { EXPECT_EQ(r.params.at("m"), 2.0); },
-                   [&](const protocol::PauseRequest&) {}, [&](const protocol::ResumeRequest&) {},
+                   [&](const protocol::PauseRequest&) {},
+                   [&](const protocol::ResumeRequest&) {},
                    [&](const protocol::StepRequest& r) { EXPECT_EQ(r.ticks, 7u); },
                    [&](const protocol::SetRateRequest& r) {
                      EXPECT_EQ(r.rate_hz, 50.0);
@@ -148,7 +161,9 @@ TEST(Translate, EveryRequestKindRoundTrips) {
                    },
                    [&](const protocol::ListRequest&) {},
                    [&](const protocol::TorqueRequest& r) { EXPECT_EQ(r.tau, 0.5); },
-                   [&](const protocol::GoalRequest& r) { EXPECT_TRUE(std::holds_alternative<control::NoGoal>(r.goal)); },
+                   [&](const protocol::GoalRequest& r) {
+                     EXPECT_TRUE(std::holds_alternative<control::NoGoal>(r.goal));
+                   },
                    [&](const protocol::RegisterControllerRequest& r) { EXPECT_EQ(r.id, "a"); },
                    [&](const protocol::UnregisterControllerRequest& r) { EXPECT_EQ(r.id, "b"); },
                },

@@ -4,13 +4,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cstdio>
-#include <stdexcept>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -46,7 +46,8 @@ bool WaitFor(F ok) {
 
 bool Matched(dds_entity_t writer, uint32_t count) {
   dds_publication_matched_status_t st;
-  return dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK && st.current_count >= count;
+  return dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK &&
+         st.current_count >= count;
 }
 
 class WireTest : public ::testing::Test {
@@ -86,11 +87,16 @@ TEST(BuiltInConfig, IsTheShippedLoopbackFile) {
 
 TEST_F(WireTest, EveryTopicsReaderMatchesItsWriter) {
   const std::vector<std::pair<Topic, const dds_topic_descriptor_t*>> topics{
-      {Topic::kState, &sleigh_State_desc},           {Topic::kInstances, &sleigh_InstanceInfo_desc},
-      {Topic::kTorque, &sleigh_TorqueCommand_desc},  {Topic::kGoal, &sleigh_Goal_desc},
-      {Topic::kRequest, &sleigh_Request_desc},       {Topic::kReply, &sleigh_Reply_desc},
-      {Topic::kClock, &sleigh_Clock_desc},           {Topic::kController, &sleigh_ControllerStatus_desc},
-      {Topic::kEvents, &sleigh_Event_desc},          {Topic::kServers, &sleigh_ServerInfo_desc},
+      {Topic::kState, &sleigh_State_desc},
+      {Topic::kInstances, &sleigh_InstanceInfo_desc},
+      {Topic::kTorque, &sleigh_TorqueCommand_desc},
+      {Topic::kGoal, &sleigh_Goal_desc},
+      {Topic::kRequest, &sleigh_Request_desc},
+      {Topic::kReply, &sleigh_Reply_desc},
+      {Topic::kClock, &sleigh_Clock_desc},
+      {Topic::kController, &sleigh_ControllerStatus_desc},
+      {Topic::kEvents, &sleigh_Event_desc},
+      {Topic::kServers, &sleigh_ServerInfo_desc},
       {Topic::kAdmin, &sleigh_Request_desc}};
   for (const auto& [t, desc] : topics) {
     const dds_entity_t topic = MakeTopic(t, desc);
@@ -233,10 +239,12 @@ TEST(SecurityConfig, NamesEveryFileAndRefusesAMissingOne) {
   EXPECT_NE(xml.find("<IdentityCA>file:" + dir + "/ca.pem</IdentityCA>"), std::string::npos) << xml;
   EXPECT_NE(xml.find("<PermissionsCA>file:" + dir + "/ca.pem</PermissionsCA>"), std::string::npos);
   EXPECT_NE(xml.find("<PrivateKey>file:" + dir + "/key.pem</PrivateKey>"), std::string::npos);
-  EXPECT_NE(xml.find("<Permissions>file:" + dir + "/permissions.p7s</Permissions>"), std::string::npos);
+  EXPECT_NE(xml.find("<Permissions>file:" + dir + "/permissions.p7s</Permissions>"),
+            std::string::npos);
   EXPECT_EQ(xml.find("<CRL>"), std::string::npos);
   std::ofstream(dir + "/crl.pem") << "x";
-  EXPECT_NE(SecurityConfigXml(SecurityFilesIn(dir)).find("<CRL>file:" + dir + "/crl.pem</CRL>"), std::string::npos);
+  EXPECT_NE(SecurityConfigXml(SecurityFilesIn(dir)).find("<CRL>file:" + dir + "/crl.pem</CRL>"),
+            std::string::npos);
   std::remove((dir + "/key.pem").c_str());
   try {
     SecurityFilesIn(dir);
@@ -255,8 +263,8 @@ TEST(RequestTopic, FleetAndWorldControlGoOnTheAdminTopic) {
   using protocol::Op;
   for (int i = 0; i < protocol::kOpCount; ++i) {
     const auto op = static_cast<Op>(i);
-    const bool admin = op == Op::kSpawn || op == Op::kKill || op == Op::kPause || op == Op::kResume ||
-                       op == Op::kStep || op == Op::kSetRate;
+    const bool admin = op == Op::kSpawn || op == Op::kKill || op == Op::kPause ||
+                       op == Op::kResume || op == Op::kStep || op == Op::kSetRate;
     EXPECT_EQ(RequestTopic(op), admin ? Topic::kAdmin : Topic::kRequest) << protocol::ToString(op);
   }
 }

@@ -63,9 +63,10 @@ void ToWire(const protocol::InstanceInfo& in, WireBuffer<protocol::InstanceInfo>
   i.status = static_cast<sleigh_InstanceStatus>(in.status);
   CopyBounded(i.status_reason, in.status_reason);
   i.params = detail::ValuesView(in.params, &out->params);
-  i.shape_names = NamesView<dds_sequence_sleigh_BoundedName>(in.shape_names, kMaxCoordinates, &out->shape_names);
-  i.velocity_names =
-      NamesView<dds_sequence_sleigh_BoundedName>(in.velocity_names, kMaxCoordinates, &out->velocity_names);
+  i.shape_names = NamesView<dds_sequence_sleigh_BoundedName>(in.shape_names, kMaxCoordinates,
+                                                             &out->shape_names);
+  i.velocity_names = NamesView<dds_sequence_sleigh_BoundedName>(in.velocity_names, kMaxCoordinates,
+                                                                &out->velocity_names);
   i.actuated = in.actuated;
   i.torque_limit = in.torque_limit;
   i.command_timeout = in.command_timeout;

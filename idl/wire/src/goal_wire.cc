@@ -45,7 +45,8 @@ void ToWire(const control::Goal& goal, WireGoal* out) {
     w.has_heading = control::IsSet(g->heading);
     w.heading = w.has_heading ? g->heading : 0.0;
     w.Omega = g->Omega;
-    w.law = g->law == control::HeadingLaw::kIntegral ? sleigh_LAW_INTEGRAL : sleigh_LAW_PROPORTIONAL;
+    w.law =
+        g->law == control::HeadingLaw::kIntegral ? sleigh_LAW_INTEGRAL : sleigh_LAW_PROPORTIONAL;
     w.has_gain = control::IsSet(g->gain);
     w.gain = w.has_gain ? g->gain : 0.0;
   } else if (const auto* g = std::get_if<control::PathGoal>(&goal)) {
@@ -95,7 +96,8 @@ control::Goal FromWire(const sleigh_GoalSpec& s) {
       g.speed = w.speed;
       g.heading = w.has_heading ? w.heading : control::kUnset;
       g.Omega = w.Omega;
-      g.law = w.law == sleigh_LAW_INTEGRAL ? control::HeadingLaw::kIntegral : control::HeadingLaw::kProportional;
+      g.law = w.law == sleigh_LAW_INTEGRAL ? control::HeadingLaw::kIntegral
+                                           : control::HeadingLaw::kProportional;
       g.gain = w.has_gain ? w.gain : control::kUnset;
       return g;
     }
@@ -104,16 +106,18 @@ control::Goal FromWire(const sleigh_GoalSpec& s) {
       control::PathGoal g;
       switch (w.shape._d) {
         case sleigh_PATH_LINE:
-          g.path = control::LinePath{w.shape._u.line.x0, w.shape._u.line.y0, w.shape._u.line.direction};
+          g.path =
+              control::LinePath{w.shape._u.line.x0, w.shape._u.line.y0, w.shape._u.line.direction};
           break;
         case sleigh_PATH_CIRCLE:
-          g.path = control::CirclePath{w.shape._u.circle.cx, w.shape._u.circle.cy, w.shape._u.circle.radius,
-                                       w.shape._u.circle.clockwise};
+          g.path = control::CirclePath{w.shape._u.circle.cx, w.shape._u.circle.cy,
+                                       w.shape._u.circle.radius, w.shape._u.circle.clockwise};
           break;
         case sleigh_PATH_WAYPOINTS: {
           control::WaypointPath path;
           for (uint32_t i = 0; i < w.shape._u.points._length; ++i)
-            path.points.push_back({w.shape._u.points._buffer[i].px, w.shape._u.points._buffer[i].py});
+            path.points.push_back(
+                {w.shape._u.points._buffer[i].px, w.shape._u.points._buffer[i].py});
           g.path = path;
           break;
         }
@@ -124,7 +128,8 @@ control::Goal FromWire(const sleigh_GoalSpec& s) {
       g.lookahead = w.lookahead;
       g.Omega = w.Omega;
       g.gain = w.gain;
-      g.end = w.at_end == sleigh_END_HOLD_HEADING ? control::PathEnd::kHoldHeading : control::PathEnd::kStop;
+      g.end = w.at_end == sleigh_END_HOLD_HEADING ? control::PathEnd::kHoldHeading
+                                                  : control::PathEnd::kStop;
       return g;
     }
     case sleigh_GOAL_WELL: {

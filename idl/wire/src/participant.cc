@@ -9,7 +9,8 @@ namespace sleigh::wire {
 
 std::string DdsError(dds_return_t rc) { return dds_strretcode(rc); }
 
-Participant::Participant(int domain, const std::string& config_uri, const std::string& security_dir) {
+Participant::Participant(int domain, const std::string& config_uri,
+                         const std::string& security_dir) {
   if (domain < 0 || domain > 230) throw std::runtime_error("DDS domain must be in 0..230");
   const char* env = std::getenv("CYCLONEDDS_URI");
   std::string config;
@@ -31,7 +32,8 @@ Participant::Participant(int domain, const std::string& config_uri, const std::s
   }
   if (!config.empty()) {
     const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(domain), config.c_str());
-    if (d > 0) domain_ = d;
+    if (d > 0)
+      domain_ = d;
     else if (d != DDS_RETCODE_PRECONDITION_NOT_MET)  // not: already created by this process
       throw std::runtime_error("cannot create DDS domain " + std::to_string(domain) + " (" +
                                config_ + "): " + DdsError(d));

@@ -19,7 +19,8 @@ std::string FileIn(const std::string& dir, const char* name, bool optional = fal
   }
   if (access(path.c_str(), R_OK) != 0) throw std::runtime_error("cannot read " + path);
   char resolved[PATH_MAX];
-  if (realpath(path.c_str(), resolved) == nullptr) throw std::runtime_error("cannot resolve " + path);
+  if (realpath(path.c_str(), resolved) == nullptr)
+    throw std::runtime_error("cannot resolve " + path);
   return resolved;
 }
 
@@ -27,10 +28,14 @@ std::string FileIn(const std::string& dir, const char* name, bool optional = fal
 std::string FileUri(const std::string& path) {
   std::string out = "file:";
   for (char c : path) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else out += c;
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else
+      out += c;
   }
   return out;
 }
@@ -52,7 +57,8 @@ SecurityFiles SecurityFilesIn(const std::string& dir) {
 std::string SecurityConfigXml(const SecurityFiles& f) {
   // The plugin libraries are the defaults (dds_security_auth, _ac, _crypto), which Debian's
   // libddsc finds in its private directory; the Cryptographic section has nothing to set.
-  std::string xml = "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><Security><Authentication>";
+  std::string xml =
+      "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><Security><Authentication>";
   xml += "<IdentityCA>" + FileUri(f.ca) + "</IdentityCA>";
   xml += "<IdentityCertificate>" + FileUri(f.cert) + "</IdentityCertificate>";
   xml += "<PrivateKey>" + FileUri(f.key) + "</PrivateKey>";

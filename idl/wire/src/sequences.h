@@ -14,7 +14,8 @@ namespace sleigh::wire::detail {
 template <class Seq, class Storage>
 Seq NamesView(const std::vector<std::string>& from, size_t bound, Storage* storage) {
   storage->resize(std::min(from.size(), bound));
-  for (size_t k = 0; k < storage->size(); ++k) CopyBounded((*storage)[k].data(), (*storage)[k].size(), from[k]);
+  for (size_t k = 0; k < storage->size(); ++k)
+    CopyBounded((*storage)[k].data(), (*storage)[k].size(), from[k]);
   const auto n = static_cast<uint32_t>(storage->size());
   using Element = std::remove_pointer_t<decltype(Seq{}._buffer)>;
   return {n, n, reinterpret_cast<Element*>(storage->data()), false};
@@ -30,12 +31,14 @@ std::vector<std::string> Names(const Seq& seq) {
 
 inline models::ParamMap Values(const sleigh_NamedValues& values) {
   models::ParamMap out;
-  for (uint32_t k = 0; k < values._length; ++k) out[values._buffer[k].name] = values._buffer[k].value;
+  for (uint32_t k = 0; k < values._length; ++k)
+    out[values._buffer[k].name] = values._buffer[k].value;
   return out;
 }
 
 // At most the IDL's 32 entries.
-inline sleigh_NamedValues ValuesView(const models::ParamMap& in, std::vector<sleigh_NamedValue>* storage) {
+inline sleigh_NamedValues ValuesView(const models::ParamMap& in,
+                                     std::vector<sleigh_NamedValue>* storage) {
   *storage = ToWire(in);
   storage->resize(std::min<size_t>(storage->size(), 32));
   return View(*storage);

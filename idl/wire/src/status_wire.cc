@@ -64,7 +64,8 @@ protocol::Clock FromWire(const sleigh_Clock& c) {
   return out;
 }
 
-void ToWire(const std::string& id, double t, const control::ControllerStatus& in, WireBuffer<protocol::ControllerReport>* out) {
+void ToWire(const std::string& id, double t, const control::ControllerStatus& in,
+            WireBuffer<protocol::ControllerReport>* out) {
   sleigh_ControllerStatus& s = out->sample;
   s = sleigh_ControllerStatus{};
   CopyBounded(s.id, id);
@@ -108,7 +109,8 @@ protocol::ControllerReport FromWire(const sleigh_ControllerStatus& c) {
   s.A = c.A;
   s.Omega = c.Omega;
   s.tau0 = c.tau0;
-  for (uint32_t k = 0; k < c.plan._length; ++k) s.plan.emplace_back(c.plan._buffer[k].name, c.plan._buffer[k].value);
+  for (uint32_t k = 0; k < c.plan._length; ++k)
+    s.plan.emplace_back(c.plan._buffer[k].name, c.plan._buffer[k].value);
   s.measured_speed = c.measured_speed;
   s.speed_error = c.speed_error;
   s.heading_error = c.heading_error;
@@ -133,7 +135,8 @@ void ToWire(const protocol::ServerInfo& in, WireBuffer<protocol::ServerInfo>* ou
   s.lateness_p50 = in.lateness_p50;
   s.lateness_p99 = in.lateness_p99;
   s.load = in.load;
-  s.models = detail::NamesView<dds_sequence_sleigh_BoundedName>(in.models, kMaxModels, &out->models);
+  s.models =
+      detail::NamesView<dds_sequence_sleigh_BoundedName>(in.models, kMaxModels, &out->models);
   s.time_mode = static_cast<sleigh_TimeMode>(in.time_mode);
   s.controllers = in.controllers;
 }

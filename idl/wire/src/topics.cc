@@ -37,11 +37,14 @@ Topic RequestTopic(protocol::Op op) {
   return Topic::kRequest;
 }
 
-dds_entity_t MakeTopic(dds_entity_t participant, Topic t, const dds_topic_descriptor_t* descriptor) {
+dds_entity_t MakeTopic(dds_entity_t participant, Topic t,
+                       const dds_topic_descriptor_t* descriptor) {
   auto qos = MakeQos(t, Endpoint::kTopic);
-  const dds_entity_t topic = dds_create_topic(participant, descriptor, TopicName(t), qos.get(), nullptr);
+  const dds_entity_t topic =
+      dds_create_topic(participant, descriptor, TopicName(t), qos.get(), nullptr);
   if (topic < 0)
-    throw std::runtime_error(std::string("cannot create topic ") + TopicName(t) + ": " + dds_strretcode(topic));
+    throw std::runtime_error(std::string("cannot create topic ") + TopicName(t) + ": " +
+                             dds_strretcode(topic));
   return topic;
 }
 
@@ -64,7 +67,8 @@ QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease) {
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   };
   auto catalogue_lease = [&] {
-    dds_qset_liveliness(q, DDS_LIVELINESS_MANUAL_BY_PARTICIPANT, static_cast<dds_duration_t>(kCatalogueLease * 1e9));
+    dds_qset_liveliness(q, DDS_LIVELINESS_MANUAL_BY_PARTICIPANT,
+                        static_cast<dds_duration_t>(kCatalogueLease * 1e9));
   };
   switch (kTopics[static_cast<int>(topic)].profile) {
     // Written by the simulation thread every tick (or every status_decimation ticks) for every

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
-#include <functional>
 #include <memory>
 
 #include "sleigh/sim/newton.h"
@@ -21,8 +21,9 @@ double Sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 class Family {
  public:
   Family(const ContinuationSetup& setup, double p0) : setup_(setup) {
-    kind_ = setup.parameter == "E" ? Kind::kEnergy
-            : setup.parameter == "tau" ? Kind::kTorque : Kind::kModelParameter;
+    kind_ = setup.parameter == "E"     ? Kind::kEnergy
+            : setup.parameter == "tau" ? Kind::kTorque
+                                       : Kind::kModelParameter;
     on_level_ = kind_ == Kind::kEnergy || setup.problem.energy.has_value();
     if (kind_ == Kind::kModelParameter) {
       bool known = false;
@@ -36,8 +37,8 @@ class Family {
       for (const auto& s : info->params) known = known || s.name == setup.parameter;
       for (const auto& s : info->scaled_params) known = known || s.name == setup.parameter;
       if (!known)
-        throw models::ParameterError(setup.parameter, "not a parameter of '" + setup.model_id +
-                                                          "' (nor E or tau)");
+        throw models::ParameterError(setup.parameter,
+                                     "not a parameter of '" + setup.model_id + "' (nor E or tau)");
     }
     if (on_level_ && (kind_ == Kind::kTorque || setup.problem.tau != 0.0))
       throw models::ParameterError("tau", "an energy level needs tau = 0 (a torque does work)");
@@ -85,7 +86,8 @@ class Family {
     } else if (kind_ == Kind::kModelParameter) {
       const double h = 1e-6 * std::max(1.0, std::abs(p));
       VectorXd Ga, Gb;
-      if (!EvaluateAt(y, p + h, &Ga, nullptr, nullptr) || !EvaluateAt(y, p - h, &Gb, nullptr, nullptr))
+      if (!EvaluateAt(y, p + h, &Ga, nullptr, nullptr) ||
+          !EvaluateAt(y, p - h, &Gb, nullptr, nullptr))
         return false;
       *Gp = (Ga - Gb) / (2.0 * h);
     }
@@ -171,7 +173,8 @@ class Continuer {
     sim::ResidualFn residual = [&](const double* yy, double* G, double* jac) {
       VectorXd Gv;
       MatrixXd Gy;
-      if (!family_.Evaluate(Eigen::Map<const VectorXd>(yy, m), p, &Gv, jac ? &Gy : nullptr, nullptr))
+      if (!family_.Evaluate(Eigen::Map<const VectorXd>(yy, m), p, &Gv, jac ? &Gy : nullptr,
+                            nullptr))
         return false;
       Eigen::Map<VectorXd>(G, m) = Gv;
       if (jac != nullptr) Eigen::Map<MatrixXd>(jac, m, m) = Gy;
@@ -283,8 +286,10 @@ void Continuer::LocateInParameter(const std::string& kind, const Node& a, const 
     VectorXd y = 0.5 * (y_lo + y_hi);
     if (!Natural(mid, &y) && !Natural(mid, &(y = y_lo)) && !Natural(mid, &(y = y_hi))) break;
     const Equilibrium eq = family_.Point(y, mid, options_.equilibrium);
-    if (like_a(eq.spectrum)) lo = mid, y_lo = y;
-    else hi = mid, y_hi = y;
+    if (like_a(eq.spectrum))
+      lo = mid, y_lo = y;
+    else
+      hi = mid, y_hi = y;
     at = eq;
   }
   BranchEvent e;
@@ -306,7 +311,8 @@ void Continuer::LocateInParameter(const std::string& kind, const Node& a, const 
 void Continuer::LocateFold(const Node& a, const Node& b, Branch* branch) {
   const int m = family_.m();
   const double direction = Sign(a.t(m));
-  // b solved the corrector on the hyperplane t_a . (Y - Y_a) = sigma_b: bisect sigma in [0, sigma_b].
+  // b solved the corrector on the hyperplane t_a . (Y - Y_a) = sigma_b: bisect sigma in [0,
+  // sigma_b].
   VectorXd Ya(m + 1), Yb(m + 1);
   Ya << a.y, a.p;
   Yb << b.y, b.p;
@@ -322,8 +328,10 @@ void Continuer::LocateFold(const Node& a, const Node& b, Branch* branch) {
     VectorXd t;
     if (!Arclength(pred, a.t, &Y) || !Tangent(Y.head(m), Y(m), a.t, &t)) break;
     Y_mid = Y;
-    if (Sign(t(m)) == direction) lo = mid, p_lo = Y(m);
-    else hi = mid, p_hi = Y(m);
+    if (Sign(t(m)) == direction)
+      lo = mid, p_lo = Y(m);
+    else
+      hi = mid, p_hi = Y(m);
   }
   BranchEvent e;
   e.kind = "fold";
@@ -345,34 +353,40 @@ void Continuer::Detect(const Node& a, const Node& b, Branch* branch) {
   }
   if (DeterminantSign(sa) != DeterminantSign(sb)) {
     const double sign_a = DeterminantSign(sa);
-    LocateInParameter("branch_point", a, b,
-                      [sign_a](const Spectrum& s) { return DeterminantSign(s) == sign_a; }, branch);
+    LocateInParameter(
+        "branch_point", a, b, [sign_a](const Spectrum& s) { return DeterminantSign(s) == sign_a; },
+        branch);
   }
   const double ha = PairRealPart(sa, tol), hb = PairRealPart(sb, tol);
   if (std::isfinite(ha) && std::isfinite(hb) && Sign(ha) != Sign(hb)) {
     const double sign_a = Sign(ha);
-    LocateInParameter("hopf", a, b,
-                      [sign_a, tol](const Spectrum& s) { return Sign(PairRealPart(s, tol)) == sign_a; },
-                      branch);
+    LocateInParameter(
+        "hopf", a, b,
+        [sign_a, tol](const Spectrum& s) { return Sign(PairRealPart(s, tol)) == sign_a; }, branch);
   }
   if (sa.complex_pairs != sb.complex_pairs) {
     const int pairs_a = sa.complex_pairs;
-    LocateInParameter("node_focus", a, b,
-                      [pairs_a](const Spectrum& s) { return s.complex_pairs == pairs_a; }, branch);
+    LocateInParameter(
+        "node_focus", a, b, [pairs_a](const Spectrum& s) { return s.complex_pairs == pairs_a; },
+        branch);
   }
 }
 
 Branch Continuer::Run(const std::vector<double>& seed) {
   Branch branch;
   const int m = family_.m();
-  const double lo = std::min(options_.start, options_.end), hi = std::max(options_.start, options_.end);
+  const double lo = std::min(options_.start, options_.end),
+               hi = std::max(options_.start, options_.end);
   const double direction = Sign(options_.end - options_.start);
-  auto inside = [&](double p) { return p >= lo - 1e-12 * std::max(1.0, std::abs(lo)) && p <= hi + 1e-12 * std::max(1.0, std::abs(hi)); };
+  auto inside = [&](double p) {
+    return p >= lo - 1e-12 * std::max(1.0, std::abs(lo)) &&
+           p <= hi + 1e-12 * std::max(1.0, std::abs(hi));
+  };
 
   // The seed at p = start, by the equilibrium solver (its unfolding, its messages).
-  const Equilibrium first = SolveEquilibrium(family_.Model(options_.start),
-                                             FullState(ReducedState(seed)),
-                                             family_.Problem(options_.start), options_.equilibrium);
+  const Equilibrium first =
+      SolveEquilibrium(family_.Model(options_.start), FullState(ReducedState(seed)),
+                       family_.Problem(options_.start), options_.equilibrium);
   if (!first.converged) {
     branch.message = "no equilibrium at the start: " + first.message;
     return branch;
@@ -451,8 +465,10 @@ Branch Continuer::Run(const std::vector<double>& seed) {
       branch.completed = true;
       return branch;
     }
-    if (iterations <= 3) ds = std::min(options_.max_step, 1.5 * ds);
-    else if (iterations >= 8) ds = std::max(options_.min_step, 0.5 * ds);
+    if (iterations <= 3)
+      ds = std::min(options_.max_step, 1.5 * ds);
+    else if (iterations >= 8)
+      ds = std::max(options_.min_step, 0.5 * ds);
   }
   branch.message = "max_points reached at p = " + models::FormatValue(node.p);
   return branch;

@@ -15,7 +15,8 @@ std::vector<double> ScaleToEnergy(const models::Model& model, std::vector<double
   const double T = model.KineticEnergy(x.data());
   if (!(T > 0.0)) throw ParameterError("energy", "the state has no kinetic energy to scale");
   if (!(E > V))
-    throw ParameterError("energy", "must exceed the potential energy V(q) = " + models::FormatValue(V));
+    throw ParameterError("energy",
+                         "must exceed the potential energy V(q) = " + models::FormatValue(V));
   const double c = std::sqrt((E - V) / T);
   for (int i = model.nq(); i < model.nx(); ++i) x[i] *= c;
   return x;

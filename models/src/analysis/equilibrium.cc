@@ -112,8 +112,10 @@ Equilibrium SolveEquilibrium(const models::Model& model, const std::vector<doubl
   }
   if (on_level && std::abs(eq.unfolding) > 1e3 * newton.residual_tolerance) {
     eq.converged = false;
-    eq.message = "not a fixed point: the model does not conserve energy with these parameters "
-                 "(unfolding s = " + models::FormatValue(eq.unfolding) + "); solve without an energy level";
+    eq.message =
+        "not a fixed point: the model does not conserve energy with these parameters "
+        "(unfolding s = " +
+        models::FormatValue(eq.unfolding) + "); solve without an energy level";
     return eq;
   }
   Normalize(model, &eq.x);
@@ -146,7 +148,8 @@ Equilibrium LinearizeAt(const models::Model& model, const std::vector<double>& x
   Normalize(model, &eq.x);
   Eigen::VectorXd f, grad;
   Eigen::MatrixXd J;
-  if (!ReducedRates(model, eq.x, problem.tau, &f) || !ReducedJacobian(model, eq.x, problem.tau, &J)) {
+  if (!ReducedRates(model, eq.x, problem.tau, &f) ||
+      !ReducedJacobian(model, eq.x, problem.tau, &J)) {
     eq.message = "the model is not defined at this state";
     return eq;
   }
@@ -154,15 +157,19 @@ Equilibrium LinearizeAt(const models::Model& model, const std::vector<double>& x
   eq.residual = f.lpNorm<Eigen::Infinity>();
   eq.converged = true;
   eq.restricted = problem.energy.has_value();
-  eq.spectrum = Classify(eq.restricted ? EliminateAlongLevel(J, grad, u - kPoseSize) : J, options.eigen_tolerance);
+  eq.spectrum = Classify(eq.restricted ? EliminateAlongLevel(J, grad, u - kPoseSize) : J,
+                         options.eigen_tolerance);
   eq.motion = ClassifyMotion(model, eq.x, problem.tau, options.eigen_tolerance);
   if (eq.residual > 1e3 * options.residual_tolerance)
-    eq.message = "not a fixed point (|f| = " + models::FormatValue(eq.residual) + "): the derivative of the vector field there";
+    eq.message = "not a fixed point (|f| = " + models::FormatValue(eq.residual) +
+                 "): the derivative of the vector field there";
   return eq;
 }
 
-EquilibriumSet FindEquilibria(const models::Model& model, const std::vector<std::vector<double>>& seeds,
-                              const EquilibriumProblem& problem, const EquilibriumOptions& options) {
+EquilibriumSet FindEquilibria(const models::Model& model,
+                              const std::vector<std::vector<double>>& seeds,
+                              const EquilibriumProblem& problem,
+                              const EquilibriumOptions& options) {
   EquilibriumSet set;
   const auto& q = model.info().q;
   auto same = [&](const std::vector<double>& a, const std::vector<double>& b) {

@@ -100,7 +100,9 @@ constexpr int kX = QuadratureModel::kQuadratures, kY = kX + 1, kTheta = kX + 2;
 double EfficiencyMeter::InputEnergy() const { return completed_ >= 1 ? last_[0] : kNaN; }
 double EfficiencyMeter::PositiveInputEnergy() const { return completed_ >= 1 ? last_[1] : kNaN; }
 
-double EfficiencyMeter::Mean(int i) const { return completed_ >= 1 ? last_[kX + i] / period_ : kNaN; }
+double EfficiencyMeter::Mean(int i) const {
+  return completed_ >= 1 ? last_[kX + i] / period_ : kNaN;
+}
 
 double EfficiencyMeter::TurnRate() const {
   if (completed_ < 2) return kNaN;
@@ -129,8 +131,10 @@ double EfficiencyMeter::PositiveEfficiency() const {
   return std::isfinite(v) && std::isfinite(E) ? 0.5 * mass_ * v * v / E : kNaN;
 }
 
-ForcedResponse MeasureForcedResponse(const models::Model& model, const control::PeriodicTorque& torque,
-                                     const std::vector<double>& x0, const ForcedResponseOptions& options) {
+ForcedResponse MeasureForcedResponse(const models::Model& model,
+                                     const control::PeriodicTorque& torque,
+                                     const std::vector<double>& x0,
+                                     const ForcedResponseOptions& options) {
   control::Validate(torque);
   models::RequireNonNegative("settle_time", options.settle_time);
   if (options.settle_periods < 0) throw models::ParameterError("settle_periods", "must be >= 0");
@@ -149,7 +153,9 @@ ForcedResponse MeasureForcedResponse(const models::Model& model, const control::
   auto tau = [&torque](double t, const double*) { return torque(t); };
   auto advance = [&](double t) {
     const sim::AdvanceResult r = integrator.AdvanceTo(t, tau);
-    if (!r.ok()) out.reason = "integration failed at t = " + models::FormatValue(integrator.time()) + ": " + r.reason;
+    if (!r.ok())
+      out.reason =
+          "integration failed at t = " + models::FormatValue(integrator.time()) + ": " + r.reason;
     return r.ok();
   };
   // Settle in steps of at most one period (the per-call step budget stays per period).
@@ -165,7 +171,9 @@ ForcedResponse MeasureForcedResponse(const models::Model& model, const control::
   for (int k = 1; k <= N + 1; ++k) {
     if (!advance(t_reference + k * T)) return out;
     meter.Add(integrator.time(), integrator.state());
-    if (k == 1) start_integrals.assign(integrator.state() + nx, integrator.state() + 2 * nx + QuadratureModel::kQuadratures);
+    if (k == 1)
+      start_integrals.assign(integrator.state() + nx,
+                             integrator.state() + 2 * nx + QuadratureModel::kQuadratures);
     if (k >= 2) speed += meter.Speed(), turn += meter.TurnRate();
   }
   const double* q_end = integrator.state() + nx;

@@ -52,7 +52,8 @@ Eigen::MatrixXd RestrictToLevel(const Eigen::MatrixXd& jacobian, const Eigen::Ve
   return P.transpose() * jacobian * P;
 }
 
-Eigen::MatrixXd EliminateAlongLevel(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& gradient, int k) {
+Eigen::MatrixXd EliminateAlongLevel(const Eigen::MatrixXd& jacobian,
+                                    const Eigen::VectorXd& gradient, int k) {
   const int n = static_cast<int>(gradient.size());
   std::vector<int> keep;
   for (int i = 0; i < n; ++i)
@@ -60,7 +61,8 @@ Eigen::MatrixXd EliminateAlongLevel(const Eigen::MatrixXd& jacobian, const Eigen
   Eigen::MatrixXd J_R(n - 1, n - 1);
   for (int r = 0; r < n - 1; ++r)
     for (int c = 0; c < n - 1; ++c)
-      J_R(r, c) = jacobian(keep[r], keep[c]) - jacobian(keep[r], k) * gradient(keep[c]) / gradient(k);
+      J_R(r, c) =
+          jacobian(keep[r], keep[c]) - jacobian(keep[r], k) * gradient(keep[c]) / gradient(k);
   return J_R;
 }
 
@@ -80,16 +82,20 @@ Spectrum Classify(const Eigen::MatrixXd& jacobian, double tolerance) {
   s.sigma = s.eigenvalues.front().real();
   int stable = 0, complex_count = 0;
   for (const auto& l : s.eigenvalues) {
-    if (l.real() > tolerance) ++s.unstable;
-    else if (l.real() < -tolerance) ++stable;
-    else ++s.neutral;
+    if (l.real() > tolerance)
+      ++s.unstable;
+    else if (l.real() < -tolerance)
+      ++stable;
+    else
+      ++s.neutral;
     if (std::abs(l.imag()) > tolerance) ++complex_count;
   }
   s.complex_pairs = complex_count / 2;
   const bool focus = s.complex_pairs > 0;
   if (s.neutral > 0) {
     s.stability = "non-hyperbolic";
-    s.type = (s.neutral == static_cast<int>(s.eigenvalues.size()) && focus) ? "centre" : "non-hyperbolic";
+    s.type = (s.neutral == static_cast<int>(s.eigenvalues.size()) && focus) ? "centre"
+                                                                            : "non-hyperbolic";
   } else if (s.unstable == 0) {
     s.stability = "stable";
     s.type = focus ? "stable focus" : "stable node";

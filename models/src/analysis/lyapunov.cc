@@ -35,8 +35,13 @@ class ModelSystem final : public DifferentiableSystem {
 class TangentFlow final : public sim::OdeSystem {
  public:
   TangentFlow(const DifferentiableSystem& f, const std::vector<int>& c, int k)
-      : f_(f), c_(c), n_(f.size()), m_(static_cast<int>(c.size())), k_(k),
-        jac_(n_, n_), jac_cc_(m_, m_) {}
+      : f_(f),
+        c_(c),
+        n_(f.size()),
+        m_(static_cast<int>(c.size())),
+        k_(k),
+        jac_(n_, n_),
+        jac_cc_(m_, m_) {}
   int size() const override { return n_ + m_ * k_ + 1; }
   bool Rhs(double t, const double* z, double* z_dot) const override {
     if (!f_.Rhs(t, z, z_dot) || !f_.Jacobian(t, z, jac_.data())) return false;
@@ -110,8 +115,10 @@ void CheckClosed(const DifferentiableSystem& system, double t, const double* x,
   for (int a : c)
     for (int j = 0; j < n; ++j) {
       const double v = std::abs((*jac)(a, j));
-      if (in[j]) scale = std::max(scale, v);
-      else if (v > leak) leak = v, leak_row = a, leak_col = j;
+      if (in[j])
+        scale = std::max(scale, v);
+      else if (v > leak)
+        leak = v, leak_row = a, leak_col = j;
     }
   if (leak > 1e-9 * scale)
     throw std::runtime_error("the coordinates are not a closed subsystem: d f_" +
@@ -168,8 +175,8 @@ LyapunovResult LyapunovSpectrum(const DifferentiableSystem& system, const std::v
   std::vector<double> log_sum(k, 0.0);
   double trace_integral = 0.0;
   const long steps = static_cast<long>(std::ceil(options.duration / dt - 1e-9));
-  const double record = options.record_interval > 0.0 ? options.record_interval
-                                                      : options.duration / 200.0;
+  const double record =
+      options.record_interval > 0.0 ? options.record_interval : options.duration / 200.0;
   double next_record = record;
   MatrixXd Q(m, k);
   for (long s = 1; s <= steps; ++s) {
@@ -185,9 +192,8 @@ LyapunovResult LyapunovSpectrum(const DifferentiableSystem& system, const std::v
     for (int j = 0; j < k; ++j) {
       const double r = qr.matrixQR()(j, j);
       if (!(std::abs(r) > 0.0) || !std::isfinite(r))
-        throw std::runtime_error("tangent vector " + std::to_string(j) +
-                                 " collapsed at t = " + std::to_string(t) +
-                                 " (shorten qr_interval)");
+        throw std::runtime_error("tangent vector " + std::to_string(j) + " collapsed at t = " +
+                                 std::to_string(t) + " (shorten qr_interval)");
       log_sum[j] += std::log(std::abs(r));
       if (r < 0.0) Q.col(j) = -Q.col(j);
     }

@@ -56,11 +56,11 @@ PoincareResult PoincareMap(const models::Model& model, const std::vector<double>
   }
   sim::Integrator integrator(model, options.integrator);
   integrator.Reset(0.0, x0);
-  integrator.SetRoots(periodic ? 2 : 1, [i, &lower, &upper, periodic](double, const double* x,
-                                                                     double* g) {
-    g[0] = x[i] - lower;
-    if (periodic) g[1] = x[i] - upper;
-  });
+  integrator.SetRoots(periodic ? 2 : 1,
+                      [i, &lower, &upper, periodic](double, const double* x, double* g) {
+                        g[0] = x[i] - lower;
+                        if (periodic) g[1] = x[i] - upper;
+                      });
 
   PoincareResult result;
   double last_crossing = std::numeric_limits<double>::quiet_NaN();

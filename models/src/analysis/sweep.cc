@@ -27,13 +27,20 @@ PointSetup Setup(const SweepSpec& spec, const std::vector<double>& values) {
   for (std::size_t a = 0; a < spec.axes.size(); ++a) {
     const std::string& name = spec.axes[a].name;
     const double v = values[a];
-    if (name == "A") s.torque.A = v;
-    else if (name == "Omega") s.torque.Omega = v;
-    else if (name == "tau0") s.torque.tau0 = v;
-    else if (name == "phi") s.torque.phi = v;
-    else if (name == "settle") s.response.settle_time = v;
-    else if (StartsWith(name, "param.")) s.params[name.substr(6)] = v;
-    else if (StartsWith(name, "init.")) s.init[name.substr(5)] = v;
+    if (name == "A")
+      s.torque.A = v;
+    else if (name == "Omega")
+      s.torque.Omega = v;
+    else if (name == "tau0")
+      s.torque.tau0 = v;
+    else if (name == "phi")
+      s.torque.phi = v;
+    else if (name == "settle")
+      s.response.settle_time = v;
+    else if (StartsWith(name, "param."))
+      s.params[name.substr(6)] = v;
+    else if (StartsWith(name, "init."))
+      s.init[name.substr(5)] = v;
   }
   return s;
 }
@@ -59,7 +66,8 @@ std::vector<double> PointValues(const SweepSpec& spec, std::size_t index) {
 std::vector<std::string> SweepColumns(const SweepSpec& spec) {
   std::vector<std::string> columns{"index"};
   for (const auto& axis : spec.axes) columns.push_back(axis.name);
-  for (const char* c : {"ok", "v_net", "E_in", "mu", "E_pos", "mu_pos", "turn_rate"}) columns.push_back(c);
+  for (const char* c : {"ok", "v_net", "E_in", "mu", "E_pos", "mu_pos", "turn_rate"})
+    columns.push_back(c);
   for (const auto& name : spec.means) columns.push_back("mean_" + name);
   for (const auto& name : spec.finals) columns.push_back("final_" + name);
   return columns;
@@ -67,23 +75,29 @@ std::vector<std::string> SweepColumns(const SweepSpec& spec) {
 
 void Validate(const SweepSpec& spec) {
   const auto model = models::MakeModel(spec.model_id, spec.params, spec.path);
-  if (!model->actuated()) throw models::ParameterError("model", "'" + spec.model_id + "' has no actuator to force");
+  if (!model->actuated())
+    throw models::ParameterError("model", "'" + spec.model_id + "' has no actuator to force");
   if (spec.axes.empty()) throw models::ParameterError("axis", "a sweep needs at least one axis");
   for (const auto& axis : spec.axes) {
     if (axis.values.empty()) throw models::ParameterError(axis.name, "axis has no values");
     for (double v : axis.values) models::RequireFinite(axis.name.c_str(), v);
-    const bool known = IsForcing(axis.name) ||
-                       (StartsWith(axis.name, "init.") && model->IndexOf(axis.name.substr(5)) >= 0) ||
-                       StartsWith(axis.name, "param.");
+    const bool known =
+        IsForcing(axis.name) ||
+        (StartsWith(axis.name, "init.") && model->IndexOf(axis.name.substr(5)) >= 0) ||
+        StartsWith(axis.name, "param.");
     if (!known)
-      throw models::ParameterError(axis.name, "not an axis: use A, Omega, tau0, phi, settle, "
-                                              "param.NAME or init.NAME (a state of '" + spec.model_id + "')");
+      throw models::ParameterError(axis.name,
+                                   "not an axis: use A, Omega, tau0, phi, settle, "
+                                   "param.NAME or init.NAME (a state of '" +
+                                       spec.model_id + "')");
     for (const auto& other : spec.axes)
-      if (&other != &axis && other.name == axis.name) throw models::ParameterError(axis.name, "axis given twice");
+      if (&other != &axis && other.name == axis.name)
+        throw models::ParameterError(axis.name, "axis given twice");
   }
   for (const auto* names : {&spec.means, &spec.finals})
     for (const auto& name : *names)
-      if (model->IndexOf(name) < 0) throw models::ParameterError(name, "not a state of '" + spec.model_id + "'");
+      if (model->IndexOf(name) < 0)
+        throw models::ParameterError(name, "not a state of '" + spec.model_id + "'");
   // The first and the last point must build (a parameter axis out of range fails here).
   for (const std::size_t index : {std::size_t{0}, PointCount(spec) - 1}) {
     const PointSetup s = Setup(spec, PointValues(spec, index));

@@ -42,17 +42,17 @@ namespace sleigh::analysis {
 
 struct ContinuationSetup {
   std::string model_id;
-  models::ParamMap params;                             // fixed parameters (p overrides its own)
+  models::ParamMap params;  // fixed parameters (p overrides its own)
   models::EvalPath path = models::EvalPath::kClosedForm;
-  EquilibriumProblem problem;                          // tau, energy level (p overrides its own)
-  std::string parameter;                               // "E", "tau" or a model parameter
+  EquilibriumProblem problem;  // tau, energy level (p overrides its own)
+  std::string parameter;       // "E", "tau" or a model parameter
 };
 
 struct ContinuationOptions {
-  double start = 0.0, end = 1.0;   // range of p; the seed is solved at start
-  double step = 1e-2;              // first step (in p for natural, arclength for pseudo-arclength)
-  double max_step = 5e-2;          // largest step
-  double min_step = 1e-9;          // smallest step before the branch is abandoned
+  double start = 0.0, end = 1.0;  // range of p; the seed is solved at start
+  double step = 1e-2;             // first step (in p for natural, arclength for pseudo-arclength)
+  double max_step = 5e-2;         // largest step
+  double min_step = 1e-9;         // smallest step before the branch is abandoned
   int max_points = 5000;
   bool arclength = true;           // pseudo-arclength (false: natural parameter)
   double locate_tolerance = 1e-6;  // events are located to this in p

@@ -35,28 +35,29 @@ struct EquilibriumOptions {
   double residual_tolerance = 1e-11;  // max-norm of the residual at a solution, times
                                       // max(1, max|z|)^2 (f_z is quadratic in the velocities)
   int max_iterations = 60;
-  double eigen_tolerance = 1e-9;      // |Re lambda| below this is neutral (linearization.h)
-  double distinct_tolerance = 1e-6;   // two solutions closer than this (max-norm) are one
+  double eigen_tolerance = 1e-9;     // |Re lambda| below this is neutral (linearization.h)
+  double distinct_tolerance = 1e-6;  // two solutions closer than this (max-norm) are one
 };
 
 struct Equilibrium {
   bool converged = false;
-  std::string message;     // why not, when not converged
+  std::string message;  // why not, when not converged
   int iterations = 0;
-  double residual = 0.0;   // max-norm of f_z (and E - E0 on a level)
-  std::vector<double> x;   // full state, pose 0, periodic shape angles wrapped to (-pi, pi]
-  double energy = 0.0;     // E(x)
-  double unfolding = 0.0;  // s (0 at a fixed point on an energy level)
-  bool restricted = false; // spectrum of the restriction to the energy level
-  Spectrum spectrum;       // of D f_z, or of its restriction
-  Motion motion;           // rest / line / circle
+  double residual = 0.0;    // max-norm of f_z (and E - E0 on a level)
+  std::vector<double> x;    // full state, pose 0, periodic shape angles wrapped to (-pi, pi]
+  double energy = 0.0;      // E(x)
+  double unfolding = 0.0;   // s (0 at a fixed point on an energy level)
+  bool restricted = false;  // spectrum of the restriction to the energy level
+  Spectrum spectrum;        // of D f_z, or of its restriction
+  Motion motion;            // rest / line / circle
 };
 
 // Newton (KINSOL, AutoDiff Jacobian) from one seed (full state, size nx; pose ignored).
 // Throws models::ParameterError for a seed of the wrong size, a torque on an unactuated model or
 // a torque together with an energy level.
 Equilibrium SolveEquilibrium(const models::Model& model, const std::vector<double>& seed,
-                             const EquilibriumProblem& problem, const EquilibriumOptions& options = {});
+                             const EquilibriumProblem& problem,
+                             const EquilibriumOptions& options = {});
 
 // The distinct converged solutions from many seeds, with the number of seeds that reached each.
 struct EquilibriumSet {
@@ -64,8 +65,10 @@ struct EquilibriumSet {
   std::vector<int> seeds_reached;  // per equilibrium
   int failed = 0;                  // seeds that did not converge
 };
-EquilibriumSet FindEquilibria(const models::Model& model, const std::vector<std::vector<double>>& seeds,
-                              const EquilibriumProblem& problem, const EquilibriumOptions& options = {});
+EquilibriumSet FindEquilibria(const models::Model& model,
+                              const std::vector<std::vector<double>>& seeds,
+                              const EquilibriumProblem& problem,
+                              const EquilibriumOptions& options = {});
 
 // The spectrum at a given state, fixed point or not: a diagnostic for readings of the text that
 // evaluate D f_R somewhere else (Ch. 6, case 7 at the printed spring minimum). No Newton; the

@@ -48,7 +48,9 @@ class QuadratureModel final : public models::Model {
   double KineticEnergy(const double* x) const override { return inner_.KineticEnergy(x); }
   double PotentialEnergy(const double* x) const override { return inner_.PotentialEnergy(x); }
   double ConstraintVelocity(const double* x) const override { return inner_.ConstraintVelocity(x); }
-  double InputPower(const double* x, double tau) const override { return inner_.InputPower(x, tau); }
+  double InputPower(const double* x, double tau) const override {
+    return inner_.InputPower(x, tau);
+  }
   // Not provided for the quadratures (nothing linearizes them): returns false.
   bool StateJacobian(const double*, double, double*, double*) const override { return false; }
   double EnergyGradient(const double* x, double* gradient) const override;
@@ -81,53 +83,55 @@ class EfficiencyMeter {
   int completed() const { return completed_; }
   double period() const { return period_; }
   // Of the last completed window (NaN before one completes; speed before two).
-  double InputEnergy() const;  // [J] work of the input over the window
+  double InputEnergy() const;          // [J] work of the input over the window
   double PositiveInputEnergy() const;  // [J] positive work over the window
-  double Speed() const;        // [m/s] signed v between the last two windows
-  double TurnRate() const;     // [rad/s] mean heading change per second between them
-  double Efficiency() const;   // mu = 1/2 m v^2 / E_in
-  double PositiveEfficiency() const;  // 1/2 m v^2 / E_pos
+  double Speed() const;                // [m/s] signed v between the last two windows
+  double TurnRate() const;             // [rad/s] mean heading change per second between them
+  double Efficiency() const;           // mu = 1/2 m v^2 / E_in
+  double PositiveEfficiency() const;   // 1/2 m v^2 / E_pos
   // Mean of state entry i over the last window.
   double Mean(int i) const;
 
  private:
   const QuadratureModel& model_;
   double t0_, period_, mass_ = 0.0;
-  int completed_ = 0, next_ = 1;      // next boundary t0 + next_ T
+  int completed_ = 0, next_ = 1;  // next boundary t0 + next_ T
   bool started_ = false;
   double t_prev_ = 0.0;
-  std::vector<double> q_prev_;        // quadratures at the previous sample
-  std::vector<double> q_boundary_;    // at the last boundary crossed
-  std::vector<double> last_, before_; // window integrals (W, W+, X_i) of the last two windows
+  std::vector<double> q_prev_;         // quadratures at the previous sample
+  std::vector<double> q_boundary_;     // at the last boundary crossed
+  std::vector<double> last_, before_;  // window integrals (W, W+, X_i) of the last two windows
 };
 
 struct ForcedResponseOptions {
-  double settle_time = 0.0;   // [s] simulated before measuring, plus settle_periods T
+  double settle_time = 0.0;  // [s] simulated before measuring, plus settle_periods T
   int settle_periods = 40;
-  int measure_periods = 1;    // N >= 1 windows measured after the settling
+  int measure_periods = 1;  // N >= 1 windows measured after the settling
   sim::IntegratorOptions integrator;
 };
 
 struct ForcedResponse {
   bool ok = false;
-  std::string reason;         // why not
-  double t_start = 0.0;       // [s] t_s: measurement over [t_s, t_s + N T]
-  double mass = 0.0;          // m of mu
-  double speed = 0.0;         // v_net, averaged over the N window pairs (signed)
-  double input_energy = 0.0;  // E_in, averaged over the N windows
-  double efficiency = 0.0;    // mu from the averages
+  std::string reason;                  // why not
+  double t_start = 0.0;                // [s] t_s: measurement over [t_s, t_s + N T]
+  double mass = 0.0;                   // m of mu
+  double speed = 0.0;                  // v_net, averaged over the N window pairs (signed)
+  double input_energy = 0.0;           // E_in, averaged over the N windows
+  double efficiency = 0.0;             // mu from the averages
   double positive_input_energy = 0.0;  // E_pos, averaged over the N windows
   double positive_efficiency = 0.0;    // 1/2 m v_net^2 / E_pos
-  double turn_rate = 0.0;     // [rad/s] mean over the N windows
-  std::vector<double> means;  // every state entry's mean over [t_s, t_s + N T] (nx)
-  std::vector<double> final_state;  // x at t_s + N T (nx)
+  double turn_rate = 0.0;              // [rad/s] mean over the N windows
+  std::vector<double> means;           // every state entry's mean over [t_s, t_s + N T] (nx)
+  std::vector<double> final_state;     // x at t_s + N T (nx)
 };
 
 // Simulates `model` from x0 (size nx) under `torque` (Validate()d), settles until
 // t_s = max(T, settle_time + settle_periods T) and measures windows [t_s + (k-1) T, t_s + k T)
 // for k = 0..N (window 0 is the reference for the first speed). Throws ParameterError for bad
 // options; an integration fault is reported (ok = false), not thrown.
-ForcedResponse MeasureForcedResponse(const models::Model& model, const control::PeriodicTorque& torque,
-                                     const std::vector<double>& x0, const ForcedResponseOptions& options);
+ForcedResponse MeasureForcedResponse(const models::Model& model,
+                                     const control::PeriodicTorque& torque,
+                                     const std::vector<double>& x0,
+                                     const ForcedResponseOptions& options);
 
 }  // namespace sleigh::analysis

@@ -54,13 +54,14 @@ Eigen::MatrixXd RestrictToLevel(const Eigen::MatrixXd& jacobian, const Eigen::Ve
 // dz_k/dy = -grad_y E / dE/dz_k,  J_R = J_yy + J_yk (dz_k/dy)^T. At a fixed point it is similar
 // to RestrictToLevel's; off fixed points (where the text's chart is all there is) it is the
 // derivative of the chart's vector field, not a linearization about anything.
-Eigen::MatrixXd EliminateAlongLevel(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& gradient, int k);
+Eigen::MatrixXd EliminateAlongLevel(const Eigen::MatrixXd& jacobian,
+                                    const Eigen::VectorXd& gradient, int k);
 
 struct Spectrum {
   std::vector<std::complex<double>> eigenvalues;  // sorted by descending real part
-  double sigma = 0.0;   // max real part
-  int unstable = 0;     // eigenvalues with Re > tolerance
-  int neutral = 0;      // |Re| <= tolerance
+  double sigma = 0.0;                             // max real part
+  int unstable = 0;                               // eigenvalues with Re > tolerance
+  int neutral = 0;                                // |Re| <= tolerance
   int complex_pairs = 0;
   std::string stability;  // "stable" | "unstable" | "non-hyperbolic"
   std::string type;       // "stable node", "stable focus", "unstable node", "unstable focus",

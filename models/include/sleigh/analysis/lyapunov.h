@@ -52,29 +52,29 @@ class DifferentiableSystem : public sim::OdeSystem {
 };
 
 struct LyapunovOptions {
-  double transient = 1e4;       // [s] integrated first and discarded
-  double duration = 4e4;        // [s] T, the averaging time after the transient
-  double qr_interval = 1.0;     // [s] Delta t between re-orthonormalisations
-  double record_interval = 0.0; // [s] convergence samples; 0 = duration / 200
-  std::vector<int> coordinates; // indices c of the subsystem; empty = every state (a model: all
-                                // but the pose x, y, theta)
-  std::vector<int> wrapped;     // angles wrapped to (-pi, pi] at each step (a model: its periodic
-                                // coordinates when left empty)
-  int count = 0;                // k exponents (the largest k); 0 = all m
-  std::uint32_t seed = 1;       // the initial tangent vectors: a random orthonormal frame
+  double transient = 1e4;        // [s] integrated first and discarded
+  double duration = 4e4;         // [s] T, the averaging time after the transient
+  double qr_interval = 1.0;      // [s] Delta t between re-orthonormalisations
+  double record_interval = 0.0;  // [s] convergence samples; 0 = duration / 200
+  std::vector<int> coordinates;  // indices c of the subsystem; empty = every state (a model: all
+                                 // but the pose x, y, theta)
+  std::vector<int> wrapped;      // angles wrapped to (-pi, pi] at each step (a model: its periodic
+                                 // coordinates when left empty)
+  int count = 0;                 // k exponents (the largest k); 0 = all m
+  std::uint32_t seed = 1;        // the initial tangent vectors: a random orthonormal frame
   sim::IntegratorOptions integrator;
 };
 
 struct LyapunovResult {
-  std::vector<int> coordinates;     // c
-  std::vector<double> exponents;    // [1/s] lambda_1..lambda_k
-  double sum = 0.0;                 // [1/s] sum of exponents (all m only; else NaN)
-  double mean_divergence = 0.0;     // [1/s] (1/T) int tr J_cc dt, the sum rule's other side
-  double time = 0.0;                // [s] T actually averaged
-  long steps = 0;                   // QR steps
-  std::vector<double> record_times;                 // [s] since the transient
-  std::vector<std::vector<double>> record_exponents; // running lambda_j at those times
-  std::vector<double> x_end;        // final state (angles wrapped)
+  std::vector<int> coordinates;      // c
+  std::vector<double> exponents;     // [1/s] lambda_1..lambda_k
+  double sum = 0.0;                  // [1/s] sum of exponents (all m only; else NaN)
+  double mean_divergence = 0.0;      // [1/s] (1/T) int tr J_cc dt, the sum rule's other side
+  double time = 0.0;                 // [s] T actually averaged
+  long steps = 0;                    // QR steps
+  std::vector<double> record_times;  // [s] since the transient
+  std::vector<std::vector<double>> record_exponents;  // running lambda_j at those times
+  std::vector<double> x_end;                          // final state (angles wrapped)
 };
 
 // Throws models::ParameterError for bad options (naming the field), std::runtime_error when the

@@ -35,9 +35,9 @@ namespace sleigh::analysis {
 enum class Crossing { kIncreasing, kDecreasing, kBoth };
 
 struct Section {
-  int coordinate = 0;  // index into x = [q; v]
-  double value = 0.0;  // c [unit of the coordinate]
-  double period = 0.0; // P: > 0 for x_i = c (mod P), 0 for the single value c
+  int coordinate = 0;   // index into x = [q; v]
+  double value = 0.0;   // c [unit of the coordinate]
+  double period = 0.0;  // P: > 0 for x_i = c (mod P), 0 for the single value c
   Crossing crossing = Crossing::kIncreasing;
 };
 

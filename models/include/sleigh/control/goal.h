@@ -4,8 +4,8 @@
 
 #include <array>
 #include <cmath>
-#include <limits>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <variant>
@@ -33,13 +33,13 @@ enum class HeadingLaw {
 struct SpeedHeadingGoal {
   double speed = 0.2;
   double heading = kUnset;
-  double Omega = 1.0;      // [rad/s] forcing frequency
+  double Omega = 1.0;  // [rad/s] forcing frequency
   HeadingLaw law = HeadingLaw::kProportional;
-  double gain = kUnset;    // K of (4.4) (default -1) or K_I of (3.11) (default m b u_c / 2T^2)
+  double gain = kUnset;  // K of (4.4) (default -1) or K_I of (3.11) (default m b u_c / 2T^2)
 };
 
 // Paths in the world frame.
-struct LinePath {    // the line through (x0, y0) with direction angle `direction`
+struct LinePath {  // the line through (x0, y0) with direction angle `direction`
   double x0 = 0.0, y0 = 0.0, direction = 0.0;
 };
 struct CirclePath {  // centre, radius > 0, travelled counter-clockwise unless clockwise
@@ -60,29 +60,29 @@ enum class PathEnd {
 // Vector pursuit along a path (4.1.1) at an average speed.
 struct PathGoal {
   Path path;
-  double speed = 0.2;       // [m/s]
-  double lookahead = 2.0;   // [m] L
-  double Omega = 1.0;       // [rad/s]
-  double gain = -1.0;       // K of (4.4)
+  double speed = 0.2;      // [m/s]
+  double lookahead = 2.0;  // [m] L
+  double Omega = 1.0;      // [rad/s]
+  double gain = -1.0;      // K of (4.4)
   PathEnd end = PathEnd::kStop;
 };
 
 // Switch potential wells of a bistable model (8.2.4): PD on the shape angle until it is within
 // `tolerance` of the target well, then resume the periodic input `resume`.
 struct WellGoal {
-  int well = 1;            // 0: the well at the smaller shape angle, 1: the larger
+  int well = 1;  // 0: the well at the smaller shape angle, 1: the larger
   // Unset gains take the model's default, ModelInfo::control.well_gains: K_p = K_d = 400 on the
   // Kresling sleigh (Fig. 8.12); K_p = 2, K_d = 0.5 on the compliant sleigh, whose torque
   // reaches phi only through the coupling (400 there peaks at thousands of N m and rings; these
   // settle in ~20 s).
-  double Kp = kUnset;      // [N m/rad]
-  double Kd = kUnset;      // [N m s/rad]
-  double tolerance = 0.01; // [rad] e
+  double Kp = kUnset;       // [N m/rad]
+  double Kd = kUnset;       // [N m s/rad]
+  double tolerance = 0.01;  // [rad] e
   // [rad/s] also wait until |shape rate| is below this (the text checks the angle only, but a
   // shape that arrives fast overshoots out of a shallow well once the periodic input resumes).
   // Unset: tolerance per second.
   double rate_tolerance = kUnset;
-  PeriodicTorque resume;   // input after the switch (A = 0: none)
+  PeriodicTorque resume;  // input after the switch (A = 0: none)
 };
 
 struct NoGoal {};
@@ -96,8 +96,11 @@ struct GoalKindInfo {
   const char* name;     // GoalKind(), the control mode's name, ControllerStatus.kind
   const char* keyword;  // the goal grammar's prefix, "speed:v=0.2"
 };
-inline constexpr GoalKindInfo kGoalKinds[] = {
-    {"none", "none"}, {"periodic", "periodic"}, {"speed_heading", "speed"}, {"path", "path"}, {"well", "well"}};
+inline constexpr GoalKindInfo kGoalKinds[] = {{"none", "none"},
+                                              {"periodic", "periodic"},
+                                              {"speed_heading", "speed"},
+                                              {"path", "path"},
+                                              {"well", "well"}};
 static_assert(sizeof(kGoalKinds) / sizeof(kGoalKinds[0]) == std::variant_size_v<Goal>,
               "one row of kGoalKinds per alternative of Goal");
 
@@ -105,8 +108,10 @@ static_assert(sizeof(kGoalKinds) / sizeof(kGoalKinds[0]) == std::variant_size_v<
 template <class T, size_t I = 0>
 constexpr size_t GoalIndex() {
   static_assert(I < std::variant_size_v<Goal>, "not a goal type");
-  if constexpr (std::is_same_v<std::variant_alternative_t<I, Goal>, T>) return I;
-  else return GoalIndex<T, I + 1>();
+  if constexpr (std::is_same_v<std::variant_alternative_t<I, Goal>, T>)
+    return I;
+  else
+    return GoalIndex<T, I + 1>();
 }
 
 // "none", "periodic", "speed_heading", "path", "well".

@@ -47,9 +47,9 @@ namespace sleigh::control {
 
 struct SolveReport {
   bool converged = false;
-  int iterations = 0;        // Newton iterations of the final solve (continuation included)
-  double residual = 0.0;     // max-norm of the equations at the answer
-  std::string message;       // why it failed; empty on success
+  int iterations = 0;     // Newton iterations of the final solve (continuation included)
+  double residual = 0.0;  // max-norm of the equations at the answer
+  std::string message;    // why it failed; empty on success
 };
 
 // (3.4)-(3.5).
@@ -107,8 +107,8 @@ enum class SineExpansion { kCubic, kExact };
 // prescribes the mean error instead (0: heading on average equal to the reference; on a
 // circle the pursuit's lag, see path_follower.h), which gives tau0 = 0 on a line.
 struct HeadingPhase {
-  bool dissertation = true;   // (4.7): theta(0) = theta_r(0)
-  double mean_offset = 0.0;   // [rad] mean of theta - theta_r when !dissertation
+  bool dissertation = true;  // (4.7): theta(0) = theta_r(0)
+  double mean_offset = 0.0;  // [rad] mean of theta - theta_r when !dissertation
   static HeadingPhase Dissertation() { return {true, 0.0}; }
   static HeadingPhase MeanOffset(double offset) { return {false, offset}; }
 };

@@ -15,7 +15,7 @@
 namespace sleigh::control {
 
 struct PathPoint {
-  double s = 0.0;        // [m] arc length
+  double s = 0.0;  // [m] arc length
   double x = 0.0, y = 0.0;
   double heading = 0.0;  // [rad] tangent direction at s
 };

@@ -15,7 +15,7 @@
 namespace sleigh::control {
 
 struct PeriodWindow {
-  int index = -1;          // k; -1 until the first window completes
+  int index = -1;                                       // k; -1 until the first window completes
   double mean_x = 0.0, mean_y = 0.0, mean_theta = 0.0;  // time averages over the window
   double start_x = 0.0, start_y = 0.0;                  // first sample of the window
   double mean_radius = 0.0;                             // mean |p - centre| (if a centre is set)
@@ -36,12 +36,12 @@ class PeriodMeter {
   double period() const { return period_; }
 
   // Between the last two windows; NaN until two windows completed.
-  double Speed() const;       // phase independent, see header
+  double Speed() const;  // phase independent, see header
   // Speed with the sign of travel: + when the averaged motion points along the mean heading
   // (forward), - when the sleigh backs (the compliant sleigh in its closed well, Fig. 8.4).
   double SignedSpeed() const;
-  double ChordSpeed() const;  // (4.8) from the window starts
-  double HeadingRate() const; // [rad/s] change of mean heading per period / T
+  double ChordSpeed() const;   // (4.8) from the window starts
+  double HeadingRate() const;  // [rad/s] change of mean heading per period / T
 
  private:
   struct Sample {

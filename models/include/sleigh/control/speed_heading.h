@@ -28,8 +28,8 @@ namespace sleigh::control {
 
 struct OuterLoop {
   bool enabled = true;
-  double gain = 0.5;        // g: fraction of the measured error corrected per period
-  int warmup_periods = 3;   // periods before the first correction (transient)
+  double gain = 0.5;          // g: fraction of the measured error corrected per period
+  int warmup_periods = 3;     // periods before the first correction (transient)
   double max_relative = 0.5;  // |v_cmd / v_d - 1| bound
 };
 

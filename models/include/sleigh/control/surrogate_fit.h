@@ -32,7 +32,8 @@ struct SurrogateFit {
 };
 
 // Harmonics of the measured limit cycle in the ansatz (3.4)-(3.5) under tau = A wave(Omega t).
-SurrogateFit FitSurrogate(const SinCycle& harmonics, double A, double Omega, Wave wave = Wave::kSin);
+SurrogateFit FitSurrogate(const SinCycle& harmonics, double A, double Omega,
+                          Wave wave = Wave::kSin);
 
 // min |C x - d| subject to x >= 0 (Lawson-Hanson). Exposed for tests.
 Eigen::VectorXd SolveNonNegativeLeastSquares(const Eigen::MatrixXd& C, const Eigen::VectorXd& d,

@@ -9,7 +9,8 @@
 // Lagrangian L = 1/2 m (x_dot^2 + y_dot^2) + 1/2 J theta_dot^2; no potential, no dissipation,
 // no actuator.
 // Closed form (2.15):
-//   u_dot = b omega^2,  omega_dot = -m b u omega / (J + m b^2),  lambda = J m u omega / (J + m b^2).
+//   u_dot = b omega^2,  omega_dot = -m b u omega / (J + m b^2),  lambda = J m u omega / (J + m
+//   b^2).
 // Note: (2.10)-(2.11) print m x_ddot = -lambda cos theta and m y_ddot = lambda sin theta; with the
 // constraint row above the force W^T lambda is lambda (-sin theta, cos theta, -b), i.e. sin and
 // cos are swapped in the text. (2.12) and (2.15) agree with W^T lambda; we use that convention.

@@ -21,10 +21,9 @@ struct HasReducedTerms<System, std::void_t<decltype(&System::template ReducedTer
 
 // dfdx (nx x nx, column-major) and dfdtau (nx) of x_dot = (S(q) v, v_dot).
 template <class System>
-void ClosedFormJacobian(const typename System::Params& p,
-                        const Vec<double, System::kNq>& q, const Vec<double, System::kNv>& v,
-                        double tau, Mat<double, System::kNq + System::kNv,
-                                        System::kNq + System::kNv>* dfdx,
+void ClosedFormJacobian(const typename System::Params& p, const Vec<double, System::kNq>& q,
+                        const Vec<double, System::kNv>& v, double tau,
+                        Mat<double, System::kNq + System::kNv, System::kNq + System::kNv>* dfdx,
                         Vec<double, System::kNq + System::kNv>* dfdtau) {
   constexpr int kNq = System::kNq, kNv = System::kNv, kNx = kNq + kNv;
   using D = Vec<double, kNx + 1>;

@@ -176,7 +176,8 @@ struct CompliantSystem {
     Mat<T, 4, 4> M = Mat<T, 4, 4>::Zero();
     for (int i = 0; i < 4; ++i) {
       const Mat<T, 2, 4> J = PointMassJacobian(q(2), n.b[i], n.db[i]);
-      M += T(n.m[i]) * (J.transpose() * J);  // T(): a matrix times double is not defined for nested AutoDiff
+      M += T(n.m[i]) *
+           (J.transpose() * J);  // T(): a matrix times double is not defined for nested AutoDiff
     }
     return M;
   }

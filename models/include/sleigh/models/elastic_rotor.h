@@ -56,11 +56,11 @@
 // text's printed well sqrt(-k2/k1), not a fixed point, is a rank-1 saddle for every eps (no
 // transition either), so no reading we found gives the text's three values.
 // Circles (Sec. 6.3, case 9, eps = 0.35, k1 = -7, k2 = 1): cos(delta*) = -m b / (m_r a), and on
-// the branch E(omega1^2 = X) = 1/2 (alpha / X + beta X) + V(delta*) (alpha = V'(delta*)^2 / (m b^2),
-// beta = M_22 - (m_r a sin delta*)^2 / m), so circles exist above E = sqrt(alpha beta) + V(delta*)
-// = 52.603 (a fold; the text: 4.7) and xi_1 (the larger omega1) is a stable focus from there up
-// to its Hopf point at E = 590.91 (the text: 208.1); xi_2 is a saddle throughout, as the text says.
-// client/analyze/figures/gallery/ch6.md has the figures.
+// the branch E(omega1^2 = X) = 1/2 (alpha / X + beta X) + V(delta*) (alpha = V'(delta*)^2 / (m
+// b^2), beta = M_22 - (m_r a sin delta*)^2 / m), so circles exist above E = sqrt(alpha beta) +
+// V(delta*) = 52.603 (a fold; the text: 4.7) and xi_1 (the larger omega1) is a stable focus from
+// there up to its Hopf point at E = 590.91 (the text: 208.1); xi_2 is a saddle throughout, as the
+// text says. client/analyze/figures/gallery/ch6.md has the figures.
 //
 // Scaled parameters (6.7): eps, K, m, l = a + b (k1, k2 and the dissipation are shared):
 //   m_c = eps m, m_r = (1 - eps) m, b = eps l, a = (1 - eps) l, I_c = K m_c b^2, I_r = K m_r a^2.

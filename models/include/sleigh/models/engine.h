@@ -14,8 +14,8 @@
 // (S^T W^T = 0) and gives the reduced equations (2.8)-(2.9) in Maggi's form
 //   (S^T M S) v_dot = S^T (f - M S_dot v),   f = B tau - C q_dot - dV/dq - dR/dq_dot,
 // and then lambda from the constraint rows: W^T lambda = M q_ddot - f (least squares in W^T).
-// The Coriolis term uses the Christoffel identity C q_dot = M_dot q_dot - 1/2 d/dq (q_dot^T M q_dot).
-// All derivatives (dM/dq, dV/dq, dS/dq, dR/dq_dot) come from forward-mode AutoDiff with a
+// The Coriolis term uses the Christoffel identity C q_dot = M_dot q_dot - 1/2 d/dq (q_dot^T M
+// q_dot). All derivatives (dM/dq, dV/dq, dS/dq, dR/dq_dot) come from forward-mode AutoDiff with a
 // fixed-size derivative vector: nothing here allocates.
 // Analyses (equilibria, continuation, variational equations) need the Jacobian of the reduced
 // dynamics themselves: Jacobian() runs the same formation (Reduce) on AutoDiff scalars over

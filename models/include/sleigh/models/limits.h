@@ -40,42 +40,55 @@ struct Limit {
 inline constexpr double kMaxMagnitude = 1e6;  // |parameter|, |state entry|, in SI units
 
 // Goal fields (control/goal.h).
-inline constexpr Limit kGoalOmega{"Omega", "rad/s", 0.0, 1000.0, true, "forcing frequency of every goal"};
-inline constexpr Limit kGoalSpeed{"speed", "m/s", 0.0, 100.0, true, "average speed v of speed and path goals"};
-inline constexpr Limit kGoalTorque{"A, tau0", "N m", -kMaxMagnitude, kMaxMagnitude, false,
-                                   "amplitude and offset of a periodic torque"};
-inline constexpr Limit kGoalMagnitude{"heading, gain, phi, path coordinates, lookahead, Kp, Kd, tolerances", "SI",
-                                      -kMaxMagnitude, kMaxMagnitude, false,
-                                      "every other goal field (positive ones > 0)"};
+inline constexpr Limit kGoalOmega{"Omega", "rad/s", 0.0,
+                                  1000.0,  true,    "forcing frequency of every goal"};
+inline constexpr Limit kGoalSpeed{"speed", "m/s", 0.0,
+                                  100.0,   true,  "average speed v of speed and path goals"};
+inline constexpr Limit kGoalTorque{"A, tau0",      "N m",
+                                   -kMaxMagnitude, kMaxMagnitude,
+                                   false,          "amplitude and offset of a periodic torque"};
+inline constexpr Limit kGoalMagnitude{
+    "heading, gain, phi, path coordinates, lookahead, Kp, Kd, tolerances",
+    "SI",
+    -kMaxMagnitude,
+    kMaxMagnitude,
+    false,
+    "every other goal field (positive ones > 0)"};
 // An instance's limits and tolerances (spawn options, the config's defaults and fleet entries).
-inline constexpr Limit kTorqueLimit{"torque_limit", "N m", 0.0, kMaxMagnitude, true,
-                                    "external commands above it are refused, controllers saturated"};
+inline constexpr Limit kTorqueLimit{
+    "torque_limit", "N m", 0.0,
+    kMaxMagnitude,  true,  "external commands above it are refused, controllers saturated"};
 inline constexpr Limit kCommandTimeout{"command_timeout", "s", 0.0, 86400.0, false, "0 = off"};
 inline constexpr Limit kRtol{"rtol", "1", 1e-12, 0.1, false, "CVODE relative tolerance"};
 inline constexpr Limit kAtol{"atol", "1", 1e-15, 1.0, false, "CVODE absolute tolerance"};
-inline constexpr Limit kMaxSteps{"max_steps", "1", 1.0, 100000.0, false,
-                                 "CVODE steps one instance may take in one tick (its work budget)"};
+inline constexpr Limit kMaxSteps{
+    "max_steps", "1",   1.0,
+    100000.0,    false, "CVODE steps one instance may take in one tick (its work budget)"};
 inline constexpr long kDefaultMaxSteps = 5000;
 // The world's time.
 inline constexpr Limit kRateHz{"rate_hz", "1/s", 1.0, 10000.0, false, "wall tick rate"};
-inline constexpr Limit kRtf{"rtf", "1", 1e-3, 10000.0, false, "real-time factor; also dt = rtf / rate_hz <= 1 s"};
+inline constexpr Limit kRtf{"rtf",   "1",   1e-3,
+                            10000.0, false, "real-time factor; also dt = rtf / rate_hz <= 1 s"};
 inline constexpr double kMaxTickSeconds = 1.0;  // [s] simulated time in one tick, rtf / rate_hz
 
 // Every row above, in the order `models` prints them.
-inline constexpr const Limit* kLimits[] = {&kGoalOmega,    &kGoalSpeed, &kGoalTorque,   &kGoalMagnitude,
-                                           &kTorqueLimit,  &kCommandTimeout, &kRtol, &kAtol,
-                                           &kMaxSteps,     &kRateHz,    &kRtf};
+inline constexpr const Limit* kLimits[] = {
+    &kGoalOmega, &kGoalSpeed, &kGoalTorque, &kGoalMagnitude, &kTorqueLimit, &kCommandTimeout,
+    &kRtol,      &kAtol,      &kMaxSteps,   &kRateHz,        &kRtf};
 
 // "(0, 1000]" or "[1, 10000]".
 inline std::string RangeText(const Limit& limit) {
-  return std::string(limit.min_exclusive ? "(" : "[") + FormatValue(limit.min) + ", " + FormatValue(limit.max) + "]";
+  return std::string(limit.min_exclusive ? "(" : "[") + FormatValue(limit.min) + ", " +
+         FormatValue(limit.max) + "]";
 }
 inline bool Within(const Limit& limit, double value) {
-  return std::isfinite(value) && (limit.min_exclusive ? value > limit.min : value >= limit.min) && value <= limit.max;
+  return std::isfinite(value) && (limit.min_exclusive ? value > limit.min : value >= limit.min) &&
+         value <= limit.max;
 }
 // Throws ParameterError(name, "must be in (0, 1000], got 1e+300").
 inline void RequireWithin(const std::string& name, const Limit& limit, double value) {
-  if (!Within(limit, value)) throw ParameterError(name, "must be in " + RangeText(limit) + ", got " + FormatValue(value));
+  if (!Within(limit, value))
+    throw ParameterError(name, "must be in " + RangeText(limit) + ", got " + FormatValue(value));
 }
 // |value| <= kMaxMagnitude (and finite).
 inline void RequireMagnitude(const std::string& name, double value) {
@@ -88,7 +101,8 @@ inline void RequireMagnitude(const std::string& name, double value) {
 // letter, a digit or '_' ('-x' reads as an option on a command line, '.' and '..' as paths).
 inline std::string IdError(const std::string& id) {
   auto allowed = [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '.' || c == '-';
   };
   bool ok = !id.empty() && id.size() <= 63 && id[0] != '-' && id[0] != '.';
   for (char c : id) ok = ok && allowed(c);
@@ -101,12 +115,15 @@ inline std::string IdError(const std::string& id) {
 // [1, 10000], got 1e-300"), or "" when it can: each in its range and one tick at most
 // kMaxTickSeconds of simulated time.
 inline std::string RateError(double rate_hz, double rtf) {
-  if (!Within(kRateHz, rate_hz)) return "rate_hz: must be in " + RangeText(kRateHz) + " Hz, got " + FormatValue(rate_hz);
+  if (!Within(kRateHz, rate_hz))
+    return "rate_hz: must be in " + RangeText(kRateHz) + " Hz, got " + FormatValue(rate_hz);
   // rtf's upper bound (10000) follows from the tick rule at 10000 Hz; the tick rule says more.
-  if (!(std::isfinite(rtf) && rtf >= kRtf.min)) return "rtf: must be in " + RangeText(kRtf) + ", got " + FormatValue(rtf);
+  if (!(std::isfinite(rtf) && rtf >= kRtf.min))
+    return "rtf: must be in " + RangeText(kRtf) + ", got " + FormatValue(rtf);
   if (rtf / rate_hz > kMaxTickSeconds)
-    return "rtf: " + FormatValue(rtf) + " at " + FormatValue(rate_hz) + " Hz makes a tick of " + FormatValue(rtf / rate_hz) +
-           " s; a tick is at most " + FormatValue(kMaxTickSeconds) + " s (rtf <= " + FormatValue(rate_hz * kMaxTickSeconds) +
+    return "rtf: " + FormatValue(rtf) + " at " + FormatValue(rate_hz) + " Hz makes a tick of " +
+           FormatValue(rtf / rate_hz) + " s; a tick is at most " + FormatValue(kMaxTickSeconds) +
+           " s (rtf <= " + FormatValue(rate_hz * kMaxTickSeconds) +
            " at this rate): raise --hz, or use --afap to run as fast as the fleet steps";
   return "";
 }

@@ -54,9 +54,9 @@ struct ControlFacts {
 };
 
 struct ModelInfo {
-  std::string id;          // catalogue id, e.g. "viscous"
-  std::string summary;     // one line: what the model is
-  std::string reference;   // where in the dissertation, e.g. "(3.1)-(3.2)"
+  std::string id;         // catalogue id, e.g. "viscous"
+  std::string summary;    // one line: what the model is
+  std::string reference;  // where in the dissertation, e.g. "(3.1)-(3.2)"
   std::vector<ParamSpec> params;
   std::vector<Coordinate> q;  // generalized coordinates; q[0..2] = x, y, theta
   std::vector<Coordinate> v;  // reduced velocities

@@ -32,8 +32,8 @@ using ParamMap = std::map<std::string, double>;
 
 // Description of one scalar parameter, for listings and for generic setters.
 struct ParamSpec {
-  std::string name;         // as used on the command line and over DDS
-  std::string unit;         // SI-style unit; "1" when dimensionless
+  std::string name;  // as used on the command line and over DDS
+  std::string unit;  // SI-style unit; "1" when dimensionless
   double default_value = 0.0;
   std::string description;  // one line, with the dissertation's symbol
 };
@@ -58,7 +58,8 @@ class ParamTable {
   std::vector<ParamSpec> Specs() const {
     const P defaults{};
     std::vector<ParamSpec> specs;
-    for (const auto& f : fields_) specs.push_back({f.name, f.unit, defaults.*(f.member), f.description});
+    for (const auto& f : fields_)
+      specs.push_back({f.name, f.unit, defaults.*(f.member), f.description});
     return specs;
   }
 

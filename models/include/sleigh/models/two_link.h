@@ -45,8 +45,8 @@
 //   g2 = H s omega2 (2 omega1 + omega2) - (A c + D) u omega1 - c_omega omega1
 //   g3 = -A c u omega1 - H s omega1^2 - K delta - c_delta omega2 + tau,
 //   M_b v_dot = g.
-// Here (h = 2 eps, the default): A = (1 - eps)^2, D = eps (2 - eps), H = 2 eps (1 - eps)^2. The text's
-// right-hand side has (3 - 2 eps) eps for D and 3 eps (1 - eps)^2 for H (h = 3 eps).
+// Here (h = 2 eps, the default): A = (1 - eps)^2, D = eps (2 - eps), H = 2 eps (1 - eps)^2. The
+// text's right-hand side has (3 - 2 eps) eps for D and 3 eps (1 - eps)^2 for H (h = 3 eps).
 // Constraint force (lambda Y_b at P): the lateral rate of the total momentum,
 //   lambda = D omega1_dot + A (W_dot c - W omega2 s) + omega1 ((m_t + m_h) u - A W s).
 // Energy E = 1/2 v^T M_b v + 1/2 K delta^2.

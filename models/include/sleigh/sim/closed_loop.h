@@ -26,8 +26,9 @@ AdvanceResult RunClosedLoop(const models::Model& model, control::Controller& con
                             const std::function<void(double, const double*, double)>& observer);
 
 // As above, continuing from an existing integrator state (for goal changes mid-run).
-AdvanceResult ContinueClosedLoop(Integrator* integrator, control::Controller& controller,
-                                 double t_end, const ClosedLoopOptions& options,
-                                 const std::function<void(double, const double*, double)>& observer);
+AdvanceResult ContinueClosedLoop(
+    Integrator* integrator, control::Controller& controller, double t_end,
+    const ClosedLoopOptions& options,
+    const std::function<void(double, const double*, double)>& observer);
 
 }  // namespace sleigh::sim

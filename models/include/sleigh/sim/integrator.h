@@ -35,22 +35,22 @@ namespace sleigh::sim {
 enum class Method { kAdams, kBdf };
 
 struct IntegratorOptions {
-  double rtol = 1e-8;               // relative tolerance
-  double atol = 1e-10;              // absolute tolerance (every component)
+  double rtol = 1e-8;   // relative tolerance
+  double atol = 1e-10;  // absolute tolerance (every component)
   Method method = Method::kAdams;
-  long max_steps_per_call = 100000; // CVODE mxstep for one AdvanceTo
-  double max_step = 0.0;            // [s] largest internal step; 0 = no limit
+  long max_steps_per_call = 100000;  // CVODE mxstep for one AdvanceTo
+  double max_step = 0.0;             // [s] largest internal step; 0 = no limit
 };
 // Throws models::ParameterError naming the bad field.
 void Validate(const IntegratorOptions& options);
 
 struct IntegratorStats {
-  long steps = 0;                 // internal steps since the last Reset
-  long rhs_evals = 0;             // right-hand side evaluations
+  long steps = 0;      // internal steps since the last Reset
+  long rhs_evals = 0;  // right-hand side evaluations
   long error_test_failures = 0;
   long convergence_failures = 0;
-  long restarts = 0;              // MarkDiscontinuity restarts
-  double last_step = 0.0;         // [s]
+  long restarts = 0;       // MarkDiscontinuity restarts
+  double last_step = 0.0;  // [s]
   int last_order = 0;
 };
 

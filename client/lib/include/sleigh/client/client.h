@@ -65,8 +65,8 @@ struct ClientOptions {
   int domain = 0;
   // Talk to this server only, by name. Empty: every server on the domain (see above).
   std::string server;
-  std::chrono::milliseconds timeout{3000};   // per request (and for discovery of the server)
-  std::string dds_config;                    // empty: CYCLONEDDS_URI, else built-in loopback-only
+  std::chrono::milliseconds timeout{3000};  // per request (and for discovery of the server)
+  std::string dds_config;                   // empty: CYCLONEDDS_URI, else built-in loopback-only
   // DDS Security identity directory (security/README.md); empty: off. With it, the calls the
   // identity's role does not permit throw RequestError(kBadRequest) naming the topic (a torque
   // or goal writer: std::runtime_error); an observer's List and Catalogue read the catalogue
@@ -137,7 +137,8 @@ class TorqueWriter {
 // (kInvalidParameter; kInvalidGoal for the waypoints), so a program can check its arguments
 // before it creates a Client (sleighctl does: bad arguments exit 2 before DDS starts).
 void CheckId(const std::string& id);
-void CheckValues(const std::string& field, const models::ParamMap& values);  // field: "params", "init"
+void CheckValues(const std::string& field,
+                 const models::ParamMap& values);  // field: "params", "init"
 void CheckGoal(const control::Goal& goal);
 void CheckSpawn(const SpawnOptions& options);
 
@@ -200,7 +201,8 @@ class Client {
   // Streams: id empty = every instance.
   std::unique_ptr<StateStream> SubscribeState(const std::string& id = "", int depth = 1);
   std::unique_ptr<EventStream> SubscribeEvents();  // with the last 64 events as history
-  std::unique_ptr<ClockStream> SubscribeClock(int depth = 1);  // depth: ticks kept for a slow reader
+  std::unique_ptr<ClockStream> SubscribeClock(
+      int depth = 1);  // depth: ticks kept for a slow reader
   std::unique_ptr<ControllerStream> SubscribeControllerStatus(const std::string& id = "");
   // The newest ServerInfo of server() (the first alive server by name while server() is empty),
   // waiting up to `wait` for it.

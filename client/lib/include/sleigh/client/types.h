@@ -35,7 +35,9 @@ using protocol::State;             // sleigh/state
 class RequestError : public std::runtime_error {
  public:
   RequestError(ErrorCode code, const std::string& message)
-      : std::runtime_error(std::string(protocol::ToString(code)) + ": " + message), code_(code), message_(message) {}
+      : std::runtime_error(std::string(protocol::ToString(code)) + ": " + message),
+        code_(code),
+        message_(message) {}
   ErrorCode code() const { return code_; }
   const std::string& message() const { return message_; }  // without the code
 

@@ -36,8 +36,8 @@ struct McapChannel {
 struct McapMessage {
   uint16_t channel_id = 0;
   uint32_t sequence = 0;
-  uint64_t log_time = 0;      // [ns]
-  uint64_t publish_time = 0;  // [ns]
+  uint64_t log_time = 0;          // [ns]
+  uint64_t publish_time = 0;      // [ns]
   const uint8_t* data = nullptr;  // valid until the next call of Next()
   size_t size = 0;
 };
@@ -63,11 +63,11 @@ class McapReader {
   // The data section's end (DataEnd) was read: the writer closed the file. A file without it
   // was cut short, at a record boundary or (truncated()) inside one.
   bool complete() const { return complete_; }
-  uint64_t good_bytes() const { return good_; }    // offset after the last complete record
+  uint64_t good_bytes() const { return good_; }  // offset after the last complete record
   const std::string& path() const { return path_; }
 
  private:
-  bool NextRecord(uint8_t* opcode, std::vector<uint8_t>* content);  // from the file
+  bool NextRecord(uint8_t* opcode, std::vector<uint8_t>* content);   // from the file
   void Record(uint8_t opcode, const uint8_t* content, size_t size);  // schema, channel
   bool NextInChunk(McapMessage* out);
 
@@ -80,7 +80,7 @@ class McapReader {
   std::vector<uint8_t> record_;  // the current record read from the file
   std::vector<uint8_t> chunk_;   // the current chunk's uncompressed records
   size_t chunk_at_ = 0;
-  uint64_t chunk_offset_ = 0;    // file offset of the current chunk, for messages
+  uint64_t chunk_offset_ = 0;  // file offset of the current chunk, for messages
 };
 
 struct McapChunkInfo {

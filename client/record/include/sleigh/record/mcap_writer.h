@@ -77,13 +77,13 @@ class McapWriter {
 
   // Ids count up from 1. Each record is written at once, outside any chunk.
   uint16_t AddSchema(const std::string& name, const std::string& encoding, const std::string& data);
-  uint16_t AddChannel(uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
-                      const Metadata& metadata = {});
+  uint16_t AddChannel(uint16_t schema_id, const std::string& topic,
+                      const std::string& message_encoding, const Metadata& metadata = {});
 
   // One message (times in ns since the Unix epoch). Closes the open chunk first when it is old at
   // `log_time` or when this message would take it past chunk_bytes. Log times must not decrease.
-  void Write(uint16_t channel_id, uint64_t log_time, uint64_t publish_time, const uint8_t* data, size_t size,
-             uint32_t sequence = 0);
+  void Write(uint16_t channel_id, uint64_t log_time, uint64_t publish_time, const uint8_t* data,
+             size_t size, uint32_t sequence = 0);
   // Closes the open chunk if its first message is at least chunk_period old at `now` [ns]. The
   // recorder calls it whenever it wakes, so a quiet topic does not hold a chunk open.
   void Tick(uint64_t now);

@@ -28,10 +28,21 @@ enum class ErrorCode : int {
 inline constexpr int kErrorCodeCount = static_cast<int>(ErrorCode::kInternal) + 1;
 
 inline const char* ToString(ErrorCode code) {
-  static const char* const kNames[] = {
-      "OK",           "UNKNOWN_INSTANCE", "DUPLICATE_ID", "UNKNOWN_MODEL", "INVALID_PARAMETER",
-      "INVALID_STATE", "INVALID_TORQUE",  "TORQUE_LIMIT", "INVALID_GOAL",  "NOT_ACTUATED",
-      "BAD_REQUEST",  "FAULTED",          "TIMEOUT",      "CAPACITY",      "INTERNAL"};
+  static const char* const kNames[] = {"OK",
+                                       "UNKNOWN_INSTANCE",
+                                       "DUPLICATE_ID",
+                                       "UNKNOWN_MODEL",
+                                       "INVALID_PARAMETER",
+                                       "INVALID_STATE",
+                                       "INVALID_TORQUE",
+                                       "TORQUE_LIMIT",
+                                       "INVALID_GOAL",
+                                       "NOT_ACTUATED",
+                                       "BAD_REQUEST",
+                                       "FAULTED",
+                                       "TIMEOUT",
+                                       "CAPACITY",
+                                       "INTERNAL"};
   const int i = static_cast<int>(code);
   return i >= 0 && i < kErrorCodeCount ? kNames[i] : "INTERNAL";
 }
@@ -45,11 +56,14 @@ inline constexpr int kControlModeCount = static_cast<int>(ControlMode::kWell) + 
 inline ControlMode ModeOf(const control::Goal& goal) {
   return goal.index() == 0 ? ControlMode::kNone : static_cast<ControlMode>(goal.index() + 1);
 }
-static_assert(static_cast<int>(ControlMode::kPeriodic) == control::GoalIndex<control::PeriodicGoal>() + 1);
-static_assert(static_cast<int>(ControlMode::kSpeedHeading) == control::GoalIndex<control::SpeedHeadingGoal>() + 1);
+static_assert(static_cast<int>(ControlMode::kPeriodic) ==
+              control::GoalIndex<control::PeriodicGoal>() + 1);
+static_assert(static_cast<int>(ControlMode::kSpeedHeading) ==
+              control::GoalIndex<control::SpeedHeadingGoal>() + 1);
 static_assert(static_cast<int>(ControlMode::kPath) == control::GoalIndex<control::PathGoal>() + 1);
 static_assert(static_cast<int>(ControlMode::kWell) == control::GoalIndex<control::WellGoal>() + 1);
-static_assert(kControlModeCount == std::variant_size_v<control::Goal> + 1, "a mode per goal kind, and external");
+static_assert(kControlModeCount == std::variant_size_v<control::Goal> + 1,
+              "a mode per goal kind, and external");
 
 inline const char* ToString(ControlMode mode) {
   const int i = static_cast<int>(mode);
@@ -82,18 +96,31 @@ enum class EventKind : int {
   kCommandTimeout,
   kFault,
   kWorldChanged,
-  kTorqueSaturated,  // a server-side controller's torque was clipped to the limit (once per controller)
+  kTorqueSaturated,         // a server-side controller's torque was clipped to the limit (once per
+                            // controller)
   kControllerRegistered,    // a lockstep controller joined the barrier
   kControllerUnregistered,  // it left on request, or its instance went away
   kControllerDropped,       // liveliness lapsed or no answer within the lockstep timeout
 };
 inline constexpr int kEventKindCount = static_cast<int>(EventKind::kControllerDropped) + 1;
 inline const char* ToString(EventKind kind) {
-  static const char* const kNames[] = {
-      "server_started",  "server_stopping", "spawned",   "killed",         "reset",
-      "params_changed",  "goal_set",        "goal_cancelled", "command_rejected",
-      "torque_writer_lost", "command_timeout", "fault",  "world_changed", "torque_saturated",
-      "controller_registered", "controller_unregistered", "controller_dropped"};
+  static const char* const kNames[] = {"server_started",
+                                       "server_stopping",
+                                       "spawned",
+                                       "killed",
+                                       "reset",
+                                       "params_changed",
+                                       "goal_set",
+                                       "goal_cancelled",
+                                       "command_rejected",
+                                       "torque_writer_lost",
+                                       "command_timeout",
+                                       "fault",
+                                       "world_changed",
+                                       "torque_saturated",
+                                       "controller_registered",
+                                       "controller_unregistered",
+                                       "controller_dropped"};
   static_assert(sizeof(kNames) / sizeof(kNames[0]) == kEventKindCount);
   const int i = static_cast<int>(kind);
   return i >= 0 && i < kEventKindCount ? kNames[i] : "unknown";
@@ -104,7 +131,8 @@ inline const char* ToString(EventKind kind) {
 enum class TimeMode : int { kKeep = 0, kRealtime, kAsFastAsPossible, kLockstep, kSynchronous };
 inline constexpr int kTimeModeCount = static_cast<int>(TimeMode::kSynchronous) + 1;
 inline const char* ToString(TimeMode mode) {
-  static const char* const kNames[] = {"keep", "realtime", "as_fast_as_possible", "lockstep", "synchronous"};
+  static const char* const kNames[] = {"keep", "realtime", "as_fast_as_possible", "lockstep",
+                                       "synchronous"};
   const int i = static_cast<int>(mode);
   return i >= 0 && i < kTimeModeCount ? kNames[i] : "keep";
 }
@@ -127,8 +155,18 @@ enum class Op : int {
 };
 inline constexpr int kOpCount = static_cast<int>(Op::kUnregisterController) + 1;
 inline const char* ToString(Op op) {
-  static const char* const names[] = {"spawn", "kill",     "reset", "set_params", "pause", "resume", "step",
-                                      "rate",  "list",     "torque", "goal", "register_controller",
+  static const char* const names[] = {"spawn",
+                                      "kill",
+                                      "reset",
+                                      "set_params",
+                                      "pause",
+                                      "resume",
+                                      "step",
+                                      "rate",
+                                      "list",
+                                      "torque",
+                                      "goal",
+                                      "register_controller",
                                       "unregister_controller"};
   static_assert(sizeof(names) / sizeof(names[0]) == kOpCount, "one name per Op");
   const int i = static_cast<int>(op);

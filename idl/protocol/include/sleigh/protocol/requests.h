@@ -30,8 +30,12 @@ struct SpawnSpec {
   control::Goal goal;                     // NoGoal: no server-side controller
 };
 
-struct SpawnRequest { SpawnSpec spec; };
-struct KillRequest { std::string id; };
+struct SpawnRequest {
+  SpawnSpec spec;
+};
+struct KillRequest {
+  std::string id;
+};
 struct ResetRequest {
   std::string id;
   models::ParamMap init;  // entries override the model's default initial state
@@ -42,7 +46,9 @@ struct SetParamsRequest {
 };
 struct PauseRequest {};
 struct ResumeRequest {};
-struct StepRequest { uint64_t ticks = 1; };  // paused, lockstep or synchronous world only
+struct StepRequest {
+  uint64_t ticks = 1;
+};  // paused, lockstep or synchronous world only
 // 0 (kKeep) keeps the current value.
 struct SetRateRequest {
   double rate_hz = 0.0;  // [1/s] wall tick rate
@@ -60,18 +66,26 @@ struct GoalRequest {
   control::Goal goal;
 };
 // Lockstep: the world's ticks wait for this instance's controller.
-struct RegisterControllerRequest { std::string id; };
-struct UnregisterControllerRequest { std::string id; };
+struct RegisterControllerRequest {
+  std::string id;
+};
+struct UnregisterControllerRequest {
+  std::string id;
+};
 
 // Alternative i is the request of Op i.
-using Request = std::variant<SpawnRequest, KillRequest, ResetRequest, SetParamsRequest, PauseRequest,
-                             ResumeRequest, StepRequest, SetRateRequest, ListRequest, TorqueRequest, GoalRequest,
-                             RegisterControllerRequest, UnregisterControllerRequest>;
+using Request =
+    std::variant<SpawnRequest, KillRequest, ResetRequest, SetParamsRequest, PauseRequest,
+                 ResumeRequest, StepRequest, SetRateRequest, ListRequest, TorqueRequest,
+                 GoalRequest, RegisterControllerRequest, UnregisterControllerRequest>;
 static_assert(std::variant_size_v<Request> == kOpCount, "one request type per Op");
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<size_t>(Op::kSetGoal), Request>, GoalRequest>);
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<size_t>(Op::kList), Request>, ListRequest>);
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<size_t>(Op::kUnregisterController), Request>,
-                             UnregisterControllerRequest>);
+static_assert(std::is_same_v<std::variant_alternative_t<static_cast<size_t>(Op::kSetGoal), Request>,
+                             GoalRequest>);
+static_assert(std::is_same_v<std::variant_alternative_t<static_cast<size_t>(Op::kList), Request>,
+                             ListRequest>);
+static_assert(std::is_same_v<
+              std::variant_alternative_t<static_cast<size_t>(Op::kUnregisterController), Request>,
+              UnregisterControllerRequest>);
 inline Op OpOf(const Request& request) { return static_cast<Op>(request.index()); }
 
 // A sample of sleigh/torque: a streamed low-level command (its writer's liveliness is a

@@ -15,7 +15,9 @@ inline size_t Utf8PrefixLength(const char* text, size_t size, size_t max_bytes) 
   size_t n = max_bytes;
   // text[n] is the first byte left out: a continuation byte (10xxxxxx) means the cut is inside
   // a character that began before it.
-  for (int back = 0; back < 3 && n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80; ++back) --n;
+  for (int back = 0; back < 3 && n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80;
+       ++back)
+    --n;
   if ((static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) return max_bytes;  // not UTF-8 there
   return n;
 }

@@ -28,13 +28,13 @@ namespace sleigh::protocol {
 struct State {
   static constexpr const char* kTopic = "sleigh/state";
   std::string id;
-  uint64_t seq = 0;          // server tick
-  double t = 0.0;            // [s] simulated
-  std::vector<double> x;     // [x, y, theta, shape..., velocities...] = the model's x = [q; v]
-  size_t nq = 3;             // coordinates in x (pose + shape)
-  double tau = 0.0;          // [N m] acting at t
-  double lambda = 0.0;       // [N] constraint multiplier at t
-  double energy = 0.0;       // [J] kinetic + potential
+  uint64_t seq = 0;       // server tick
+  double t = 0.0;         // [s] simulated
+  std::vector<double> x;  // [x, y, theta, shape..., velocities...] = the model's x = [q; v]
+  size_t nq = 3;          // coordinates in x (pose + shape)
+  double tau = 0.0;       // [N m] acting at t
+  double lambda = 0.0;    // [N] constraint multiplier at t
+  double energy = 0.0;    // [J] kinetic + potential
   ControlMode mode = ControlMode::kNone;
   InstanceStatus status = InstanceStatus::kRunning;
 
@@ -61,8 +61,8 @@ struct InstanceInfo {
   std::string server;  // the server that holds the instance
   ControlMode mode = ControlMode::kNone;
   InstanceStatus status = InstanceStatus::kRunning;
-  std::string status_reason;  // CVODE's reason in FAULT
-  models::ParamMap params;    // current parameter values
+  std::string status_reason;                // CVODE's reason in FAULT
+  models::ParamMap params;                  // current parameter values
   std::vector<std::string> shape_names;     // q[3..]
   std::vector<std::string> velocity_names;  // v
   bool actuated = false;
@@ -109,7 +109,7 @@ struct Event {
   Severity severity = Severity::kInfo;
   EventKind kind = EventKind::kWorldChanged;
   ErrorCode code = ErrorCode::kOk;
-  std::string id;          // the instance; empty for world events
+  std::string id;  // the instance; empty for world events
   std::string text;
 
   template <class Self, class F>
@@ -130,15 +130,15 @@ struct Event {
 struct Clock {
   static constexpr const char* kTopic = "sleigh/clock";
   std::string server;
-  uint64_t tick = 0;           // ticks executed since start
-  double sim_time = 0.0;       // [s]
-  double wall_time = 0.0;      // [s] since the server started (steady clock)
-  double rate_hz = 0.0;        // [1/s] wall tick rate
-  double rtf = 0.0;            // real-time factor: sim dt = rtf / rate_hz
+  uint64_t tick = 0;       // ticks executed since start
+  double sim_time = 0.0;   // [s]
+  double wall_time = 0.0;  // [s] since the server started (steady clock)
+  double rate_hz = 0.0;    // [1/s] wall tick rate
+  double rtf = 0.0;        // real-time factor: sim dt = rtf / rate_hz
   bool paused = false;
   bool as_fast_as_possible = false;
-  uint64_t missed_ticks = 0;   // wall deadlines skipped because a tick overran
-  double lateness = 0.0;       // [s] how late this tick started after its deadline
+  uint64_t missed_ticks = 0;  // wall deadlines skipped because a tick overran
+  double lateness = 0.0;      // [s] how late this tick started after its deadline
 
   template <class Self, class F>
   static void VisitFields(Self& s, F&& f) {
@@ -181,14 +181,14 @@ struct ServerInfo {
   double rtf = 0.0;
   bool paused = false;
   bool as_fast_as_possible = false;
-  uint64_t ticks = 0;          // executed
-  uint64_t missed_ticks = 0;   // skipped deadlines
-  double lateness_p50 = 0.0;   // [s] over the last lateness window
-  double lateness_p99 = 0.0;   // [s]
-  double load = 0.0;           // busy fraction of the tick period, last window
-  std::vector<std::string> models;  // catalogue ids this server can spawn
+  uint64_t ticks = 0;                        // executed
+  uint64_t missed_ticks = 0;                 // skipped deadlines
+  double lateness_p50 = 0.0;                 // [s] over the last lateness window
+  double lateness_p99 = 0.0;                 // [s]
+  double load = 0.0;                         // busy fraction of the tick period, last window
+  std::vector<std::string> models;           // catalogue ids this server can spawn
   TimeMode time_mode = TimeMode::kRealtime;  // realtime, as fast as possible, lockstep, synchronous
-  uint32_t controllers = 0;    // registered lockstep controllers
+  uint32_t controllers = 0;                  // registered lockstep controllers
 
   template <class Self, class F>
   static void VisitFields(Self& s, F&& f) {

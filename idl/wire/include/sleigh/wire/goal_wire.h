@@ -45,7 +45,8 @@ void CopyBounded(char (&out)[N], const std::string& text) {
 std::vector<sleigh_NamedValue> ToWire(const models::ParamMap& values);
 models::ParamMap FromWire(const sleigh_NamedValues& values, const std::string& list);
 inline sleigh_NamedValues View(std::vector<sleigh_NamedValue>& storage) {
-  return {static_cast<uint32_t>(storage.size()), static_cast<uint32_t>(storage.size()), storage.data(), false};
+  return {static_cast<uint32_t>(storage.size()), static_cast<uint32_t>(storage.size()),
+          storage.data(), false};
 }
 
 }  // namespace sleigh::wire

@@ -24,7 +24,8 @@ const char* BuiltInLoopbackConfig();
 class Participant {
  public:
   // Throws std::runtime_error with DDS's reason on failure.
-  explicit Participant(int domain, const std::string& config_uri = "", const std::string& security_dir = "");
+  explicit Participant(int domain, const std::string& config_uri = "",
+                       const std::string& security_dir = "");
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

@@ -4,18 +4,25 @@
 // specialization; a new topic reuses the profile of a topic like it (recipe: idl/README.md).
 //
 //  topic              profile       reliability  durability       history       notes
-//  sleigh/state       kStream       best-effort  volatile         keep-last 1   the sim thread never blocks on a reader
-//  sleigh/controller  kStream       best-effort  volatile         keep-last 1   like state
-//  sleigh/clock       kStream       best-effort  volatile         keep-last 1
-//  sleigh/instances   kCatalogue    reliable     transient-local  keep-last 1   kill = dispose; durability service depth 1;
-//                                                                               writers: MANUAL_BY_PARTICIPANT lease kCatalogueLease, autodispose off
-//  sleigh/servers     kAnnouncement reliable     transient-local  keep-last 1   writers: MANUAL_BY_PARTICIPANT lease kCatalogueLease
-//  sleigh/events      kLog          reliable     transient-local  keep-last 64  durability service depth 64 (guide §3.1)
-//  sleigh/torque      kTorque       reliable     volatile         keep-last 1   writers: MANUAL_BY_TOPIC lease, autodispose off
+//  sleigh/state       kStream       best-effort  volatile         keep-last 1   the sim thread
+//  never blocks on a reader sleigh/controller  kStream       best-effort  volatile keep-last 1 like
+//  state sleigh/clock       kStream       best-effort  volatile         keep-last 1
+//  sleigh/instances   kCatalogue    reliable     transient-local  keep-last 1   kill = dispose;
+//  durability service depth 1;
+//                                                                               writers:
+//                                                                               MANUAL_BY_PARTICIPANT
+//                                                                               lease
+//                                                                               kCatalogueLease,
+//                                                                               autodispose off
+//  sleigh/servers     kAnnouncement reliable     transient-local  keep-last 1   writers:
+//  MANUAL_BY_PARTICIPANT lease kCatalogueLease sleigh/events      kLog          reliable
+//  transient-local  keep-last 64  durability service depth 64 (guide §3.1) sleigh/torque kTorque
+//  reliable     volatile         keep-last 1   writers: MANUAL_BY_TOPIC lease, autodispose off
 //  sleigh/goal        kCommand      reliable     volatile         keep-last 1
-//  sleigh/request     kRequest      reliable     volatile         keep-all      keyed by client GUID (guide §5); requests on instances
-//  sleigh/admin       kRequest      reliable     volatile         keep-all      spawn, kill and world control (RequestTopic)
-//  sleigh/reply       kRequest      reliable     volatile         keep-all      the replies to both
+//  sleigh/request     kRequest      reliable     volatile         keep-all      keyed by client
+//  GUID (guide §5); requests on instances sleigh/admin       kRequest      reliable     volatile
+//  keep-all      spawn, kill and world control (RequestTopic) sleigh/reply       kRequest reliable
+//  volatile         keep-all      the replies to both
 //
 // No DEADLINE QoS anywhere: Cyclone 0.10.2 loses track of a writer once a reader deadline is
 // missed (guide §3.4); the server tracks "last command" itself (command timeout).
@@ -30,7 +37,19 @@
 
 namespace sleigh::wire {
 
-enum class Topic { kState, kInstances, kTorque, kGoal, kRequest, kReply, kClock, kController, kEvents, kServers, kAdmin };
+enum class Topic {
+  kState,
+  kInstances,
+  kTorque,
+  kGoal,
+  kRequest,
+  kReply,
+  kClock,
+  kController,
+  kEvents,
+  kServers,
+  kAdmin
+};
 enum class Endpoint { kTopic, kReader, kWriter };
 
 // The QoS shapes of the table above.
@@ -130,6 +149,7 @@ QosPtr MakeQos(Topic topic, Endpoint endpoint, double torque_lease = kDefaultTor
 
 // The topic entity of `topic` on `participant`, with its QoS; throws std::runtime_error naming the
 // topic when DDS refuses.
-dds_entity_t MakeTopic(dds_entity_t participant, Topic topic, const dds_topic_descriptor_t* descriptor);
+dds_entity_t MakeTopic(dds_entity_t participant, Topic topic,
+                       const dds_topic_descriptor_t* descriptor);
 
 }  // namespace sleigh::wire

@@ -30,8 +30,8 @@ using NameStorage = std::vector<std::array<char, sizeof(sleigh_BoundedName)>>;
 using IdStorage = std::vector<std::array<char, sizeof(sleigh_InstanceId)>>;
 
 // The sample of a protocol type and the storage its sequences point into, one specialization per
-// type: ToWire(in, &buffer) fills buffer.sample. Generic code (the transport's records, the client's
-// streams) writes and reads any type through it.
+// type: ToWire(in, &buffer) fills buffer.sample. Generic code (the transport's records, the
+// client's streams) writes and reads any type through it.
 template <class T>
 struct WireBuffer;
 
@@ -79,7 +79,8 @@ struct WireBuffer<protocol::ControllerReport> {
 };
 void ToWire(const std::string& id, double t, const control::ControllerStatus& in,
             WireBuffer<protocol::ControllerReport>* out);
-inline void ToWire(const protocol::ControllerReport& in, WireBuffer<protocol::ControllerReport>* out) {
+inline void ToWire(const protocol::ControllerReport& in,
+                   WireBuffer<protocol::ControllerReport>* out) {
   ToWire(in.id, in.t, in.status, out);
 }
 protocol::ControllerReport FromWire(const sleigh_ControllerStatus& in);

@@ -53,9 +53,9 @@ class Barrier {
 
  private:
   struct Entry {
-    bool answered_any = false;  // a torque came since registration
-    uint64_t answered = 0;      // the newest state seq answered
-    double waiting_since = 0.0; // [s] wall: registration, last answer or last tick
+    bool answered_any = false;   // a torque came since registration
+    uint64_t answered = 0;       // the newest state seq answered
+    double waiting_since = 0.0;  // [s] wall: registration, last answer or last tick
   };
   static bool HasAnswered(const Entry& e, uint64_t tick) {
     return e.answered_any && (tick == 0 || e.answered >= tick);

@@ -38,20 +38,20 @@ namespace sleigh::server {
 
 struct InstanceRecord {
   std::string id;
-  std::string model;              // catalogue id
-  models::ParamMap params;        // the physical set (a scaled spawn is kept as what it made)
-  double torque_limit = 0.0;      // [N m]
-  double command_timeout = 0.0;   // [s] wall, 0 = off
+  std::string model;             // catalogue id
+  models::ParamMap params;       // the physical set (a scaled spawn is kept as what it made)
+  double torque_limit = 0.0;     // [N m]
+  double command_timeout = 0.0;  // [s] wall, 0 = off
   sim::IntegratorOptions integrator;
-  double spawned_at = 0.0;        // [s] simulated
-  std::vector<double> x0;         // the spawn's initial state (reset's default), size nx
-  double t = 0.0;                 // [s] simulated time of x
-  std::vector<double> x;          // [q; v], size nx
+  double spawned_at = 0.0;  // [s] simulated
+  std::vector<double> x0;   // the spawn's initial state (reset's default), size nx
+  double t = 0.0;           // [s] simulated time of x
+  std::vector<double> x;    // [q; v], size nx
   protocol::ControlMode mode = protocol::ControlMode::kNone;
-  double held_torque = 0.0;       // [N m] external mode
+  double held_torque = 0.0;  // [N m] external mode
   TorqueSource torque_source = TorqueSource::kRequest;
-  control::Goal goal;             // NoGoal: no controller
-  double plan_t0 = 0.0;           // [s] simulated: the PlanRequest::t0 of the goal's plan
+  control::Goal goal;                  // NoGoal: no controller
+  double plan_t0 = 0.0;                // [s] simulated: the PlanRequest::t0 of the goal's plan
   std::optional<double> restarted_at;  // [s] simulated: the last reset since the plan
   protocol::InstanceStatus status = protocol::InstanceStatus::kRunning;
   std::string fault_reason;
@@ -60,10 +60,10 @@ struct InstanceRecord {
 struct FleetCheckpoint {
   // The JSON form's "format" (checkpoint_json.h); a reader refuses a newer one.
   static constexpr int kFormatVersion = 1;
-  std::string server;             // the name of the server that wrote it
+  std::string server;  // the name of the server that wrote it
   uint64_t tick = 0;
-  double sim_time = 0.0;          // [s]
-  double rate_hz = 100.0;         // the pace, as the scheduler had it
+  double sim_time = 0.0;   // [s]
+  double rate_hz = 100.0;  // the pace, as the scheduler had it
   double rtf = 1.0;
   protocol::TimeMode time_mode = protocol::TimeMode::kRealtime;  // never kKeep
   bool paused = false;

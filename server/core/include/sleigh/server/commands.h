@@ -27,7 +27,9 @@ namespace sleigh::server {
 // entry, a lost torque writer), so the core names each by what it does, and the alias says
 // where it comes from. Spawn carries the core's InstanceSpec (a request's spec, or a config's
 // fleet entry); torque its source and the state it answers.
-struct SpawnCommand { InstanceSpec spec; };
+struct SpawnCommand {
+  InstanceSpec spec;
+};
 using KillCommand = protocol::KillRequest;
 using ResetCommand = protocol::ResetRequest;
 using SetParamsCommand = protocol::SetParamsRequest;
@@ -40,22 +42,25 @@ struct TorqueCommand {
   std::string id;
   double tau = 0.0;  // [N m]
   TorqueSource source = TorqueSource::kRequest;
-  uint64_t answers = 0;  // the State.seq this command answers (0: none); the lockstep barrier counts it
+  uint64_t answers =
+      0;  // the State.seq this command answers (0: none); the lockstep barrier counts it
 };
 using GoalCommand = protocol::GoalRequest;
 // The last sleigh/torque writer of an instance went away (liveliness lapsed or deleted). A fleet
 // command, not a notice: it is about one instance and stays in order with that instance's torque
 // samples (a loss that overtook a torque waiting behind a plan would leave a dead writer's
 // torque held).
-struct TorqueWriterLost { std::string id; };
+struct TorqueWriterLost {
+  std::string id;
+};
 
 // Lockstep: the world's ticks wait for this instance's controller (barrier.h).
 using RegisterControllerCommand = protocol::RegisterControllerRequest;
 using UnregisterControllerCommand = protocol::UnregisterControllerRequest;
 
-using FleetCommand = std::variant<SpawnCommand, KillCommand, ResetCommand, SetParamsCommand, ListCommand,
-                                  TorqueCommand, GoalCommand, TorqueWriterLost, RegisterControllerCommand,
-                                  UnregisterControllerCommand>;
+using FleetCommand = std::variant<SpawnCommand, KillCommand, ResetCommand, SetParamsCommand,
+                                  ListCommand, TorqueCommand, GoalCommand, TorqueWriterLost,
+                                  RegisterControllerCommand, UnregisterControllerCommand>;
 
 // World control (handled by the loop's scheduler).
 using PauseCommand = protocol::PauseRequest;
@@ -69,15 +74,23 @@ using WorldControl = std::variant<PauseCommand, ResumeCommand, StepCommand, SetR
 // `server`, or (server empty) no longer lives anywhere: killed, or its server's catalogue lease
 // lapsed. Posted by the transport for entries that are not this server's own; the world keeps
 // ids unique across servers with it (foreign_ids.h).
-struct CatalogueEntry { std::string id; std::string server; };
+struct CatalogueEntry {
+  std::string id;
+  std::string server;
+};
 
 // A request (or sample) the transport could not translate: replied to and logged as an event.
-struct InvalidCommand { ErrorCode code = ErrorCode::kBadRequest; std::string message; };
+struct InvalidCommand {
+  ErrorCode code = ErrorCode::kBadRequest;
+  std::string message;
+};
 
 // A plan the world submitted to its Planner is done (posted by ServerLoop from the planner's
 // thread). Shared, because commands are copied; the world takes the plan out.
 struct PlanOutcome;
-struct PlanDone { std::shared_ptr<PlanOutcome> outcome; };
+struct PlanDone {
+  std::shared_ptr<PlanOutcome> outcome;
+};
 
 using Notice = std::variant<PlanDone, CatalogueEntry, InvalidCommand>;
 

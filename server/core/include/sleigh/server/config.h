@@ -32,8 +32,8 @@ inline sim::IntegratorOptions DefaultInstanceIntegrator() {
 
 // What an instance gets when its spec leaves a field unset.
 struct InstanceDefaults {
-  double torque_limit = 100.0;    // [N m]
-  double command_timeout = 0.0;   // [s] 0 = off
+  double torque_limit = 100.0;   // [N m]
+  double command_timeout = 0.0;  // [s] 0 = off
   sim::IntegratorOptions integrator = DefaultInstanceIntegrator();
 };
 
@@ -42,8 +42,8 @@ struct ServerConfig {
   // <= 31 chars; unique among the servers of a domain. Empty: sleighd picks
   // "sleighd-<host>-<pid>" (DefaultServerName in main.cc).
   std::string name;
-  double rate_hz = 100.0;        // [1/s] wall tick rate
-  double rtf = 1.0;              // real-time factor: sim dt per tick = rtf / rate_hz
+  double rate_hz = 100.0;  // [1/s] wall tick rate
+  double rtf = 1.0;        // real-time factor: sim dt per tick = rtf / rate_hz
   bool as_fast_as_possible = false;
   // kRealtime (as_fast_as_possible says which pace), kLockstep (ticks only on step requests) or
   // kSynchronous (a tick as soon as every registered controller answered); see barrier.h.
@@ -52,9 +52,9 @@ struct ServerConfig {
   // (one that dies is dropped earlier, after its torque writer's lease). 0 = never.
   double lockstep_timeout = 5.0;
   bool start_paused = false;
-  int state_decimation = 1;      // publish each instance's state every N ticks
-  int status_decimation = 10;    // publish controller status every N ticks
-  int capacity = 10000;          // most instances one server hosts
+  int state_decimation = 1;    // publish each instance's state every N ticks
+  int status_decimation = 10;  // publish controller status every N ticks
+  int capacity = 10000;        // most instances one server hosts
   InstanceDefaults defaults;
   std::vector<InstanceSpec> fleet;  // spawned at start, in this order (unless restored)
   // Crash recovery (checkpoint.h): the directory of the fleet's checkpoint, written every
@@ -64,8 +64,8 @@ struct ServerConfig {
   double checkpoint_period = 1.0;
   // DDS (used by main, not by the core).
   int domain = 0;
-  std::string dds_config;        // Cyclone config URI or path; empty: CYCLONEDDS_URI or built-in loopback
-  std::string security_dir;      // DDS Security identity directory (security/README.md); empty: off
+  std::string dds_config;  // Cyclone config URI or path; empty: CYCLONEDDS_URI or built-in loopback
+  std::string security_dir;  // DDS Security identity directory (security/README.md); empty: off
 };
 
 // Throws models::ParameterError naming the field (e.g. "rate_hz"). Fleet entries are checked by

@@ -33,14 +33,14 @@
 #include <string>
 #include <vector>
 
+#include "sleigh/control/controller.h"
+#include "sleigh/models/model.h"
 #include "sleigh/server/checkpoint.h"
 #include "sleigh/server/commands.h"
 #include "sleigh/server/config.h"
 #include "sleigh/server/planner.h"
-#include "sleigh/control/controller.h"
-#include "sleigh/models/model.h"
-#include "sleigh/sim/integrator.h"
 #include "sleigh/server/types.h"
+#include "sleigh/sim/integrator.h"
 
 namespace sleigh::server {
 
@@ -147,7 +147,8 @@ class Instance {
   ControlMode mode_ = ControlMode::kNone;
   InstanceStatus status_ = InstanceStatus::kRunning;
   std::string fault_reason_;
-  double torque_limit_ = 0.0;     // [N m] external commands above it are rejected, controllers saturated
+  double torque_limit_ =
+      0.0;  // [N m] external commands above it are rejected, controllers saturated
   double command_timeout_ = 0.0;  // [s] wall, 0 = off
   double held_torque_ = 0.0;      // [N m] external mode
   TorqueSource torque_source_ = TorqueSource::kRequest;
@@ -157,8 +158,8 @@ class Instance {
   double spawned_at_ = 0.0;
   double plan_t0_ = 0.0;                // [s] the t0 of the controller's plan
   std::optional<double> restarted_at_;  // [s] the last Reset that restarted the controller
-  std::vector<double> x0_;          // the initial state of the spawn
-  std::vector<double> xdot_;        // scratch for lambda
+  std::vector<double> x0_;              // the initial state of the spawn
+  std::vector<double> xdot_;            // scratch for lambda
   // Set inside the right-hand side when the controller's torque was clipped (a flag, no
   // allocation); reported once per controller.
   mutable bool saturated_ = false;

@@ -1,8 +1,8 @@
 // Building a server-side controller (control::MakeController) can take long: a shooting speed
-// plan (speed goals on the models whose ModelInfo::control.speed says kShooting) integrates many forcing periods with
-// CVODE inside KINSOL, 0.2-0.9 s on this machine. The simulation thread never waits for that
-// while the world runs: it hands a PlanRequest to a Planner and applies the finished Plan when it
-// comes back (ServerLoop posts it into its command queue as a PlanDone).
+// plan (speed goals on the models whose ModelInfo::control.speed says kShooting) integrates many
+// forcing periods with CVODE inside KINSOL, 0.2-0.9 s on this machine. The simulation thread never
+// waits for that while the world runs: it hands a PlanRequest to a Planner and applies the finished
+// Plan when it comes back (ServerLoop posts it into its command queue as a PlanDone).
 //
 // MakePlan is the one function that builds controllers for the server. It touches nothing but
 // its argument: it makes its own model from (catalogue id, parameters), so it may run on any

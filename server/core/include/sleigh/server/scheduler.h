@@ -54,7 +54,9 @@ class Scheduler {
   bool as_fast_as_possible() const { return afap_; }
   bool gated() const { return gate_ != protocol::TimeMode::kRealtime; }
   protocol::TimeMode mode() const {
-    return gated() ? gate_ : afap_ ? protocol::TimeMode::kAsFastAsPossible : protocol::TimeMode::kRealtime;
+    return gated() ? gate_
+           : afap_ ? protocol::TimeMode::kAsFastAsPossible
+                   : protocol::TimeMode::kRealtime;
   }
   uint64_t pending_steps() const { return pending_steps_; }
   uint64_t ticks() const { return ticks_; }
@@ -75,8 +77,8 @@ class Scheduler {
   bool afap_;
   protocol::TimeMode gate_ = protocol::TimeMode::kRealtime;  // kLockstep, kSynchronous: gated
   bool paused_;
-  double base_;          // [s] wall time of grid index 0
-  uint64_t k_ = 0;       // grid index of the next real-time tick
+  double base_;     // [s] wall time of grid index 0
+  uint64_t k_ = 0;  // grid index of the next real-time tick
   uint64_t pending_steps_ = 0;
   uint64_t ticks_ = 0;
   uint64_t missed_ = 0;

@@ -57,8 +57,10 @@ class ServerLoop {
   // ServerInfo; a step when its last tick has run.
   void Control(const WorldControl& control, const std::optional<RequestOrigin>& origin, double now);
   // Each returns what changed (for the event), or nothing when it was rejected or replies later.
-  std::optional<std::string> Step(const StepCommand& c, const std::optional<RequestOrigin>& origin, double now);
-  std::optional<std::string> SetRate(const SetRateCommand& c, const std::optional<RequestOrigin>& origin, double now);
+  std::optional<std::string> Step(const StepCommand& c, const std::optional<RequestOrigin>& origin,
+                                  double now);
+  std::optional<std::string> SetRate(const SetRateCommand& c,
+                                     const std::optional<RequestOrigin>& origin, double now);
   // When the next tick may start: the scheduler's time, except that a gated (lockstep) tick also
   // needs its barrier complete and no plan in flight; +inf until then.
   double TickDueAt() const;
@@ -70,8 +72,8 @@ class ServerLoop {
   World world_;
   Scheduler scheduler_;
   std::vector<std::pair<uint64_t, RequestOrigin>> step_replies_;  // (target tick, who asked)
-  double checkpoint_period_ = 1.0;  // [s] wall
-  std::function<void(FleetCheckpoint)> checkpoint_sink_;  // empty: no checkpoints
+  double checkpoint_period_ = 1.0;                                // [s] wall
+  std::function<void(FleetCheckpoint)> checkpoint_sink_;          // empty: no checkpoints
 
   std::mutex mu_;
   std::condition_variable wake_;

@@ -22,9 +22,9 @@ using protocol::ControlMode;
 using protocol::ErrorCode;
 using protocol::EventKind;
 using protocol::InstanceStatus;
+using protocol::Op;
 using protocol::Severity;
 using protocol::TimeMode;
-using protocol::Op;
 
 // The outcome of one command: OK or a typed error with a one-line message.
 struct Result {
@@ -37,7 +37,8 @@ struct Result {
 // `message` names the field first ("params.m: must be > 0, got -1").
 class CommandError : public std::runtime_error {
  public:
-  CommandError(ErrorCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  CommandError(ErrorCode code, const std::string& message)
+      : std::runtime_error(message), code_(code) {}
   ErrorCode code() const { return code_; }
 
  private:
@@ -51,7 +52,8 @@ inline std::string Reason(const models::ParameterError& e) {
   return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
 }
 // CommandError with message "<prefix><name>: <reason>".
-inline CommandError FieldError(ErrorCode code, const std::string& prefix, const models::ParameterError& e) {
+inline CommandError FieldError(ErrorCode code, const std::string& prefix,
+                               const models::ParameterError& e) {
   return CommandError(code, prefix + e.name() + ": " + Reason(e));
 }
 
@@ -66,14 +68,14 @@ struct RequestOrigin {
 // One instance's state after a tick; pointers valid only during PublishState.
 struct StateView {
   const std::string* id = nullptr;
-  uint64_t seq = 0;         // tick
-  double t = 0.0;           // [s]
+  uint64_t seq = 0;           // tick
+  double t = 0.0;             // [s]
   const double* x = nullptr;  // x = [q; v], size nq + nv
   int nq = 0;
   int nv = 0;
-  double tau = 0.0;         // [N m]
-  double lambda = 0.0;      // [N]
-  double energy = 0.0;      // [J]
+  double tau = 0.0;     // [N m]
+  double lambda = 0.0;  // [N]
+  double energy = 0.0;  // [J]
   ControlMode mode = ControlMode::kNone;
   InstanceStatus status = InstanceStatus::kRunning;
 };

@@ -68,7 +68,8 @@ class World {
   void Restore(const FleetCheckpoint& checkpoint, double wall_now);
 
   // A fleet command; `origin`: where the reply goes (a request), or none (a topic sample).
-  void Handle(const FleetCommand& command, const std::optional<RequestOrigin>& origin, double wall_now);
+  void Handle(const FleetCommand& command, const std::optional<RequestOrigin>& origin,
+              double wall_now);
   // A notice; `origin` is that of the request an InvalidCommand stands for (replied with its code).
   void Handle(const Notice& notice, const std::optional<RequestOrigin>& origin, double wall_now);
 
@@ -86,8 +87,8 @@ class World {
   // Stamped with the tick, the simulated time, this server and the request's op.
   void Reply(const RequestOrigin& origin, protocol::Reply reply);
   // An error for `origin` (if any) and an EV_COMMAND_REJECTED event.
-  void Reject(const std::optional<RequestOrigin>& origin, const std::string& id, const Result& result,
-              double wall_now);
+  void Reject(const std::optional<RequestOrigin>& origin, const std::string& id,
+              const Result& result, double wall_now);
 
   // Writes every instance's catalogue entry again, unchanged (ServerLoop: a periodic refresh).
   void RepublishCatalogue();
@@ -142,11 +143,12 @@ class World {
 
   // Hands `request` to the planner; `pending` is completed when it returns.
   void Submit(PlanRequest request, Pending pending);
-  protocol::Reply Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked, double wall_now);
+  protocol::Reply Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked,
+                        double wall_now);
   void GoalSet(Instance& instance, double wall_now);
   void ParamsChanged(Instance& instance, const models::ParamMap& asked, double wall_now);
   Instance& Require(const std::string& id);
-  void Publish(Instance& instance);  // catalogue entry + current state
+  void Publish(Instance& instance);             // catalogue entry + current state
   void PublishEntry(const Instance& instance);  // catalogue entry, with this server's name
   // Takes `id` out of the barrier (if registered) with an event of `kind` saying `why`.
   void LeaveBarrier(const std::string& id, EventKind kind, const std::string& why, double wall_now);

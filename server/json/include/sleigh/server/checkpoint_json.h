@@ -5,11 +5,11 @@
 //    "instances": [
 //      {"id": "v1", "model": "viscous", "params": {"c": 1, ...},
 //       "torque_limit": 100, "command_timeout": 0,
-//       "integrator": {"rtol": 1e-8, "atol": 1e-10, "method": "adams", "max_steps": 100000, "max_step": 0},
-//       "spawned_at": 0, "x0": [...], "t": 12.34, "x": [...],
-//       "mode": "speed_heading", "held_torque": 0, "torque_source": "request",
-//       "goal": {"kind": "speed_heading", "speed": 0.3, "heading": null, "Omega": 1, "law": "proportional", "gain": null},
-//       "plan_t0": 0, "restarted_at": null, "status": "running", "fault_reason": ""}]}
+//       "integrator": {"rtol": 1e-8, "atol": 1e-10, "method": "adams", "max_steps": 100000,
+//       "max_step": 0}, "spawned_at": 0, "x0": [...], "t": 12.34, "x": [...], "mode":
+//       "speed_heading", "held_torque": 0, "torque_source": "request", "goal": {"kind":
+//       "speed_heading", "speed": 0.3, "heading": null, "Omega": 1, "law": "proportional", "gain":
+//       null}, "plan_t0": 0, "restarted_at": null, "status": "running", "fault_reason": ""}]}
 //
 // Numbers are written in the shortest form that reads back to the same double, so a state
 // round-trips exactly. null is an unset goal field (control::kUnset) or no restart. Goals by

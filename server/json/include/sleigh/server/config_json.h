@@ -5,11 +5,9 @@
 //     "name": "lab", "rate_hz": 100, "rtf": 1, "as_fast_as_possible": false, "paused": false,
 //     "time_mode": "realtime", "lockstep_timeout": 5,
 //     "state_decimation": 1, "status_decimation": 10, "capacity": 10000,
-//     "defaults": {"torque_limit": 100, "command_timeout": 0, "rtol": 1e-8, "atol": 1e-10, "max_steps": 5000},
-//     "dds": {"domain": 0, "config": "cyclonedds-loopback.xml"},
-//     "state_dir": "state", "checkpoint_period": 1,
-//     "security": {"dir": "identities/sim1"},
-//     "fleet": [
+//     "defaults": {"torque_limit": 100, "command_timeout": 0, "rtol": 1e-8, "atol": 1e-10,
+//     "max_steps": 5000}, "dds": {"domain": 0, "config": "cyclonedds-loopback.xml"}, "state_dir":
+//     "state", "checkpoint_period": 1, "security": {"dir": "identities/sim1"}, "fleet": [
 //       {"id": "v1", "model": "viscous", "params": {"c": 1}, "init": {"u": 0.1},
 //        "torque_limit": 5, "command_timeout": 0.5, "rtol": 1e-8, "atol": 1e-10, "max_steps": 5000,
 //        "goal": "speed:v=0.3"}
@@ -22,8 +20,8 @@
 // grammar of `sleighctl goal` (sleigh/control/goal_grammar.h). A relative "dds.config" path is
 // relative to the config file, and so are a relative "state_dir" (crash recovery:
 // server/README.md, "Crash recovery") and "security.dir" (a DDS Security identity directory,
-// security/README.md; --security overrides it). "name" must be unique among the servers of a DDS domain (it
-// routes requests and owns catalogue entries); left out (or ""), sleighd uses
+// security/README.md; --security overrides it). "name" must be unique among the servers of a DDS
+// domain (it routes requests and owns catalogue entries); left out (or ""), sleighd uses
 // "sleighd-<host>-<pid>"; --name overrides it.
 #pragma once
 

@@ -86,13 +86,15 @@ class DdsInputs {
   template <class Make>
   void PostGuarded(const char* what, const std::optional<RequestOrigin>& origin, Make make);
   // Cyclone's listener thread: a torque writer's liveliness changed; queued for the input thread.
-  static void OnLivelinessChanged(dds_entity_t reader, const dds_liveliness_changed_status_t status, void* self);
+  static void OnLivelinessChanged(dds_entity_t reader, const dds_liveliness_changed_status_t status,
+                                  void* self);
   // The input thread: the queued liveliness changes, through writers_; posts the losses.
   void TakeWriterChanges();
   // A (un)registration request tells writers_ which participant registered which controller.
   void NoteRegistration(const Envelope& envelope, dds_instance_handle_t request_writer);
   // The participant instance handle of a writer matched by `reader`; 0 if it is not matched.
-  static TorqueWriters::Participant ParticipantOf(dds_entity_t reader, dds_instance_handle_t writer);
+  static TorqueWriters::Participant ParticipantOf(dds_entity_t reader,
+                                                  dds_instance_handle_t writer);
   void PostLost(const std::vector<std::string>& ids, const char* why);
 
   std::string server_;

@@ -44,8 +44,8 @@
 #include <unordered_set>
 #include <vector>
 
-#include "sleigh/server/transport.h"
 #include "sleigh/server/dds/translate.h"
+#include "sleigh/server/transport.h"
 #include "sleigh/wire/topics.h"
 #include "sleigh/wire/translate.h"
 
@@ -63,7 +63,8 @@ class DdsTransport final : public Transport {
   void PublishInstance(const protocol::InstanceInfo& instance) override;
   void RemoveInstance(const std::string& id) override;
   void WithdrawInstance(const std::string& id) override;
-  void PublishControllerStatus(const std::string& id, double t, const control::ControllerStatus& status) override;
+  void PublishControllerStatus(const std::string& id, double t,
+                               const control::ControllerStatus& status) override;
   void PublishClock(const protocol::Clock& clock) override;
   void PublishEvent(const protocol::Event& event) override;
   void Publish(const protocol::Record& record) override;
@@ -110,8 +111,8 @@ class DdsTransport final : public Transport {
   std::atomic<uint64_t> write_failures_{0};
 
   std::unordered_set<std::string> registered_;  // ids registered on state_; simulation thread only
-  Batch filling_;   // simulation thread only
-  Batch sending_;   // the writer thread's while busy_
+  Batch filling_;                               // simulation thread only
+  Batch sending_;                               // the writer thread's while busy_
   std::mutex mu_;
   std::condition_variable work_, done_;
   bool busy_ = false;
