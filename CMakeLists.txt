@@ -5,7 +5,7 @@
 #   sleigh::idl     idlc-generated C types, compiled once
 #   server/, client/ programs and adapters (DDS, JSON, logging live only here)
 cmake_minimum_required(VERSION 3.16)
-project(sleigh VERSION 0.1.0 LANGUAGES C CXX)
+project(sleigh VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -157,19 +157,19 @@ void DdsInputs::PostGuarded(const char* what, const std::optional<RequestOrigin>
 }
 
 void DdsInputs::TakeCatalogue() {
-  TakeAll<sleigh_InstanceInfo>(catalogue_,
-                               [&](const sleigh_InstanceInfo& i, const dds_sample_info_t& info) {
-                                 if (info.valid_data) {
-                                   if (server_ == i.server) return;  // our own entry
-                                   PostGuarded("catalogue entry", std::nullopt, [&] {
-                                     return Envelope{CatalogueEntry{i.id, i.server}, std::nullopt};
-                                   });
-                                 } else if (info.instance_state != DDS_IST_ALIVE) {
-                                   PostGuarded("catalogue entry", std::nullopt, [&] {
-                                     return Envelope{CatalogueEntry{i.id, ""}, std::nullopt};
-                                   });
-                                 }
-                               });
+  TakeAll<sleigh_InstanceInfo>(
+      catalogue_, [&](const sleigh_InstanceInfo& i, const dds_sample_info_t& info) {
+        if (info.valid_data) {
+          if (server_ == i.server) return;  // our own entry
+          PostGuarded("catalogue entry", std::nullopt, [&] {
+            return Envelope{CatalogueEntry{i.id, i.server, i.spawned_utc}, std::nullopt};
+          });
+        } else if (info.instance_state != DDS_IST_ALIVE) {
+          PostGuarded("catalogue entry", std::nullopt, [&] {
+            return Envelope{CatalogueEntry{i.id, ""}, std::nullopt};
+          });
+        }
+      });
 }
 
 void DdsInputs::TakeRequests(dds_entity_t reader, Topic topic) {
@@ -180,7 +180,9 @@ void DdsInputs::TakeRequests(dds_entity_t reader, Topic topic) {
                   wire::TopicName(topic));
     const auto op = static_cast<protocol::Op>(r.body._d);
     const bool known = r.body._d >= 0 && r.body._d < static_cast<int>(protocol::kOpCount);
-    if (known && op != protocol::Op::kList && wire::RequestTopic(op) != topic) {
+    // kNone (no body) is refused as such on either topic (translate.cc).
+    if (known && op != protocol::Op::kList && op != protocol::Op::kNone &&
+        wire::RequestTopic(op) != topic) {
       // The topic is the role boundary (wire::RequestTopic): an op on the other topic is refused,
       // or an operator could spawn through sleigh/request.
       const std::string why = std::string(protocol::ToString(op)) + " is a request for " +

@@ -1,7 +1,5 @@
 #include "cdr_sample.h"
 
-#include <csetjmp>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 
@@ -33,44 +31,7 @@ bool ValidIdentifier(uint16_t id) {
   }
 }
 
-// The open finding (README.md, "Findings"): libddsc 0.10.2 aborts in dds_stream_read_sample when an
-// appendable sample ends before a union member whose discriminator-0 case is a struct (it fills
-// the missing member with that case's default, which it does not support for structs). The abort
-// is caught here, counted and reported as a drop, so the run goes on past it; any other abort
-// goes to the handler that was there before (libFuzzer's, which records the input).
-sigjmp_buf g_in_read_jump;
-volatile sig_atomic_t g_in_read = 0;
-struct sigaction g_previous_abort {};
-long g_known_aborts = 0;
-
-void OnAbort(int signo, siginfo_t* info, void* context) {
-  if (g_in_read) {
-    g_in_read = 0;
-    siglongjmp(g_in_read_jump, 1);
-  }
-  if (g_previous_abort.sa_flags & SA_SIGINFO) {
-    g_previous_abort.sa_sigaction(signo, info, context);
-  } else if (g_previous_abort.sa_handler != SIG_DFL && g_previous_abort.sa_handler != SIG_IGN) {
-    g_previous_abort.sa_handler(signo);
-  }
-  signal(SIGABRT, SIG_DFL);
-  raise(SIGABRT);
-}
-
-void CatchAbortsInRead() {
-  static bool installed = false;
-  if (installed) return;
-  installed = true;
-  struct sigaction a {};
-  a.sa_sigaction = OnAbort;
-  a.sa_flags = SA_SIGINFO | SA_NODEFER;
-  sigemptyset(&a.sa_mask);
-  sigaction(SIGABRT, &a, &g_previous_abort);
-}
-
 }  // namespace
-
-long KnownCycloneAborts() { return g_known_aborts; }
 
 CdrType::CdrType(const dds_topic_descriptor_t* desc) : desc_(desc) {
   // As ddsi_sertype_default_init fills it from the descriptor.
@@ -125,19 +86,8 @@ bool CdrType::Read(const uint8_t* data, size_t size, void* sample) const {
   dds_istream_t is;
   dds_istream_init(&is, actual_size, payload, xcdr_version);
   std::memset(sample, 0, desc_->m_size);
-  CatchAbortsInRead();
-  if (sigsetjmp(g_in_read_jump, 1) != 0) {
-    if (g_known_aborts++ == 0)
-      std::fprintf(
-          stderr,
-          "known finding: libddsc aborted in dds_stream_read_sample (a union member missing "
-          "from an appendable sample); counted, not fatal (tests/fuzz/README.md)\n");
-    Free(sample);  // what was read before the abort; the rest is still zero
-    return false;
-  }
-  g_in_read = 1;
+  // An abort in here is a finding (finding 2 was one: README.md).
   dds_stream_read_sample(&is, sample, &type_);
-  g_in_read = 0;
   return true;
 }
 

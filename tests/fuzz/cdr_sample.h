@@ -38,10 +38,6 @@ class CdrType {
   ddsi_sertype_default type_{};
 };
 
-// How many inputs hit the open libddsc abort in dds_stream_read_sample (cdr_sample.cc); Read()
-// returns false for them.
-long KnownCycloneAborts();
-
 // Reads a T from `data` with `type` and hands it to f; the sample is freed afterwards. false: the
 // bytes were dropped by the deserializer and f was not called.
 template <class T, class F>

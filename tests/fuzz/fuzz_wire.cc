@@ -31,14 +31,8 @@ namespace server = sleigh::server;
   std::abort();
 }
 
-void ReportKnownAborts() {
-  std::fprintf(stderr, "known libddsc aborts (inputs): %ld\n", sleigh::fuzz::KnownCycloneAborts());
-}
-
 const CdrType& TypeOf(int topic) {
   static std::unique_ptr<CdrType> types[sleigh::fuzz::kTopicCount];
-  static const bool reported = std::atexit(ReportKnownAborts) == 0;
-  (void)reported;
   if (!types[topic])
     types[topic] = std::make_unique<CdrType>(sleigh::fuzz::kWireTopics[topic].desc);
   return *types[topic];

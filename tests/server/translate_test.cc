@@ -51,7 +51,7 @@ TEST(Translate, DuplicateNamesSayWhichList) {
 // fleet handlers (nothing a valid request becomes is a notice). A torque request is held
 // (source kRequest); a sample of sleigh/torque is streamed and carries the state it answers.
 TEST(Translate, EveryRequestBecomesACommandOfItsKind) {
-  for (int op = 0; op < static_cast<int>(protocol::kOpCount); ++op) {
+  for (int op = 1; op < static_cast<int>(protocol::kOpCount); ++op) {
     sleigh_Request r{};
     r.body._d = static_cast<decltype(r.body._d)>(op);
     const Envelope e = FromWire(r);
@@ -61,6 +61,16 @@ TEST(Translate, EveryRequestBecomesACommandOfItsKind) {
     EXPECT_EQ(std::holds_alternative<FleetCommand>(e.command), !control) << op;
     ASSERT_TRUE(e.origin) << op;
     EXPECT_EQ(static_cast<int>(e.origin->op), op);
+  }
+  // A request that ends before its body (a zeroed one reads as such): BAD_REQUEST, op none.
+  {
+    const Envelope none = FromWire(sleigh_Request{});
+    ASSERT_NE(InvalidOf(none), nullptr);
+    EXPECT_EQ(InvalidOf(none)->code, protocol::ErrorCode::kBadRequest);
+    EXPECT_NE(InvalidOf(none)->message.find("no body"), std::string::npos)
+        << InvalidOf(none)->message;
+    ASSERT_TRUE(none.origin);
+    EXPECT_EQ(none.origin->op, protocol::Op::kNone);
   }
   sleigh_Request r{};
   r.body._d = sleigh_OP_TORQUE;

@@ -132,7 +132,8 @@ TEST(Translate, EveryRequestKindRoundTrips) {
       protocol::RegisterControllerRequest{"a"},
       protocol::UnregisterControllerRequest{"b"},
   };
-  ASSERT_EQ(requests.size(), static_cast<size_t>(protocol::kOpCount));
+  ASSERT_EQ(requests.size() + 1, static_cast<size_t>(protocol::kOpCount));  // + kNone
+  EXPECT_EQ(protocol::OpOf(requests.front()), protocol::Op::kSpawn);
   for (const auto& request : requests) {
     RequestBuffer buffer;
     ToWire(request, &buffer);
@@ -168,6 +169,24 @@ TEST(Translate, EveryRequestKindRoundTrips) {
                    [&](const protocol::UnregisterControllerRequest& r) { EXPECT_EQ(r.id, "b"); },
                },
                back);
+  }
+}
+
+// Op none (what a sample without its body decodes to) and path kind none are refused, naming why.
+TEST(Translate, NoBodyAndNoPathShapeAreInvalidArguments) {
+  try {
+    FromWire(sleigh_RequestBody{});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no body"), std::string::npos) << e.what();
+  }
+  sleigh_GoalSpec goal{};
+  goal._d = sleigh_GOAL_PATH;  // its shape left zero: PATH_NONE
+  try {
+    FromWire(goal);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("goal.path: no shape"), std::string::npos) << e.what();
   }
 }
 

@@ -261,7 +261,7 @@ TEST(SecurityConfig, NamesEveryFileAndRefusesAMissingOne) {
 // operator and the admin role (security/README.md).
 TEST(RequestTopic, FleetAndWorldControlGoOnTheAdminTopic) {
   using protocol::Op;
-  for (int i = 0; i < protocol::kOpCount; ++i) {
+  for (int i = 1; i < protocol::kOpCount; ++i) {
     const auto op = static_cast<Op>(i);
     const bool admin = op == Op::kSpawn || op == Op::kKill || op == Op::kPause ||
                        op == Op::kResume || op == Op::kStep || op == Op::kSetRate;

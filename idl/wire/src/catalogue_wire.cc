@@ -73,6 +73,7 @@ void ToWire(const protocol::InstanceInfo& in, WireBuffer<protocol::InstanceInfo>
   i.spawned_at = in.spawned_at;
   ToWire(in.goal, &out->goal);  // the server validated it: within the IDL's bounds
   i.goal = out->goal.spec;      // its waypoint sequence points into out->goal.points
+  i.spawned_utc = in.spawned_utc;
 }
 
 protocol::InstanceInfo FromWire(const sleigh_InstanceInfo& i) {
@@ -97,6 +98,7 @@ protocol::InstanceInfo FromWire(const sleigh_InstanceInfo& i) {
   } catch (const std::invalid_argument&) {
     out.goal = control::NoGoal{};
   }
+  out.spawned_utc = i.spawned_utc;
   return out;
 }
 

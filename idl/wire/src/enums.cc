@@ -72,6 +72,7 @@ static_assert(Same(TimeMode::kLockstep, sleigh_TIME_LOCKSTEP));
 static_assert(Same(TimeMode::kSynchronous, sleigh_TIME_SYNCHRONOUS));
 static_assert(kTimeModeCount == sleigh_TIME_SYNCHRONOUS + 1);
 
+static_assert(Same(Op::kNone, sleigh_OP_NONE));
 static_assert(Same(Op::kSpawn, sleigh_OP_SPAWN));
 static_assert(Same(Op::kKill, sleigh_OP_KILL));
 static_assert(Same(Op::kReset, sleigh_OP_RESET));

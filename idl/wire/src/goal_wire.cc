@@ -121,6 +121,10 @@ control::Goal FromWire(const sleigh_GoalSpec& s) {
           g.path = path;
           break;
         }
+        case sleigh_PATH_NONE:
+          throw std::invalid_argument(
+              "goal.path: no shape (path kind none): the sample ends "
+              "before it, as a client built from an older IDL sends it");
         default:
           throw std::invalid_argument("goal.path: unknown path kind " + std::to_string(w.shape._d));
       }

@@ -36,7 +36,7 @@ SpawnSpec FromWire(const sleigh_SpawnArgs& a) {
 void ToWire(const Request& in, RequestBuffer* out) {
   sleigh_RequestBody& b = out->body;
   b = sleigh_RequestBody{};
-  b._d = static_cast<sleigh_Op>(in.index());
+  b._d = static_cast<sleigh_Op>(OpOf(in));
   std::visit(
       Overloaded{
           [&](const SpawnRequest& r) {
@@ -93,6 +93,10 @@ void ToWire(const Request& in, RequestBuffer* out) {
 
 Request FromWire(const sleigh_RequestBody& b) {
   switch (b._d) {
+    case sleigh_OP_NONE:
+      throw std::invalid_argument(
+          "request: no body (op none): the sample ends before it, as a client built from an older "
+          "IDL sends it; update the client");
     case sleigh_OP_SPAWN:
       return SpawnRequest{FromWire(b._u.spawn)};
     case sleigh_OP_KILL:

@@ -25,6 +25,7 @@ Topic RequestTopic(protocol::Op op) {
     case protocol::Op::kStep:
     case protocol::Op::kSetRate:
       return Topic::kAdmin;
+    case protocol::Op::kNone:  // refused on either (no body)
     case protocol::Op::kReset:
     case protocol::Op::kSetParams:
     case protocol::Op::kList:

@@ -137,9 +137,11 @@ inline const char* ToString(TimeMode mode) {
   return i >= 0 && i < kTimeModeCount ? kNames[i] : "keep";
 }
 
-// The request kinds, in the order of protocol::Request (requests.h) and of the IDL's Op.
+// The request kinds, in the order of the IDL's Op; kNone (a request without a body, refused)
+// aside, in the order of protocol::Request (requests.h).
 enum class Op : int {
-  kSpawn = 0,
+  kNone = 0,
+  kSpawn,
   kKill,
   kReset,
   kSetParams,
@@ -155,7 +157,8 @@ enum class Op : int {
 };
 inline constexpr int kOpCount = static_cast<int>(Op::kUnregisterController) + 1;
 inline const char* ToString(Op op) {
-  static const char* const names[] = {"spawn",
+  static const char* const names[] = {"none",
+                                      "spawn",
                                       "kill",
                                       "reset",
                                       "set_params",

@@ -73,20 +73,23 @@ struct UnregisterControllerRequest {
   std::string id;
 };
 
-// Alternative i is the request of Op i.
+// Alternative i is the request of Op i + 1 (Op::kNone, a request without a body, has none).
 using Request =
     std::variant<SpawnRequest, KillRequest, ResetRequest, SetParamsRequest, PauseRequest,
                  ResumeRequest, StepRequest, SetRateRequest, ListRequest, TorqueRequest,
                  GoalRequest, RegisterControllerRequest, UnregisterControllerRequest>;
-static_assert(std::variant_size_v<Request> == kOpCount, "one request type per Op");
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<size_t>(Op::kSetGoal), Request>,
-                             GoalRequest>);
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<size_t>(Op::kList), Request>,
-                             ListRequest>);
-static_assert(std::is_same_v<
-              std::variant_alternative_t<static_cast<size_t>(Op::kUnregisterController), Request>,
-              UnregisterControllerRequest>);
-inline Op OpOf(const Request& request) { return static_cast<Op>(request.index()); }
+inline constexpr size_t AlternativeOf(Op op) { return static_cast<size_t>(op) - 1; }
+static_assert(std::variant_size_v<Request> + 1 == kOpCount, "one request type per Op but kNone");
+static_assert(
+    std::is_same_v<std::variant_alternative_t<AlternativeOf(Op::kSpawn), Request>, SpawnRequest>);
+static_assert(
+    std::is_same_v<std::variant_alternative_t<AlternativeOf(Op::kSetGoal), Request>, GoalRequest>);
+static_assert(
+    std::is_same_v<std::variant_alternative_t<AlternativeOf(Op::kList), Request>, ListRequest>);
+static_assert(
+    std::is_same_v<std::variant_alternative_t<AlternativeOf(Op::kUnregisterController), Request>,
+                   UnregisterControllerRequest>);
+inline Op OpOf(const Request& request) { return static_cast<Op>(request.index() + 1); }
 
 // A sample of sleigh/torque: a streamed low-level command (its writer's liveliness is a
 // fail-safe: the server zeroes the torque when it lapses).

@@ -70,6 +70,7 @@ struct InstanceInfo {
   double command_timeout = 0.0;  // [s], 0 = off
   double spawned_at = 0.0;       // [s] simulated
   control::Goal goal;            // the server-side goal (NoGoal: none); a viewer draws its path
+  double spawned_utc = 0.0;      // [s] wall, UTC seconds since 1970: a spawn race keeps the older
 
   // x, y, theta, the shape names, the velocity names: the order of State::x, and the names
   // of `sleigh-analyze models`.
@@ -96,6 +97,7 @@ struct InstanceInfo {
     f("command_timeout", s.command_timeout);
     f("spawned_at", s.spawned_at);
     f("goal", s.goal);
+    f("spawned_utc", s.spawned_utc);
   }
 };
 
