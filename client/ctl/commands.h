@@ -17,10 +17,14 @@ namespace sleigh::ctl {
 // start DDS); `interrupted` is set by SIGINT/SIGTERM.
 struct Context {
   client::ClientOptions options;
+  std::string request_key;  // --key: the idempotency key of the command's request
   std::unique_ptr<client::Client> client;
   const std::atomic<bool>* interrupted = nullptr;
   client::Client& Client() {
-    if (!client) client = std::make_unique<client::Client>(options);
+    if (!client) {
+      client = std::make_unique<client::Client>(options);
+      if (!request_key.empty()) client->SetRequestKey(request_key);
+    }
     return *client;
   }
 };

@@ -15,7 +15,11 @@
 namespace {
 
 const char* kUsage =
-    R"(usage: sleighctl [--domain N] [--server NAME] [--timeout S] [--security DIR] COMMAND [args]
+    R"(usage: sleighctl [--domain N] [--server NAME] [--timeout S] [--security DIR] [--key KEY]
+                 COMMAND [args]
+
+--key KEY (1..63 characters) makes the command's request idempotent: run again with the same
+key after a TIMEOUT (exit 22), it gets the first run's answer and nothing is done twice.
 
 --security DIR joins with DDS Security, as the identity in DIR (security/sleigh-security.sh);
 what the commands may do is then its role's (observer, operator, admin).
@@ -93,6 +97,10 @@ int main(int argc, char** argv) {
         context.options.domain = static_cast<int>(d);
       } else if (command == "--server") {
         context.options.server = args.Value(command);
+      } else if (command == "--key") {
+        context.request_key = args.Value(command);
+        if (context.request_key.empty() || context.request_key.size() > 63)
+          throw cli::UsageError("--key must be 1 to 63 characters");
       } else if (command == "--security") {
         context.options.security_dir = args.Value(command);
       } else if (command == "--timeout") {

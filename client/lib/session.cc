@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "sleigh/wire/loan.h"
@@ -128,7 +129,9 @@ protocol::Reply Session::Call(const protocol::Request& request, const std::strin
   }
   std::lock_guard<std::mutex> lock(call_mu_);
   if (connected_.count({topic, target}) == 0) Connect(topic, target, deadline);
-  const uint64_t s = Send(writer, body.body, target);
+  std::string key;
+  if (protocol::OpOf(request) != protocol::Op::kList) key = std::exchange(next_key_, {});
+  const uint64_t s = Send(writer, body.body, target, key);
   {
     std::lock_guard<std::mutex> last(last_mu_);
     last_server_ = target;
@@ -147,12 +150,13 @@ std::string Session::LastServer() const {
 }
 
 uint64_t Session::Send(dds_entity_t writer, const sleigh_RequestBody& body,
-                       const std::string& target) {
+                       const std::string& target, const std::string& key) {
   sleigh_Request r{};
   std::copy(guid_.begin(), guid_.end(), std::begin(r.client));
   r.seq = ++seq_;
   wire::CopyBounded(r.server, target);  // the other servers ignore it
   r.body = body;
+  wire::CopyBounded(r.key, key);  // checked by Client::SetRequestKey
   const dds_return_t rc = dds_write(writer, &r);
   if (rc != DDS_RETCODE_OK)
     throw RequestError(ErrorCode::kInternal, "request write failed: " + wire::DdsError(rc));

@@ -69,6 +69,11 @@ class Session {
                        SteadyClock::time_point deadline);
   // False for an identity DDS Security does not let send requests (the observer role).
   bool CanRequest() const { return request_writer_ != 0; }
+  // The next Call other than a list carries this idempotency key (Client::SetRequestKey).
+  void SetNextKey(std::string key) {
+    std::lock_guard<std::mutex> lock(call_mu_);
+    next_key_ = std::move(key);
+  }
   // The server the latest Call went to; empty before the first.
   std::string LastServer() const;
 
@@ -101,7 +106,8 @@ class Session {
   dds_entity_t WriterFor(wire::Topic topic) const {
     return topic == wire::Topic::kAdmin ? admin_writer_ : request_writer_;
   }
-  uint64_t Send(dds_entity_t writer, const sleigh_RequestBody& body, const std::string& target);
+  uint64_t Send(dds_entity_t writer, const sleigh_RequestBody& body, const std::string& target,
+                const std::string& key = "");
   std::optional<protocol::Reply> Await(uint64_t want, const std::string& target,
                                        SteadyClock::time_point deadline);
   void Connect(wire::Topic topic, const std::string& target, SteadyClock::time_point deadline);
@@ -120,6 +126,7 @@ class Session {
   std::array<uint8_t, 16> guid_{};  // of the request writer: how the servers address our replies
   std::mutex call_mu_;              // one request at a time: seq_, connected_
   uint64_t seq_ = 0;
+  std::string next_key_;  // (call_mu_) for the next request other than a list
   std::set<std::pair<wire::Topic, std::string>>
       connected_;               // (topic, server) that answered our handshake
   mutable std::mutex last_mu_;  // not call_mu_: a request may hold that for seconds

@@ -32,6 +32,10 @@ ServerLoop::ServerLoop(const ServerConfig& config, Transport& transport)
         Post({PlanDone{std::make_shared<PlanOutcome>(std::move(outcome))}, std::nullopt});
       }) {
   world_.SetPlanner(&planner_);
+  // The one place the core's wall clock meets UTC: catalogue entries carry their spawn time.
+  world_.SetUtcAtZero(
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() -
+      Now());
   // Lockstep modes from the config (realtime keeps config.as_fast_as_possible as constructed).
   if (config.time_mode == TimeMode::kLockstep || config.time_mode == TimeMode::kSynchronous)
     scheduler_.SetMode(config.time_mode, 0.0);
@@ -166,6 +170,8 @@ void ServerLoop::Run() {
 }
 
 void ServerLoop::Dispatch(const Envelope& envelope, double now) {
+  if (envelope.origin && !envelope.origin->key.empty() && !world_.AdmitKeyed(*envelope.origin, now))
+    return;
   // clang-format off
   const protocol::Overloaded dispatch{
       [&](const FleetCommand& c) { world_.Handle(c, envelope.origin, now); },

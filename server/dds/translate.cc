@@ -50,6 +50,7 @@ RequestOrigin OriginOf(const sleigh_Request& request) {
   std::copy(std::begin(request.client), std::end(request.client), origin.client.begin());
   origin.seq = request.seq;
   origin.op = static_cast<Op>(request.body._d);
+  origin.key = request.key;
   return origin;
 }
 

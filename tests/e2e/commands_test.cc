@@ -156,5 +156,23 @@ TEST(Commands, WatchDropsAKilledInstance) {
   EXPECT_EQ(all.back(), (std::vector<std::string>{"a", "c"}));
 }
 
+// Issue 11, defect 8: a spawn retried under its key (a client that timed out) is spawned once
+// and the retry prints the same id; without the key the same spawn is a DUPLICATE_ID.
+TEST(Commands, AKeyedRequestRunTwiceIsExecutedOnce) {
+  Sleighd server(kConfig);
+  const RunResult first = Ctl({"--key", "spawn-k1", "spawn", "viscous", "--id", "k1"});
+  ASSERT_EQ(first.status, 0) << first.err;
+  EXPECT_EQ(first.out, "k1\n");
+  const RunResult again = Ctl({"--key", "spawn-k1", "spawn", "viscous", "--id", "k1"});
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(again.out, "k1\n");
+  const RunResult unkeyed = Ctl({"spawn", "viscous", "--id", "k1"});
+  EXPECT_NE(unkeyed.status, 0);
+  EXPECT_NE(unkeyed.err.find("DUPLICATE_ID"), std::string::npos) << unkeyed.err;
+  const RunResult list = Ctl({"list", "--format", "jsonl"});
+  ASSERT_EQ(list.status, 0) << list.err;
+  EXPECT_EQ(Lines(list.out).size(), 4u) << list.out;  // a, b, c and one k1
+}
+
 }  // namespace
 }  // namespace sleigh::testing

@@ -151,6 +151,14 @@ class Client {
   Client& operator=(const Client&) = delete;
 
   // Requests. Each throws RequestError.
+  //
+  // Idempotency: the next request other than List (one only) carries `key` (1..63 characters,
+  // chosen by the caller, e.g. a UUID; throws RequestError(kInvalidParameter) otherwise). A
+  // server that already answered that key answers the same again without executing anything, and
+  // one still executing it answers both when done: after a TIMEOUT, the same call under the same
+  // key is safe (a spawn is not made twice, a step not stepped twice). A key names one request: a
+  // different op under it is BAD_REQUEST. Servers remember the last 4096 keys, not across restarts.
+  void SetRequestKey(const std::string& key);
   std::string Spawn(const SpawnOptions& options);  // the new instance's id
   void Kill(const std::string& id);
   void Reset(const std::string& id, const models::ParamMap& init = {});

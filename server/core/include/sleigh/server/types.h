@@ -63,6 +63,7 @@ struct RequestOrigin {
   std::array<uint8_t, 16> client{};
   uint64_t seq = 0;
   Op op = Op::kList;
+  std::string key;  // Request.key: idempotency key, empty for none (request_keys.h)
 };
 
 // One instance's state after a tick; pointers valid only during PublishState.
