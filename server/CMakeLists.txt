@@ -15,6 +15,7 @@ add_library(sleigh_server_core STATIC
   core/world.cc
   core/world_checkpoint.cc
   core/world_plans.cc
+  core/request_keys.cc
   core/instance_record.cc
   core/barrier.cc
   core/foreign_ids.cc
@@ -28,7 +29,8 @@ target_link_libraries(sleigh_server_core PUBLIC sleigh::models sleigh::protocol 
                       PRIVATE sleigh::warnings)
 
 # The DDS adapter: requests and commands into the core, the Transport on DDS, the input thread.
-add_library(sleigh_server_dds STATIC dds/translate.cc dds/dds_transport.cc dds/dds_inputs.cc dds/torque_writers.cc)
+add_library(sleigh_server_dds STATIC dds/translate.cc dds/dds_transport.cc dds/dds_inputs.cc dds/torque_writers.cc
+                                     dds/name_check.cc)
 target_include_directories(sleigh_server_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds/include)
 target_link_libraries(sleigh_server_dds PUBLIC sleigh::server_core sleigh::wire
                       PRIVATE spdlog::spdlog sleigh::warnings)

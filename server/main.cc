@@ -29,6 +29,10 @@
 
 namespace {
 
+// [s] how long a starting server listens for a live server of its name: every live server
+// writes its ServerInfo once a second.
+constexpr double kNameCheckWindow = 1.5;
+
 const char* kUsage = R"(usage: sleighd [options]
 
 Hosts a fleet of sleigh simulations stepping in real time and serves it over DDS
@@ -265,7 +269,17 @@ int Serve(int argc, char** argv) {
   try {
     wire::Participant participant(config.domain, config.dds_config, config.security_dir);
     spdlog::info("DDS domain {} ({})", config.domain, participant.config());
+    // Names are unique on a domain: a live server of this name refuses this one before it
+    // publishes anything (name_check.h); a later collision is an error event.
+    if (server::dds::LiveServerNamed(participant.handle(), config.name, kNameCheckWindow)) {
+      std::fprintf(stderr,
+                   "sleighd: error: name: a server named '%s' is already running on DDS domain %d; "
+                   "pick another --name\n",
+                   config.name.c_str(), config.domain);
+      return 2;
+    }
     server::dds::DdsTransport transport(participant.handle());
+    transport.WatchName(participant.handle(), config.name);
     server::ServerLoop loop(config, transport);
     try {
       if (restored) {

@@ -318,6 +318,7 @@ protocol::InstanceInfo Instance::Snapshot() const {
   s.command_timeout = command_timeout_;
   s.spawned_at = spawned_at_;
   s.goal = goal_;
+  s.spawned_utc = spawned_utc_;
   return s;
 }
 

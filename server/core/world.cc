@@ -149,6 +149,36 @@ void World::Reply(const RequestOrigin& origin, protocol::Reply reply) {
   reply.tick = tick_;
   reply.sim_time = sim_time_;
   transport_.Reply(origin, reply);
+  if (!origin.key.empty())
+    for (const RequestOrigin& retry : keys_.Answered(origin, reply)) transport_.Reply(retry, reply);
+}
+
+bool World::AdmitKeyed(const RequestOrigin& origin, double wall_now) {
+  const RequestKeys::Seen seen = keys_.Admit(origin);
+  switch (seen.verdict) {
+    case RequestKeys::Verdict::kNew:
+      return true;
+    case RequestKeys::Verdict::kAnswered:
+      transport_.Reply(origin, *seen.answer);  // as first sent: its tick and time say when
+      return false;
+    case RequestKeys::Verdict::kInFlight:
+      return false;
+    case RequestKeys::Verdict::kMismatch:
+      Reject(origin, "",
+             {ErrorCode::kBadRequest, "key: '" + origin.key + "' names a " +
+                                          protocol::ToString(seen.first_op) +
+                                          " request; a key names one request"},
+             wall_now);
+      return false;
+    case RequestKeys::Verdict::kCapacity:
+      Reject(origin, "",
+             {ErrorCode::kCapacity, "key: '" + origin.key +
+                                        "': too many requests of this key at "
+                                        "once, or too many keys in flight; try again"},
+             wall_now);
+      return false;
+  }
+  return false;
 }
 
 void World::Reject(const Origin& origin, const std::string& id, const Result& result,
@@ -224,6 +254,7 @@ World::Answer World::Spawn(const InstanceSpec& spec, const Origin& origin, doubl
 protocol::Reply World::Added(std::unique_ptr<Instance> instance, const models::ParamMap& asked,
                              double wall_now) {
   Instance& added = fleet_.Add(std::move(instance));
+  if (utc_at_zero_ > 0.0) added.SetSpawnedUtc(utc_at_zero_ + wall_now);
   Publish(added);
   Emit(Severity::kInfo, EventKind::kSpawned, ErrorCode::kOk, added.id(),
        added.Snapshot().model + " (" + Describe(asked) + "), mode " +

@@ -81,8 +81,12 @@ void World::Foreign(const CatalogueEntry& entry, double wall_now) {
   if (!foreign_.Learn(entry)) return;
   Instance* mine = fleet_.Find(entry.id);
   if (mine == nullptr) return;
-  // A race: both servers spawned the id before either saw the other's entry.
-  switch (SettleRace(config_.name, entry.server)) {
+  // A race: both servers spawned the id before either saw the other's entry, or this one was
+  // not seen for a while (stalled past its lease) and the other spawned the id meanwhile.
+  const double mine_utc = mine->spawned_utc(), theirs_utc = entry.spawned_utc;
+  const bool true_race =
+      !(mine_utc > 0.0 && theirs_utc > 0.0) || std::abs(mine_utc - theirs_utc) <= kRaceWindow;
+  switch (SettleRace(config_.name, mine_utc, entry.server, theirs_utc)) {
     case RaceVerdict::kKeep:
       Publish(*mine);  // restate it so the catalogue's newest entry is ours
       return;
@@ -92,8 +96,12 @@ void World::Foreign(const CatalogueEntry& entry, double wall_now) {
       fleet_.Remove(entry.id);
       transport_.WithdrawInstance(entry.id);
       Emit(Severity::kWarning, EventKind::kKilled, ErrorCode::kDuplicateId, entry.id,
-           "also spawned on server '" + entry.server +
-               "' at the same moment; the server whose name sorts first keeps it",
+           true_race ? "also spawned on server '" + entry.server +
+                           "' at the same moment; the server whose name sorts first keeps it"
+                     : "server '" + entry.server + "' has held it since " +
+                           models::FormatValue(mine_utc - theirs_utc) +
+                           " s before this copy was spawned (while that server could not be seen); "
+                           "the older keeps it",
            wall_now);
       return;
   }

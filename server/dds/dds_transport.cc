@@ -239,15 +239,23 @@ void DdsTransport::PublishEvent(const protocol::Event& event) {
   Check(dds_write(events_, &e.sample), "event");
   const std::string who = event.id.empty() ? "" : "[" + event.id + "] ";
   const char* kind = protocol::ToString(event.kind);
+  // A flood of one kind of event about one instance is logged a few lines a second (the event
+  // topic carries every one).
+  const LogLimiter::Verdict verdict =
+      log_limiter_.Admit(std::string(kind) + "/" + event.id, event.wall_time);
+  if (!verdict.log) return;
+  const std::string more = verdict.suppressed == 0 ? ""
+                                                   : " (" + std::to_string(verdict.suppressed) +
+                                                         " similar lines suppressed)";
   switch (event.severity) {
     case Severity::kInfo:
-      spdlog::info("{}{}: {}", who, kind, event.text);
+      spdlog::info("{}{}: {}{}", who, kind, event.text, more);
       break;
     case Severity::kWarning:
-      spdlog::warn("{}{}: {}", who, kind, event.text);
+      spdlog::warn("{}{}: {}{}", who, kind, event.text, more);
       break;
     case Severity::kError:
-      spdlog::error("{}{}: {}", who, kind, event.text);
+      spdlog::error("{}{}: {}{}", who, kind, event.text, more);
       break;
   }
 }
@@ -259,8 +267,29 @@ void DdsTransport::Write(const T& record) {
   Check(dds_write(records_[static_cast<int>(wire::TopicOf<T>::kTopic)], &b.sample), T::kTopic);
 }
 
+void DdsTransport::WatchName(dds_entity_t participant, const std::string& name) {
+  dds_instance_handle_t own = 0;
+  Check(dds_get_instance_handle(records_[static_cast<int>(wire::Topic::kServers)], &own),
+        "server info writer");
+  name_watch_ = std::make_unique<NameWatch>(participant, name, own);
+}
+
 void DdsTransport::Publish(const protocol::Record& record) {
   Drain();
+  if (const auto* info = std::get_if<protocol::ServerInfo>(&record);
+      info != nullptr && name_watch_ != nullptr) {
+    if (const int others = name_watch_->Poll(); others > 0) {
+      protocol::Event e;
+      e.server = info->name;
+      e.severity = Severity::kError;
+      e.kind = EventKind::kWorldChanged;
+      e.code = ErrorCode::kDuplicateId;
+      e.text = "another server named '" + info->name +
+               "' is on this domain: requests to that name run on both and their spawns collide; "
+               "stop one";
+      PublishEvent(e);
+    }
+  }
   std::visit([this](const auto& r) { Write(r); }, record);
 }
 

@@ -256,3 +256,27 @@ TEST_F(MultiServer, AKilledServerLeavesWithinTheLeaseTheOthersKeepSteppingAResta
 
 }  // namespace
 }  // namespace sleigh::testing
+
+namespace sleigh::testing {
+namespace {
+
+// Issue 11, defect 4: two `sleighd --name twin` on one domain both ran; every command ran twice
+// and every spawn timed out. The second refuses to start: exit 2, one line naming the name.
+TEST(ServerNames, ASecondServerOfOneNameRefusesToStart) {
+  const auto first = std::make_unique<Sleighd>(R"({"name": "twin", "rate_hz": 100, "fleet": []})");
+  TempFile config(R"({"name": "twin", "fleet": []})");
+  const RunResult second = testing::Run(
+      {Bin("sleighd"), "--config", config.path(), "--domain", std::to_string(TestDomain())},
+      std::chrono::seconds(20));
+  EXPECT_EQ(second.status, 2) << second.err;
+  EXPECT_NE(second.err.find("sleighd: error: name: a server named 'twin' is already running"),
+            std::string::npos)
+      << second.err;
+  EXPECT_TRUE(first->process().running());
+  // The first serves on, alone.
+  const RunResult list = Ctl({"--server", "twin", "list"});
+  EXPECT_EQ(list.status, 0) << list.err;
+}
+
+}  // namespace
+}  // namespace sleigh::testing

@@ -8,6 +8,14 @@
 namespace sleigh::server {
 namespace {
 
+// Issue 11, defect 4: beyond the race window the older instance keeps the id; both sides agree.
+TEST(SettleRace, TheOlderInstanceKeepsTheIdBeyondTheWindow) {
+  EXPECT_EQ(SettleRace("b", 1000.0, "a", 1060.0), RaceVerdict::kKeep);
+  EXPECT_EQ(SettleRace("a", 1060.0, "b", 1000.0), RaceVerdict::kWithdraw);
+  EXPECT_EQ(SettleRace("b", 1000.0, "a", 1000.5), RaceVerdict::kWithdraw);  // within 1 s: the names
+  EXPECT_EQ(SettleRace("b", 0.0, "a", 1060.0), RaceVerdict::kWithdraw);  // unknown time: the names
+}
+
 TEST(SettleRace, TheNameThatSortsFirstKeepsTheId) {
   EXPECT_EQ(SettleRace("a", "b"), RaceVerdict::kKeep);
   EXPECT_EQ(SettleRace("b", "a"), RaceVerdict::kWithdraw);

@@ -87,6 +87,30 @@ TEST_F(WorldServersTest, ARaceIsLostByTheNameThatSortsLater) {
   EXPECT_NE(world_.fleet().Find("x"), nullptr);
 }
 
+// Issue 11, defect 4: after `kill -STOP` of one server for 2.5 s (past its catalogue lease)
+// another server spawned the same id, and the stalled server, name sorting later, killed its own
+// long-running instance ("also spawned at the same moment"). The instance that existed before
+// the other spawn keeps the id, whatever the names; within a second the names decide as before.
+TEST_F(WorldServersTest, AnInstanceThatExistedBeforeTheOtherSpawnIsNeverRemoved) {
+  world_.SetUtcAtZero(1000.0);
+  ASSERT_TRUE(Request(SpawnCommand{Spec("old")}).ok());  // at UTC 1000
+  EXPECT_EQ(transport_.catalogue["old"].spawned_utc, 1000.0);
+  ASSERT_TRUE(Request(SpawnCommand{Spec("racy")}).ok());
+  ASSERT_TRUE(Request(SpawnCommand{Spec("young")}).ok());
+  world_.Handle(CatalogueEntry{"old", "a", 1060.0}, std::nullopt,
+                60.0);  // "a" < "b", spawned 60 s later
+  EXPECT_NE(world_.fleet().Find("old"), nullptr);
+  EXPECT_TRUE(transport_.withdrawn.empty());
+  world_.Handle(CatalogueEntry{"racy", "a", 1000.5}, std::nullopt, 60.0);  // a true race: the names
+  EXPECT_EQ(world_.fleet().Find("racy"), nullptr);
+  world_.Handle(CatalogueEntry{"young", "c", 900.0}, std::nullopt, 60.0);  // "c" > "b", but older
+  EXPECT_EQ(world_.fleet().Find("young"), nullptr);
+  EXPECT_EQ(transport_.withdrawn, (std::vector<std::string>{"racy", "young"}));
+  const auto killed = transport_.EventsOf(EventKind::kKilled);
+  ASSERT_EQ(killed.size(), 2u);
+  EXPECT_NE(killed[1].text.find("has held it since"), std::string::npos) << killed[1].text;
+}
+
 TEST_F(WorldServersTest, TheOtherServersTorqueAndGoalSamplesAreIgnoredSilently) {
   ASSERT_TRUE(Request(SpawnCommand{Spec("mine")}).ok());
   Entry("theirs", "a");

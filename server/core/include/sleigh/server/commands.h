@@ -77,6 +77,7 @@ using WorldControl = std::variant<PauseCommand, ResumeCommand, StepCommand, SetR
 struct CatalogueEntry {
   std::string id;
   std::string server;
+  double spawned_utc = 0.0;  // [s] UTC when that server spawned it (InstanceInfo.spawned_utc)
 };
 
 // A request (or sample) the transport could not translate: replied to and logged as an event.

@@ -64,6 +64,9 @@ class Instance {
   const double* state() const { return integrator_->state(); }
   double held_torque() const { return held_torque_; }
   double torque_limit() const { return torque_limit_; }  // [N m]
+  // [s] UTC when it joined the fleet (the catalogue's spawned_utc), 0 when unknown.
+  double spawned_utc() const { return spawned_utc_; }
+  void SetSpawnedUtc(double utc) { spawned_utc_ = utc; }
 
   // A spawn whose goal was planned elsewhere starts at t (its initial state, spawned_at = t).
   void StartAt(double t, double wall_now);
@@ -158,6 +161,7 @@ class Instance {
   double spawned_at_ = 0.0;
   double plan_t0_ = 0.0;                // [s] the t0 of the controller's plan
   std::optional<double> restarted_at_;  // [s] the last Reset that restarted the controller
+  double spawned_utc_ = 0.0;            // [s]
   std::vector<double> x0_;              // the initial state of the spawn
   std::vector<double> xdot_;            // scratch for lambda
   // Set inside the right-hand side when the controller's torque was clipped (a flag, no

@@ -41,6 +41,7 @@
 #include "sleigh/server/foreign_ids.h"
 #include "sleigh/server/plan_queue.h"
 #include "sleigh/server/planner.h"
+#include "sleigh/server/request_keys.h"
 #include "sleigh/server/transport.h"
 
 namespace sleigh::server {
@@ -51,6 +52,9 @@ class World {
 
   // Plans go to `planner` from now on (nullptr: planned in place). Not owned.
   void SetPlanner(Planner* planner) { planner_ = planner; }
+  // UTC seconds (since 1970) at wall_now = 0, for the spawn time of catalogue entries
+  // (InstanceInfo.spawned_utc; a spawn race keeps the older instance). 0 (tests): unknown.
+  void SetUtcAtZero(double utc) { utc_at_zero_ = utc; }
 
   // Spawns config.fleet in order, planning in place (before the loop runs). Throws CommandError
   // "fleet[i].<field>: ..." on the first entry that cannot be spawned (nothing of it is left in
@@ -84,8 +88,13 @@ class World {
   // Events and replies stamped with the current tick and times.
   void Emit(Severity severity, EventKind kind, ErrorCode code, const std::string& id,
             const std::string& text, double wall_now);
-  // Stamped with the tick, the simulated time, this server and the request's op.
+  // Stamped with the tick, the simulated time, this server and the request's op. The answer to
+  // a keyed request is remembered and goes to the retries of its key that waited (request_keys.h).
   void Reply(const RequestOrigin& origin, protocol::Reply reply);
+  // A request that carries an idempotency key, before it is dispatched: true to execute it, false
+  // when it was answered here (a retry of an answered key: the first answer; another op under the
+  // key: BAD_REQUEST; too many: CAPACITY) or waits for its key's first request.
+  bool AdmitKeyed(const RequestOrigin& origin, double wall_now);
   // An error for `origin` (if any) and an EV_COMMAND_REJECTED event.
   void Reject(const std::optional<RequestOrigin>& origin, const std::string& id,
               const Result& result, double wall_now);
@@ -160,9 +169,11 @@ class World {
   Barrier barrier_;     // lockstep controllers, by instance
   PlanQueue plans_;     // plans in flight, commands waiting behind them
   ForeignIds foreign_;  // ids the other servers hold
+  RequestKeys keys_;    // idempotency keys and their answers
   uint64_t tick_ = 0;
   double sim_time_ = 0.0;  // [s]
   uint64_t event_seq_ = 0;
+  double utc_at_zero_ = 0.0;  // [s]
 };
 
 }  // namespace sleigh::server

@@ -38,13 +38,16 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <unordered_set>
 #include <vector>
 
+#include "sleigh/server/dds/name_check.h"
 #include "sleigh/server/dds/translate.h"
+#include "sleigh/server/log_limiter.h"
 #include "sleigh/server/transport.h"
 #include "sleigh/wire/topics.h"
 #include "sleigh/wire/translate.h"
@@ -72,6 +75,9 @@ class DdsTransport final : public Transport {
   void Flush() override;
 
   uint64_t write_failures() const { return write_failures_; }
+  // From now on, every ServerInfo this server publishes first looks for another server of
+  // `name` (name_check.h) and reports one with an error event (code DUPLICATE_ID).
+  void WatchName(dds_entity_t participant, const std::string& name);
   // The state writer, for tests that look its instances up.
   dds_entity_t state_writer() const { return state_; }
 
@@ -109,6 +115,8 @@ class DdsTransport final : public Transport {
   wire::ReplyBuffer reply_buffer_;
   dds_entity_t records_[wire::kTopicCount] = {};  // writers of the protocol::Record types, by topic
   std::atomic<uint64_t> write_failures_{0};
+  LogLimiter log_limiter_;
+  std::unique_ptr<NameWatch> name_watch_;  // events are logged through it (the simulation thread's)
 
   std::unordered_set<std::string> registered_;  // ids registered on state_; simulation thread only
   Batch filling_;                               // simulation thread only
