@@ -1,14 +1,32 @@
 // `sleigh-analyze models` and `sleighctl models`: the catalogue as JSON (ids, parameters with
-// defaults and units, states).
+// defaults, units and ranges, states with ranges), and "limits": the range of every goal field,
+// instance limit, tolerance and world rate a server accepts (models/limits.h).
 // "scaled_params" lists a model's alternative (scaled) parameter set, empty for most models;
 // "scaled_note" says how it maps to "params".
 #include <nlohmann/json.hpp>
 
 #include "sleigh/cli/models_command.h"
+#include "sleigh/models/limits.h"
 #include "sleigh/models/model.h"
 
 namespace sleigh::cli {
 namespace {
+
+// Every parameter and state entry: [-1e6, 1e6] in its unit (a model's sign rules inside it).
+nlohmann::json Envelope() {
+  return nlohmann::json::array({-models::kMaxMagnitude, models::kMaxMagnitude});
+}
+
+nlohmann::json LimitsJson() {
+  nlohmann::json out = nlohmann::json::array();
+  for (const models::Limit* l : models::kLimits)
+    out.push_back({{"name", l->name},
+                   {"unit", l->unit},
+                   {"range", {l->min, l->max}},
+                   {"min_exclusive", l->min_exclusive},
+                   {"description", l->description}});
+  return out;
+}
 
 nlohmann::json CoordinatesJson(const std::vector<models::Coordinate>& coords, const char* kind) {
   nlohmann::json out = nlohmann::json::array();
@@ -17,6 +35,7 @@ nlohmann::json CoordinatesJson(const std::vector<models::Coordinate>& coords, co
                    {"unit", c.unit},
                    {"kind", kind},
                    {"periodic", c.periodic},
+                   {"range", Envelope()},
                    {"description", c.description}});
   return out;
 }
@@ -33,6 +52,7 @@ std::string ModelsCommand(ArgScanner& args) {
         out.push_back({{"name", p.name},
                        {"unit", p.unit},
                        {"default", p.default_value},
+                       {"range", Envelope()},
                        {"description", p.description}});
       return out;
     };
@@ -50,7 +70,7 @@ std::string ModelsCommand(ArgScanner& args) {
           info.scaled_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(info.scaled_note)},
          {"state", state}});
   }
-  return nlohmann::json{{"models", models}}.dump(2) + "\n";
+  return nlohmann::json{{"models", models}, {"limits", LimitsJson()}}.dump(2) + "\n";
 }
 
 }  // namespace sleigh::cli

@@ -3,12 +3,14 @@
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
 #include "commands.h"
 #include "sleigh/control/goal_grammar.h"
 #include "sleigh/ctl/output.h"
+#include "sleigh/models/limits.h"
 
 namespace sleigh::ctl {
 namespace {
@@ -29,10 +31,26 @@ double ParseAnyNumber(const std::string& what, const std::string& text) {
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end == text.c_str() || *end != '\0' || errno == ERANGE)
+  if (text.empty() || end == text.c_str() || *end != '\0')
     throw cli::UsageError(what + ": '" + text + "' is not a number");
+  // ERANGE: an overflow (HUGE_VAL) is out of range; an underflow (4.9e-324, a denormal) is a
+  // number.
+  if (errno == ERANGE && std::abs(v) > 1.0)
+    throw cli::UsageError(what + ": '" + text + "' is out of range");
   return v;
 }
+
+namespace {
+
+double ParseInRange(const std::string& what, const std::string& text, const models::Limit& limit) {
+  const double v = ParseAnyNumber(what, text);
+  if (!models::Within(limit, v))
+    throw cli::UsageError(what + ": must be in " + models::RangeText(limit) + ", got " +
+                          models::FormatValue(v));
+  return v;
+}
+
+}  // namespace
 
 void Spawn(Context& c, cli::ArgScanner& args) {
   client::SpawnOptions o;
@@ -169,10 +187,11 @@ void Rate(Context& c, cli::ArgScanner& args) {
   while (!args.done()) {
     const std::string a = args.Next();
     any = true;
+    // On the wire 0 keeps the current value: a 0 here would do nothing, silently.
     if (a == "--hz")
-      r.rate_hz = ParseAnyNumber(a, args.Value(a));
+      r.rate_hz = ParseInRange(a, args.Value(a), models::kRateHz);
     else if (a == "--rtf")
-      r.rtf = ParseAnyNumber(a, args.Value(a));
+      r.rtf = ParseInRange(a, args.Value(a), models::kRtf);
     else if (a == "--realtime")
       r.mode = client::TimeMode::kRealtime;
     else if (a == "--afap")

@@ -1,8 +1,10 @@
 #include "sleigh/ctl/output.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "sleigh/json/fields_json.h"
 #include "sleigh/models/model.h"
@@ -92,20 +94,27 @@ std::string InstanceJson(const client::InstanceInfo& i) {
   return Dump(j);
 }
 
+// The ID and SERVER columns are as wide as their longest entry (ids up to 63 characters, server
+// names up to 31: a default name "sleighd-<host>-<pid>" is often over 16), at least 16.
 std::string InstanceTable(const std::vector<client::InstanceInfo>& fleet) {
-  char line[512];
+  int id_width = 16, server_width = 16;
+  for (const auto& i : fleet) {
+    id_width = std::max(id_width, static_cast<int>(i.id.size()));
+    server_width = std::max(server_width, static_cast<int>(i.server.size()));
+  }
+  char line[1024];
   std::string out;
-  std::snprintf(line, sizeof line, "%-16s %-14s %-16s %-14s %-8s %s\n", "ID", "MODEL", "SERVER",
-                "MODE", "STATUS", "PARAMS");
-  out += line;
+  std::snprintf(line, sizeof line, "%-*s %-14s %-*s %-14s %-8s ", id_width, "ID", "MODEL",
+                server_width, "SERVER", "MODE", "STATUS");
+  out += std::string(line) + "PARAMS\n";
   for (const auto& i : fleet) {
     std::string params;
     for (const auto& [name, value] : i.params)
       params += (params.empty() ? "" : ",") + name + "=" + Num(value);
-    std::snprintf(line, sizeof line, "%-16s %-14s %-16s %-14s %-8s %s\n", i.id.c_str(),
-                  i.model.c_str(), i.server.c_str(), protocol::ToString(i.mode),
-                  protocol::ToString(i.status), params.c_str());
-    out += line;
+    std::snprintf(line, sizeof line, "%-*s %-14s %-*s %-14s %-8s ", id_width, i.id.c_str(),
+                  i.model.c_str(), server_width, i.server.c_str(), protocol::ToString(i.mode),
+                  protocol::ToString(i.status));
+    out += line + params + "\n";  // params unbounded by the buffer (32 entries)
   }
   return out;
 }
@@ -132,13 +141,29 @@ std::string WatchHeader() {
   return line;
 }
 
+namespace {
+
+// `value` in a column of `width` characters: fixed with `decimals` when it fits, else in
+// exponent form (1e300 in %f is 300 digits wide).
+std::string Cell(double value, int width, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%*.*f", width, decimals, value);
+  if (static_cast<int>(std::strlen(buf)) <= width) return buf;
+  std::snprintf(buf, sizeof buf, "%*.*g", width, std::max(1, width - 7), value);
+  return buf;
+}
+
+}  // namespace
+
 // v1: the first reduced velocity (u, the forward speed at the contact point, for every model).
 std::string WatchRow(const client::State& s, const client::InstanceInfo& info) {
   char line[256];
   const double v1 = s.x.size() > s.nq ? s.x[s.nq] : 0.0;
-  std::snprintf(line, sizeof line, "%-12s %-14s %-13s %9.2f %9.3f %9.3f %7.3f %9.4f %8.3f %9.4f\n",
-                s.id.c_str(), info.model.c_str(), protocol::ToString(s.mode), s.t, s.x[0], s.x[1],
-                models::WrapAngle(s.x[2]), v1, s.tau, s.energy);
+  std::snprintf(line, sizeof line, "%-12s %-14s %-13s %s %s %s %s %s %s %s\n", s.id.c_str(),
+                info.model.c_str(), protocol::ToString(s.mode), Cell(s.t, 9, 2).c_str(),
+                Cell(s.x[0], 9, 3).c_str(), Cell(s.x[1], 9, 3).c_str(),
+                Cell(models::WrapAngle(s.x[2]), 7, 3).c_str(), Cell(v1, 9, 4).c_str(),
+                Cell(s.tau, 8, 3).c_str(), Cell(s.energy, 9, 4).c_str());
   return line;
 }
 

@@ -12,6 +12,7 @@
 
 #include "routing.h"
 #include "session.h"
+#include "sleigh/models/limits.h"
 #include "sleigh/wire/translate.h"
 #include "streams.h"
 
@@ -34,8 +35,29 @@ void CheckId(const std::string& id) { Fits("id", id, 63); }
 void CheckValues(const std::string& field, const models::ParamMap& values) {
   if (values.size() > 32)
     throw RequestError(ErrorCode::kInvalidParameter, field + ": at most 32 entries");
-  for (const auto& [name, value] : values) Fits(field + "." + name, name, 31);
+  for (const auto& [name, value] : values) {
+    Fits(field + "." + name, name, 31);
+    // The catalogue's envelope of every parameter and state entry (models/limits.h).
+    try {
+      models::RequireMagnitude(field + "." + name, value);
+    } catch (const models::ParameterError& e) {
+      throw RequestError(field == "init" ? ErrorCode::kInvalidState : ErrorCode::kInvalidParameter,
+                         e.name() + ": " + std::string(e.what()).substr(e.name().size() + 14));
+    }
+  }
 }
+
+namespace {
+
+// An optional spawn option within its range of the catalogue.
+void CheckLimit(const std::optional<double>& value, const models::Limit& limit) {
+  if (value && !models::Within(limit, *value))
+    throw RequestError(ErrorCode::kInvalidParameter, std::string(limit.name) + ": must be in " +
+                                                         models::RangeText(limit) + ", got " +
+                                                         models::FormatValue(*value));
+}
+
+}  // namespace
 
 // The goal on the wire; throws RequestError(kInvalidGoal) for more waypoints than the bound.
 void CheckGoal(const control::Goal& goal) {
@@ -49,6 +71,13 @@ void CheckGoal(const control::Goal& goal) {
 
 void CheckSpawn(const SpawnOptions& o) {
   CheckId(o.id);
+  if (!o.id.empty())
+    if (const std::string error = models::IdError(o.id); !error.empty())
+      throw RequestError(ErrorCode::kInvalidParameter, "id: " + error);
+  CheckLimit(o.torque_limit, models::kTorqueLimit);
+  CheckLimit(o.command_timeout, models::kCommandTimeout);
+  CheckLimit(o.rtol, models::kRtol);
+  CheckLimit(o.atol, models::kAtol);
   Fits("model", o.model, 31);
   Fits("server", o.server, 31);
   CheckValues("params", o.params);
@@ -174,6 +203,12 @@ int Client::domain() const { return impl_->session.options().domain; }
 std::string Client::server() const {
   const auto& only = impl_->session.options().server;
   return only.empty() ? impl_->session.LastServer() : only;
+}
+
+void Client::SetRequestKey(const std::string& key) {
+  if (key.empty() || key.size() > 63)
+    throw RequestError(ErrorCode::kInvalidParameter, "key: must be 1 to 63 characters");
+  impl_->session.SetNextKey(key);
 }
 
 std::string Client::Spawn(const SpawnOptions& o) {

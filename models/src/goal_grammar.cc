@@ -176,8 +176,11 @@ double ParseNumber(const std::string& what, const std::string& text) {
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0' || errno == ERANGE)
+  if (end == text.c_str() || *end != '\0')
     throw UsageError(what + ": '" + text + "' is not a number");
+  // ERANGE: an overflow is out of range; an underflow (4.9e-324, a denormal) is a number.
+  if (errno == ERANGE && std::abs(v) > 1.0)
+    throw UsageError(what + ": '" + text + "' is out of range");
   if (!std::isfinite(v)) throw UsageError(what + ": '" + text + "' is not finite");
   return v;
 }

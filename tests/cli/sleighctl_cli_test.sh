@@ -26,6 +26,18 @@ expect_usage torque-not-number torque v1 strong
 expect_usage step-negative step -3
 expect_usage echo-format echo v1 --format xml
 expect_usage rate-nothing rate
+# Issue 11, defects 1, 3, 7: 0 used to mean "keep" silently; values beyond the catalogue's
+# ranges are refused before anything is sent.
+expect_usage rate-zero-hz rate --hz 0
+expect_usage rate-zero-rtf rate --rtf 0
+expect_usage rate-tiny-hz rate --hz 1e-300
+expect_usage goal-omega-huge goal v1 periodic:A=1,Omega=1e300
+expect_usage torque-limit-huge spawn viscous --torque-limit 1e308
+expect_usage init-huge spawn viscous --init u=1e300
+expect_usage param-huge spawn viscous --param c=1e300
+expect_usage atol-huge spawn viscous --atol 1e300
+expect_usage id-dash spawn viscous --id -x
+expect_usage id-dots spawn viscous --id ..
 expect_usage bad-domain --domain 999 list
 expect_usage kill-extra kill a b
 expect_usage topic-no-name topic
@@ -48,5 +60,7 @@ expect_usage many-waypoints goal v1 "path:waypoints:$points"
 
 "$ctl" --help > /dev/null || { echo "FAIL help"; fail=1; }
 "$ctl" --help | grep -q "16 INVALID_TORQUE" || { echo "FAIL help lists exit codes"; fail=1; }
+env -u CYCLONEDDS_URI "$ctl" models | grep -q '"limits"' || { echo "FAIL models lists no limits"; fail=1; }
+env -u CYCLONEDDS_URI "$ctl" models | grep -q '"range"' || { echo "FAIL models lists no ranges"; fail=1; }
 diff <(env -u CYCLONEDDS_URI "$ctl" models) <("$analyze" models) > /dev/null || { echo "FAIL models differs from sleigh-analyze models"; fail=1; }
 exit $fail

@@ -56,6 +56,28 @@ echo '{"name": "lab-3", "fleet": []}' > "$dir/named.json"
 env -u CYCLONEDDS_URI "$sleighd" --config "$dir/named.json" --print-config 2>/dev/null | grep -q "^name lab-3," ||
   { echo "FAIL config name"; fail=1; }
 expect_error long-name "'name': must be at most 31 characters" --name "$(printf 'x%.0s' $(seq 1 32))"
+# Issue 11, defects 1, 2, 6, 7: ticks too long, overflowing numbers, duplicate keys, a config
+# without end, values beyond the catalogue's ranges: exit 2, one line naming the field. With
+# --print-config and a time limit, so that a config wrongly accepted never starts a server.
+expect_config_error() {  # expect_config_error NAME EXPECTED_SUBSTRING args...
+  local name="$1" want="$2"; shift 2
+  (ulimit -v 4000000; env -u CYCLONEDDS_URI timeout 20 "$sleighd" "$@" --print-config > "$dir/out" 2> "$dir/err"); status=$?
+  [ "$status" -eq 2 ] || { echo "FAIL $name: status $status, want 2 ($(head -c 300 "$dir/err"))"; fail=1; }
+  [ "$(wc -l < "$dir/err")" -eq 1 ] || { echo "FAIL $name: not one line: $(head -c 300 "$dir/err")"; fail=1; }
+  grep -qF -- "$want" "$dir/err" || { echo "FAIL $name: '$want' not in: $(head -c 300 "$dir/err")"; fail=1; }
+}
+echo '{"rate_hz": 0.001}' > "$dir/slow.json"
+expect_config_error rate-too-low "rate_hz: must be in [1, 10000] Hz, got 0.001" --config "$dir/slow.json"
+echo '{"rtf": 1e6}' > "$dir/fast.json"
+expect_config_error rtf-too-high "rtf: 1e+06 at 100 Hz makes a tick of 10000 s" --config "$dir/fast.json"
+echo '{"rate_hz": 1e400}' > "$dir/overflow.json"
+expect_config_error overflow "rate_hz: number out of range" --config "$dir/overflow.json"
+echo '{"rtf": 1, "rtf": 2}' > "$dir/twice.json"
+expect_config_error duplicate-key "rtf: duplicate key" --config "$dir/twice.json"
+expect_config_error endless "larger than 1 MiB" --config /dev/zero
+echo '{"fleet": [{"model": "viscous", "params": {"c": 1e300}}]}' > "$dir/huge.json"
+expect_config_error param-range "fleet[0].params.c: must be in [-1e+06, 1e+06], got 1e+300" --config "$dir/huge.json"
+expect_config_error torque-limit-range "torque_limit" --config <(echo '{"defaults": {"torque_limit": 1e308}}')
 "$sleighd" --help | grep -q "SIGTERM" || { echo "FAIL help"; fail=1; }
 # Crash recovery: a checkpoint that cannot be read whole, or a state directory another process
 # holds, is refused before anything starts (exit 2, one line with the file and the field).

@@ -9,6 +9,19 @@ namespace {
 using control::ParseGoal;
 using UsageError = control::GoalSyntaxError;
 
+// Issue 11, cosmetic: 4.9e-324 (a denormal, strtod's ERANGE underflow) was "not a number"; an
+// overflow is "out of range", and neither is called not a number.
+TEST(GoalGrammar, TinyNumbersAreNumbersAndHugeOnesOutOfRange) {
+  EXPECT_EQ(std::get<control::PeriodicGoal>(ParseGoal("periodic:A=4.9e-324,Omega=1")).torque.A,
+            4.9e-324);
+  try {
+    ParseGoal("periodic:A=1e999,Omega=1");
+    FAIL() << "expected a GoalSyntaxError";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("'1e999' is out of range"), std::string::npos) << e.what();
+  }
+}
+
 TEST(GoalGrammar, ParsesEveryKind) {
   EXPECT_TRUE(std::holds_alternative<control::NoGoal>(ParseGoal("none")));
   const auto periodic =
