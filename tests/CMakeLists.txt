@@ -114,7 +114,7 @@ sleigh_add_test(server_core_test
   SOURCES server/world_test.cc server/world_servers_test.cc server/scheduler_test.cc server/server_loop_test.cc
           server/config_json_test.cc server/barrier_test.cc server/lockstep_test.cc
           server/foreign_ids_test.cc server/plan_queue_test.cc server/checkpoint_test.cc
-          server/log_limiter_test.cc
+          server/log_limiter_test.cc server/request_keys_test.cc
   LIBS sleigh::server_core sleigh_server_json sleigh_server_state
   LABELS server)
 target_include_directories(server_core_test PRIVATE server)
@@ -141,6 +141,15 @@ sleigh_add_test(torque_writers_test
   SOURCES server/torque_writers_test.cc
   LIBS sleigh_server_dds
   LABELS unit)
+
+# Short samples of every topic type through Cyclone's deserializer (the fuzz harness's reader).
+add_library(sleigh_test_cdr STATIC fuzz/cdr_sample.cc)
+target_include_directories(sleigh_test_cdr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+target_link_libraries(sleigh_test_cdr PUBLIC sleigh::idl CycloneDDS::ddsc)
+sleigh_add_test(short_samples_test
+  SOURCES wire/short_samples_test.cc
+  LIBS sleigh_test_cdr
+  LABELS dds)
 
 sleigh_add_test(goal_wire_test
   SOURCES wire/goal_wire_test.cc wire/translate_test.cc
@@ -181,18 +190,25 @@ target_include_directories(client_rules_test PRIVATE ${PROJECT_SOURCE_DIR}/clien
 add_executable(e2e_test
   e2e/process.cc e2e/e2e_support.cc e2e/fleet_test.cc e2e/commands_test.cc e2e/goals_test.cc
   e2e/failsafe_test.cc e2e/harness_test.cc e2e/lockstep_test.cc e2e/multi_server_test.cc e2e/crash_recovery_test.cc
-  support/dds_test_main.cc)
+  e2e/old_idl_test.cc support/dds_test_main.cc)
 target_include_directories(e2e_test PRIVATE support e2e)
 target_link_libraries(e2e_test PRIVATE sleigh::client nlohmann_json::nlohmann_json GTest::gtest sleigh::warnings)
 target_compile_definitions(e2e_test PRIVATE SLEIGH_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 set_target_properties(e2e_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-add_dependencies(e2e_test sleighd sleighctl sleigh-speed-controller)
+add_dependencies(e2e_test sleighd sleighctl sleigh-speed-controller sleigh-test-old-request-writer)
+# A client built from an older IDL (e2e.OldIdl): C, its own generated type of the same name, so
+# a program of its own.
+idlc_generate(TARGET sleigh_old_request_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/e2e/old_idl/old_request.idl)
+add_executable(sleigh-test-old-request-writer e2e/old_idl/old_request_writer.c)
+target_link_libraries(sleigh-test-old-request-writer PRIVATE sleigh_old_request_idl CycloneDDS::ddsc)
+target_include_directories(sleigh-test-old-request-writer PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+set_target_properties(sleigh-test-old-request-writer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # MultiServer (13 s when all goes well): the sum of its own limits, every wait at its worst
 # (3 server starts of 10 s per test, 5 s per client request, 20 s per sleighctl run, the lease
 # and rate windows), is about 400 s.
 # CrashRecovery: two kill -9 cycles of at most 4 s of churn, 10 s of restart and 10 s of recovery each.
 foreach(suite_timeout Fleet:60 Commands:60 Goals:210 FailSafe:60 Harness:30 MultiServer:420 Lockstep:150
-        CrashRecovery:120)
+        CrashRecovery:120 OldIdl:60 ServerNames:60)
   string(REPLACE ":" ";" parts ${suite_timeout})
   list(GET parts 0 suite)
   list(GET parts 1 seconds)
@@ -216,8 +232,13 @@ add_subdirectory(record)
 # DDS Security: a secured sleighd and sleighctl identities of every role, made by the setup tool
 # (security/README.md). Handshakes take a few hundred ms each; about 60 s when all goes well.
 sleigh_take_domain(domain)
+# sleigh-test-forge writes forged catalogue entries as identities that must not be heard.
+add_executable(sleigh-test-forge e2e/forge/forge_main.cc)
+target_link_libraries(sleigh-test-forge PRIVATE sleigh::wire sleigh::warnings)
+set_target_properties(sleigh-test-forge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME e2e.Security COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/security_test.sh $<TARGET_FILE:sleighd>
-         $<TARGET_FILE:sleighctl> ${PROJECT_SOURCE_DIR}/security/sleigh-security.sh)
+         $<TARGET_FILE:sleighctl> ${PROJECT_SOURCE_DIR}/security/sleigh-security.sh
+         $<TARGET_FILE:sleigh-test-forge>)
 set_tests_properties(e2e.Security PROPERTIES LABELS e2e TIMEOUT 300 ENVIRONMENT "SLEIGH_TEST_DOMAIN=${domain}")
 # The payload encrypted: a tcpdump capture on lo with security on holds no state value in clear,
 # with security off (the control case) it does. Needs root (tcpdump).

@@ -6,9 +6,11 @@
 #   - a participant without a certificate, or with one from another CA, discovers nothing;
 #   - an expired certificate, a tampered permissions document: the participant does not start;
 #   - a revoked certificate is refused by a server started with the new CRL.
-# Usage: security_test.sh SLEIGHD SLEIGHCTL SETUP_SCRIPT   (SLEIGH_TEST_DOMAIN: the domain)
+#   - forged catalogue entries (a project admin, a server certificate of another CA, no
+#     security) are never seen by the server: it spawns every forged id afterwards.
+# Usage: security_test.sh SLEIGHD SLEIGHCTL SETUP_SCRIPT FORGE   (SLEIGH_TEST_DOMAIN: the domain)
 set -u
-sleighd="$1"; ctl="$2"; setup="$3"
+sleighd="$1"; ctl="$2"; setup="$3"; forge="$4"
 domain="${SLEIGH_TEST_DOMAIN:?}"
 [ -n "${CYCLONEDDS_URI:-}" ] || { echo "CYCLONEDDS_URI is not set (run through tests/run.sh)"; exit 1; }
 work=$(mktemp -d)
@@ -49,9 +51,10 @@ for who in "srv server" "adm admin" "op operator" "obs observer"; do
 done
 "$setup" add "$work/proj" old admin --start 20200101000000Z --end 20200102000000Z > /dev/null ||
   { echo "FAIL setup add expired"; exit 1; }
-"$setup" init "$work/rogue" > /dev/null && "$setup" add "$work/rogue" mallory admin > /dev/null ||
-  { echo "FAIL setup rogue"; exit 1; }
+"$setup" init "$work/rogue" > /dev/null && "$setup" add "$work/rogue" mallory admin > /dev/null &&
+  "$setup" add "$work/rogue" ghost server > /dev/null || { echo "FAIL setup rogue"; exit 1; }
 cp -r "$work/rogue/identities/mallory" "$ids/mallory"
+cp -r "$work/rogue/identities/ghost" "$ids/ghost"
 cp -r "$ids/op" "$ids/tampered"
 sed -i 's|<topic>sleigh/goal</topic>|<topic>sleigh/admin</topic>|' "$ids/tampered/permissions.p7s"
 cat > "$work/fleet.json" <<'EOF'
@@ -97,6 +100,21 @@ for who in none mallory; do
 done
 as adm --timeout $t list --format jsonl > "$work/adm_list"
 check "nothing spawned by the uncertified" sh -c "! grep -q '\"x-' '$work/adm_list'"
+# --- forged catalogue entries: "forged-N is held by server 'ghost'", from identities that may not
+# write the catalogue. Seen by the server, an entry would make it refuse to spawn that id.
+"$forge" "$domain" "$ids/adm" forged-adm > /dev/null 2> "$work/forge_err"; status=$?
+check "an admin's catalogue writer is refused by its own access control (status $status)" \
+  test "$status" -eq 3
+"$forge" "$domain" "$ids/ghost" forged-ghost > "$work/forge_out" 2>&1; status=$?
+check "a server certificate of another CA forges (status $status: $(cat "$work/forge_out"))" \
+  test "$status" -eq 0
+"$forge" "$domain" none forged-none > /dev/null 2>&1 || { echo "FAIL forge without security"; fail=1; }
+for id in forged-adm forged-ghost forged-none; do
+  check "forged entry never seen: admin spawns $id" \
+    test "$(as adm --timeout $t spawn viscous --id "$id" 2> "$work/err")" = "$id"
+done
+as adm --timeout $t list --format jsonl > "$work/adm_list2" 2> /dev/null
+check "no instance of server 'ghost' listed" sh -c "! grep -q '\"ghost\"' '$work/adm_list2'"
 check "admin kills" as adm --timeout $t kill a1
 # --- expired certificate, tampered permissions: refused at start, with Cyclone's reason
 for case in "old:certificate has expired" "tampered:signature failure"; do
