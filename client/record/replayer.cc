@@ -10,6 +10,7 @@
 #include "sleigh.h"
 #include "sleigh/protocol/version.h"
 #include "sleigh/record/recording.h"
+#include "sleigh/wire/raw_enum.h"
 #include "sleigh/wire/topics.h"
 #include "sleigh/wire/translate.h"
 
@@ -267,10 +268,10 @@ void Replayer::Answer(const void* sample) {
       if (r.server[0] != '\0' && name != r.server) continue;  // addressed to another server
       protocol::Reply reply;
       reply.server = name;
-      reply.op = static_cast<protocol::Op>(r.body._d);
+      reply.op = static_cast<protocol::Op>(wire::RawEnum(r.body._d));
       reply.tick = server.clock.tick;
       reply.sim_time = server.clock.sim_time;
-      if (r.body._d == sleigh_OP_LIST) {
+      if (wire::RawEnum(r.body._d) == sleigh_OP_LIST) {
         reply.ids = server.ids;
       } else {
         reply.code = protocol::ErrorCode::kBadRequest;

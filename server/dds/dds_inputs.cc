@@ -8,6 +8,7 @@
 #include "sleigh/server/dds/translate.h"
 #include "sleigh/wire/loan.h"
 #include "sleigh/wire/participant.h"
+#include "sleigh/wire/raw_enum.h"
 #include "sleigh/wire/topics.h"
 
 namespace sleigh::server::dds {
@@ -176,10 +177,10 @@ void DdsInputs::TakeRequests(dds_entity_t reader, Topic topic) {
   TakeAll<sleigh_Request>(reader, [&](const sleigh_Request& r, const dds_sample_info_t& info) {
     if (!info.valid_data) return;
     if (r.server[0] != '\0' && server_ != r.server) return;  // addressed to another server
-    spdlog::debug("request seq {} op {} on {}", r.seq, static_cast<int>(r.body._d),
-                  wire::TopicName(topic));
-    const auto op = static_cast<protocol::Op>(r.body._d);
-    const bool known = r.body._d >= 0 && r.body._d < static_cast<int>(protocol::kOpCount);
+    const int32_t d = wire::RawEnum(r.body._d);
+    spdlog::debug("request seq {} op {} on {}", r.seq, d, wire::TopicName(topic));
+    const auto op = static_cast<protocol::Op>(d);
+    const bool known = d >= 0 && d < static_cast<int>(protocol::kOpCount);
     // kNone (no body) is refused as such on either topic (translate.cc).
     if (known && op != protocol::Op::kList && op != protocol::Op::kNone &&
         wire::RequestTopic(op) != topic) {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "sleigh/protocol/overloaded.h"
+#include "sleigh/wire/raw_enum.h"
 #include "sleigh/wire/translate.h"
 
 namespace sleigh::server::dds {
@@ -49,7 +50,7 @@ RequestOrigin OriginOf(const sleigh_Request& request) {
   RequestOrigin origin;
   std::copy(std::begin(request.client), std::end(request.client), origin.client.begin());
   origin.seq = request.seq;
-  origin.op = static_cast<Op>(request.body._d);
+  origin.op = static_cast<Op>(wire::RawEnum(request.body._d));
   origin.key = request.key;
   return origin;
 }

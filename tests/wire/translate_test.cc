@@ -190,6 +190,32 @@ TEST(Translate, NoBodyAndNoPathShapeAreInvalidArguments) {
   }
 }
 
+// Fuzz finding 4: libddsc 0.10.2 delivered a PathSpec.at_end of 2587877376 from a forged sample.
+// Every enum of a received sample is read as its integer (wire::RawEnum): an out-of-range value
+// reads as the member's default (stop, sin, proportional), an unknown time mode is refused.
+TEST(Translate, OutOfRangeEnumeratorsReadAsTheirDefault) {
+  const uint32_t garbage = 2587877376u;
+  sleigh_GoalSpec path{};
+  path._d = sleigh_GOAL_PATH;
+  path._u.path.shape._d = sleigh_PATH_LINE;
+  path._u.path.speed = 0.2;
+  std::memcpy(&path._u.path.at_end, &garbage, sizeof garbage);
+  EXPECT_EQ(std::get<control::PathGoal>(FromWire(path)).end, control::PathEnd::kStop);
+  sleigh_GoalSpec periodic{};
+  periodic._d = sleigh_GOAL_PERIODIC;
+  std::memcpy(&periodic._u.periodic.wave, &garbage, sizeof garbage);
+  EXPECT_EQ(std::get<control::PeriodicGoal>(FromWire(periodic)).torque.wave, control::Wave::kSin);
+  sleigh_GoalSpec speed{};
+  speed._d = sleigh_GOAL_SPEED_HEADING;
+  std::memcpy(&speed._u.speed_heading.law, &garbage, sizeof garbage);
+  EXPECT_EQ(std::get<control::SpeedHeadingGoal>(FromWire(speed)).law,
+            control::HeadingLaw::kProportional);
+  sleigh_RequestBody rate{};
+  rate._d = sleigh_OP_SET_RATE;
+  std::memcpy(&rate._u.rate.mode, &garbage, sizeof garbage);
+  EXPECT_THROW(FromWire(rate), std::invalid_argument);
+}
+
 TEST(Translate, AnUnknownOpIsAnInvalidArgumentNamingIt) {
   sleigh_RequestBody body{};
   body._d = static_cast<sleigh_Op>(99);

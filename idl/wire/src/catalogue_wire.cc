@@ -81,8 +81,8 @@ protocol::InstanceInfo FromWire(const sleigh_InstanceInfo& i) {
   out.id = i.id;
   out.model = i.model;
   out.server = i.server;
-  out.mode = static_cast<protocol::ControlMode>(i.mode);
-  out.status = static_cast<protocol::InstanceStatus>(i.status);
+  out.mode = static_cast<protocol::ControlMode>(RawEnum(i.mode));
+  out.status = static_cast<protocol::InstanceStatus>(RawEnum(i.status));
   out.status_reason = i.status_reason;
   out.params = detail::Values(i.params);
   out.shape_names = Names(i.shape_names);

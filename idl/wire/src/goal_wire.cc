@@ -1,4 +1,5 @@
 #include "sleigh/wire/goal_wire.h"
+#include "sequences.h"
 
 #include <stdexcept>
 
@@ -23,7 +24,7 @@ control::PeriodicTorque FromWire(const sleigh_PeriodicInput& p) {
   out.Omega = p.Omega;
   out.tau0 = p.tau0;
   out.phi = p.phi;
-  out.wave = p.wave == sleigh_WAVE_COS ? control::Wave::kCos : control::Wave::kSin;
+  out.wave = RawEnum(p.wave) == sleigh_WAVE_COS ? control::Wave::kCos : control::Wave::kSin;
   return out;
 }
 
@@ -85,7 +86,7 @@ void ToWire(const control::Goal& goal, WireGoal* out) {
 }
 
 control::Goal FromWire(const sleigh_GoalSpec& s) {
-  switch (s._d) {
+  switch (RawEnum(s._d)) {
     case sleigh_GOAL_NONE:
       return control::NoGoal{};
     case sleigh_GOAL_PERIODIC:
@@ -96,15 +97,15 @@ control::Goal FromWire(const sleigh_GoalSpec& s) {
       g.speed = w.speed;
       g.heading = w.has_heading ? w.heading : control::kUnset;
       g.Omega = w.Omega;
-      g.law = w.law == sleigh_LAW_INTEGRAL ? control::HeadingLaw::kIntegral
-                                           : control::HeadingLaw::kProportional;
+      g.law = RawEnum(w.law) == sleigh_LAW_INTEGRAL ? control::HeadingLaw::kIntegral
+                                                    : control::HeadingLaw::kProportional;
       g.gain = w.has_gain ? w.gain : control::kUnset;
       return g;
     }
     case sleigh_GOAL_PATH: {
       const auto& w = s._u.path;
       control::PathGoal g;
-      switch (w.shape._d) {
+      switch (RawEnum(w.shape._d)) {
         case sleigh_PATH_LINE:
           g.path =
               control::LinePath{w.shape._u.line.x0, w.shape._u.line.y0, w.shape._u.line.direction};
@@ -126,14 +127,15 @@ control::Goal FromWire(const sleigh_GoalSpec& s) {
               "goal.path: no shape (path kind none): the sample ends "
               "before it, as a client built from an older IDL sends it");
         default:
-          throw std::invalid_argument("goal.path: unknown path kind " + std::to_string(w.shape._d));
+          throw std::invalid_argument("goal.path: unknown path kind " +
+                                      std::to_string(RawEnum(w.shape._d)));
       }
       g.speed = w.speed;
       g.lookahead = w.lookahead;
       g.Omega = w.Omega;
       g.gain = w.gain;
-      g.end = w.at_end == sleigh_END_HOLD_HEADING ? control::PathEnd::kHoldHeading
-                                                  : control::PathEnd::kStop;
+      g.end = RawEnum(w.at_end) == sleigh_END_HOLD_HEADING ? control::PathEnd::kHoldHeading
+                                                           : control::PathEnd::kStop;
       return g;
     }
     case sleigh_GOAL_WELL: {
@@ -148,7 +150,7 @@ control::Goal FromWire(const sleigh_GoalSpec& s) {
       return g;
     }
   }
-  throw std::invalid_argument("goal: unknown goal kind " + std::to_string(s._d));
+  throw std::invalid_argument("goal: unknown goal kind " + std::to_string(RawEnum(s._d)));
 }
 
 std::vector<sleigh_NamedValue> ToWire(const models::ParamMap& values) {

@@ -92,7 +92,7 @@ void ToWire(const Request& in, RequestBuffer* out) {
 }
 
 Request FromWire(const sleigh_RequestBody& b) {
-  switch (b._d) {
+  switch (RawEnum(b._d)) {
     case sleigh_OP_NONE:
       throw std::invalid_argument(
           "request: no body (op none): the sample ends before it, as a client built from an older "
@@ -112,10 +112,11 @@ Request FromWire(const sleigh_RequestBody& b) {
     case sleigh_OP_STEP:
       return StepRequest{b._u.step};
     case sleigh_OP_SET_RATE:
-      if (b._u.rate.mode > sleigh_TIME_SYNCHRONOUS)
-        throw std::invalid_argument("rate: unknown time mode " + std::to_string(b._u.rate.mode));
+      if (RawEnum(b._u.rate.mode) < 0 || RawEnum(b._u.rate.mode) > sleigh_TIME_SYNCHRONOUS)
+        throw std::invalid_argument("rate: unknown time mode " +
+                                    std::to_string(RawEnum(b._u.rate.mode)));
       return SetRateRequest{b._u.rate.rate_hz, b._u.rate.rtf,
-                            static_cast<TimeMode>(b._u.rate.mode)};
+                            static_cast<TimeMode>(RawEnum(b._u.rate.mode))};
     case sleigh_OP_LIST:
       return ListRequest{};
     case sleigh_OP_TORQUE:
@@ -127,7 +128,7 @@ Request FromWire(const sleigh_RequestBody& b) {
     case sleigh_OP_UNREGISTER_CONTROLLER:
       return UnregisterControllerRequest{b._u.unregister_controller};
   }
-  throw std::invalid_argument("unknown op " + std::to_string(b._d));
+  throw std::invalid_argument("unknown op " + std::to_string(RawEnum(b._d)));
 }
 
 sleigh_TorqueCommand ToWire(const TorqueSample& in) {
@@ -168,8 +169,8 @@ void ToWire(const Reply& in, ReplyBuffer* out) {
 Reply FromWire(const sleigh_Reply& in) {
   Reply out;
   out.server = in.server;
-  out.op = static_cast<Op>(in.op);
-  out.code = static_cast<ErrorCode>(in.code);
+  out.op = static_cast<Op>(RawEnum(in.op));
+  out.code = static_cast<ErrorCode>(RawEnum(in.code));
   out.message = in.message;
   out.id = in.id;
   out.ids = detail::Names(in.ids);

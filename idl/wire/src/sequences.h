@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sleigh/wire/raw_enum.h"
 #include "sleigh/wire/translate.h"
 
 namespace sleigh::wire::detail {

@@ -26,9 +26,9 @@ protocol::Event FromWire(const sleigh_Event& e) {
   out.seq = e.seq;
   out.sim_time = e.sim_time;
   out.wall_time = e.wall_time;
-  out.severity = static_cast<protocol::Severity>(e.severity);
-  out.kind = static_cast<protocol::EventKind>(e.kind);
-  out.code = static_cast<protocol::ErrorCode>(e.code);
+  out.severity = static_cast<protocol::Severity>(RawEnum(e.severity));
+  out.kind = static_cast<protocol::EventKind>(RawEnum(e.kind));
+  out.code = static_cast<protocol::ErrorCode>(RawEnum(e.code));
   out.id = e.id;
   out.text = e.text;
   return out;
@@ -157,7 +157,7 @@ protocol::ServerInfo FromWire(const sleigh_ServerInfo& s) {
   out.lateness_p99 = s.lateness_p99;
   out.load = s.load;
   out.models = detail::Names(s.models);
-  out.time_mode = static_cast<protocol::TimeMode>(s.time_mode);
+  out.time_mode = static_cast<protocol::TimeMode>(RawEnum(s.time_mode));
   out.controllers = s.controllers;
   return out;
 }
