@@ -31,6 +31,7 @@ add_library(sleigh_models
   src/analysis/equilibrium.cc
   src/analysis/continuation.cc
   src/analysis/forced_response.cc
+  src/analysis/limit_cycle_error.cc
   src/analysis/sweep.cc
 )
 add_library(sleigh::models ALIAS sleigh_models)

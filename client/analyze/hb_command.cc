@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "sleigh/analysis/limit_cycle_error.h"
 #include "sleigh/control/harmonic_balance.h"
 #include "sleigh/control/shooting.h"
 #include "sleigh/control/surrogate_fit.h"
@@ -100,6 +101,23 @@ std::string HbCommand(cli::ArgScanner& args) {
                 {"cycle", SinCycleJson(sol.cycle)},
                 {"speed", control::AverageSpeed(sol.cycle, Omega)}});
     report = sol.report;
+    if (sol.report.converged) {
+      // (3.7): against the simulated limit cycle (the text: e = 8.6e-3 for Fig. 3.1, A = 2).
+      control::PeriodicTorque torque;
+      torque.A = A;
+      torque.Omega = Omega;
+      const analysis::LimitCycleErrorOptions e_options;
+      const auto e = analysis::HarmonicBalanceError(*model, torque, sol.cycle, e_options);
+      out["error_3_7"] = {{"e_harmonic", e.e_harmonic},
+                          {"e_peak", e.e_peak},
+                          {"simulated",
+                           {{"u_c", e.simulated.u_c},
+                            {"C_u_harmonic", e.simulated.C_u_harmonic},
+                            {"C_w_harmonic", e.simulated.C_w_harmonic},
+                            {"C_u_peak", e.simulated.C_u_peak},
+                            {"C_w_peak", e.simulated.C_w_peak}}},
+                          {"settle_periods", e_options.settle_periods}};
+    }
   } else if (path.empty()) {
     const auto sol = control::SolveSpeed(p, speed, Omega);
     out.update({{"method", "harmonic_balance_3_6_3_10"},

@@ -100,7 +100,7 @@ std::string LyapunovCommand(cli::ArgScanner& args) {
                        {"seed", o.seed},
                        {"rtol", o.integrator.rtol},
                        {"atol", o.integrator.atol},
-                       {"jacobian", "engine_autodiff"},
+                       {"jacobian", "autodiff"},  // of the flow below (closed form or engine)
                        {"flow", models::ToString(model->path())}}},
                      {"convergence", history}};
   return out.dump(2) + "\n";

@@ -7,7 +7,7 @@ text's printed value beside ours. The numbers go to gallery/ch5_numbers.json; ga
 discusses them.
 
 Run from the repository root (Debian's python3 with python3-matplotlib and python3-numpy):
-    python3 client/analyze/figures/ch5.py            # the committed figures: ~1 h on one core
+    python3 client/analyze/figures/ch5.py            # the committed figures: ~40 min on one core
     python3 client/analyze/figures/ch5.py --quick    # short runs (minutes), for a check only
 
 Setting ("interpretation A", see gallery/ch5.md): the model's defaults eps = 0.1, m = b = 1,
