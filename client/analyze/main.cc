@@ -40,7 +40,9 @@ commands:
             | path:line:X0,Y0,DIR[,v=0.2,L=2] | path:circle:CX,CY,R[,v=0.2,L=1.5]
             | path:waypoints:X1,Y1;X2,Y2;...[,end=stop|hold] | well:to=0|1[,Kp,Kd,e,e_rate,A=100,Omega]
       --param, --init, --t-end T (200), --dt DT (0.1), --update U (0.01), --format csv|jsonl|table,
-      --efficiency (the per-period columns of simulate --efficiency, for the plan's Omega)
+      --efficiency (the per-period columns of simulate --efficiency, for the plan's Omega),
+      --plan improved|dissertation (path goals: ours, or the text's phase convention (4.7)),
+      --outer-loop on|off (viscous speed and path goals: off is the text's open plan, Fig. 4.2)
   fit --A A --Omega W --harmonics u_c=..,A_u=..,B_u=..,A_w=..,B_w=.. [--wave sin|cos]
                               surrogate sleigh (m b, m, c, alpha) by non-negative least squares (3.13)
   export FILE.mcap [--id ID] [--format csv|jsonl|table]

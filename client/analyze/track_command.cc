@@ -26,6 +26,7 @@ std::string TrackCommand(cli::ArgScanner& args) {
   double t_end = 200.0, dt = 0.1;
   cli::Format format = cli::Format::kCsv;
   sim::ClosedLoopOptions options;
+  control::ControllerOptions variant;
   bool efficiency = false;
   while (!args.done()) {
     const std::string arg = args.Next();
@@ -45,7 +46,17 @@ std::string TrackCommand(cli::ArgScanner& args) {
       format = cli::ParseFormat(args.Value(arg));
     else if (arg == "--efficiency")
       efficiency = true;
-    else
+    else if (arg == "--plan") {
+      const std::string plan = args.Value(arg);
+      if (plan != "improved" && plan != "dissertation")
+        throw cli::UsageError("--plan: '" + plan + "', expected improved or dissertation");
+      variant.dissertation_plan = plan == "dissertation";
+    } else if (arg == "--outer-loop") {
+      const std::string loop = args.Value(arg);
+      if (loop != "on" && loop != "off")
+        throw cli::UsageError("--outer-loop: '" + loop + "', expected on or off");
+      variant.outer_loop = loop == "on";
+    } else
       throw cli::UsageError("track: unknown option '" + arg + "'");
   }
   if (goal_text.empty()) throw cli::UsageError("track needs --goal (see --help for the grammar)");
@@ -56,7 +67,7 @@ std::string TrackCommand(cli::ArgScanner& args) {
   const control::Goal goal = control::ParseGoal(goal_text);
   const auto model = models::MakeModel(id, params);
   const std::vector<double> x0 = models::InitialState(*model, init);
-  const auto controller = control::MakeController(*model, goal, 0.0);
+  const auto controller = control::MakeController(*model, goal, 0.0, variant);
 
   // --efficiency: the integrated model carries the work and position quadratures; the meter
   // closes a window every forcing period of the controller's plan (interpolating between updates).
@@ -95,25 +106,29 @@ std::string TrackCommand(cli::ArgScanner& args) {
   const control::ControllerStatus s = controller->Status();
   nlohmann::json plan = nlohmann::json::object();
   for (const auto& [name, value] : s.plan) plan[name] = NumberOrNull(value);
-  const nlohmann::json summary{{"summary",
-                                {{"model", id},
-                                 {"goal", s.kind},
-                                 {"method", s.method},
-                                 {"solved", s.solved},
-                                 {"converged", s.converged},
-                                 {"finished", s.finished},
-                                 {"t_end", t_end},
-                                 {"A", s.A},
-                                 {"Omega", s.Omega},
-                                 {"tau0", s.tau0},
-                                 {"max_abs_tau", max_tau},
-                                 {"measured_speed", NumberOrNull(s.measured_speed)},
-                                 {"speed_error", NumberOrNull(s.speed_error)},
-                                 {"mean_heading", NumberOrNull(s.mean_heading)},
-                                 {"heading_error", NumberOrNull(s.heading_error)},
-                                 {"cross_track", NumberOrNull(s.cross_track)},
-                                 {"message", s.message},
-                                 {"plan", plan}}}};
+  const nlohmann::json summary{
+      {"summary",
+       {{"model", id},
+        {"goal", s.kind},
+        {"method", s.method},
+        {"solved", s.solved},
+        {"converged", s.converged},
+        {"finished", s.finished},
+        {"t_end", t_end},
+        {"A", s.A},
+        {"Omega", s.Omega},
+        {"tau0", s.tau0},
+        {"max_abs_tau", max_tau},
+        {"measured_speed", NumberOrNull(s.measured_speed)},
+        {"speed_error", NumberOrNull(s.speed_error)},
+        {"mean_heading", NumberOrNull(s.mean_heading)},
+        {"heading_error", NumberOrNull(s.heading_error)},
+        {"cross_track", NumberOrNull(s.cross_track)},
+        {"message", s.message},
+        {"variant",
+         {{"plan", variant.dissertation_plan ? "dissertation" : "improved"},
+          {"outer_loop", variant.outer_loop}}},
+        {"plan", plan}}}};
   // JSON lines: the summary is the last object. CSV and tables: a final '#' comment line.
   return recorder.text() + (format == cli::Format::kJsonl ? "" : "# ") + summary.dump() + "\n";
 }

@@ -132,8 +132,8 @@ void Validate(const Goal& goal) {
   }
 }
 
-std::unique_ptr<Controller> MakeController(const models::Model& model, const Goal& goal,
-                                           double t0) {
+std::unique_ptr<Controller> MakeController(const models::Model& model, const Goal& goal, double t0,
+                                           const ControllerOptions& options) {
   Validate(goal);
   const std::string kind = GoalKind(goal);
   if (std::holds_alternative<NoGoal>(goal))
@@ -145,12 +145,19 @@ std::unique_ptr<Controller> MakeController(const models::Model& model, const Goa
   const std::string& id = model.info().id;
   const models::ControlFacts& facts = model.info().control;
   if (const auto* g = std::get_if<SpeedHeadingGoal>(&goal)) {
-    if (facts.speed == models::SpeedPlan::kHarmonicBalance)
-      return std::make_unique<SpeedHeadingController>(ViscousParamsOf(model), *g, t0);
+    if (facts.speed == models::SpeedPlan::kHarmonicBalance) {
+      OuterLoop loop;
+      loop.enabled = options.outer_loop;
+      return std::make_unique<SpeedHeadingController>(ViscousParamsOf(model), *g, t0, loop);
+    }
     return std::make_unique<ShootingSpeedController>(model, *g, t0);
   }
-  if (const auto* g = std::get_if<PathGoal>(&goal); g != nullptr && facts.path_goals)
-    return std::make_unique<PathFollower>(ViscousParamsOf(model), *g, t0);
+  if (const auto* g = std::get_if<PathGoal>(&goal); g != nullptr && facts.path_goals) {
+    PathFollowerOptions follower;
+    follower.plan = options.dissertation_plan ? PlanKind::kDissertation : PlanKind::kImproved;
+    follower.loop.enabled = options.outer_loop;
+    return std::make_unique<PathFollower>(ViscousParamsOf(model), *g, t0, follower);
+  }
   if (const auto* g = std::get_if<WellGoal>(&goal)) {
     const auto wells = models::ShapeWells(model);
     if (!wells)

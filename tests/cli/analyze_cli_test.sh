@@ -139,6 +139,23 @@ check simulate-efficiency 0 -- "$bin" simulate one_link --torque periodic:A=20,O
 echo "$LAST_OUT" | head -1 | grep -q ',v_net,E_in,mu,E_pos,mu_pos$' || { echo "FAIL simulate-efficiency header: $(echo "$LAST_OUT" | head -1)"; fail=1; }
 check simulate-efficiency-unforced 2 -- "$bin" simulate chaplygin --efficiency
 check track-efficiency 0 -- "$bin" track viscous --goal periodic:A=2,Omega=1 --t-end 20 --dt 5 --efficiency
+# The text's own variants (issue 16): Fig. 4.2's circle (R = 10, v = 0.2, L = 1.5) with the text's
+# plan and no outer loop runs on a smaller circle ("slightly smaller radius"); ours within 1 %.
+radius() {  # the summary's plan.mean_radius
+  echo "$LAST_OUT" | tail -1 | sed -n 's/.*"mean_radius":\([-0-9.e+]*\).*/\1/p'
+}
+circle=(track viscous --goal path:circle:0,0,10,v=0.2,L=1.5 --init x=10,theta=1.5707963267948966
+        --t-end 400 --dt 10 --format jsonl)
+check track-text-plan 0 -- "$bin" "${circle[@]}" --plan dissertation --outer-loop off
+text_r=$(radius)
+echo "$LAST_OUT" | tail -1 | grep -q '"variant":{"outer_loop":false,"plan":"dissertation"}' ||
+  { echo "FAIL track-text-plan: variant not in the summary"; fail=1; }
+check track-our-plan 0 -- "$bin" "${circle[@]}"
+our_r=$(radius)
+awk -v t="$text_r" -v o="$our_r" 'BEGIN { exit !(t < 9.5 && o > 9.9 && o < 10.1) }' ||
+  { echo "FAIL track plans: mean radius text $text_r (want < 9.5), ours $our_r (want 10 +- 1 %)"; fail=1; }
+check track-bad-plan 2 -- "$bin" track viscous --goal speed:v=0.2 --plan literal
+check track-bad-loop 2 -- "$bin" track viscous --goal speed:v=0.2 --outer-loop maybe
 
 rm -f /tmp/analyze_cli_err.$$
 [ "$fail" -eq 0 ] && echo "all sleigh-analyze CLI checks passed"

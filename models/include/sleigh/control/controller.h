@@ -84,11 +84,19 @@ class Controller {
   virtual std::unique_ptr<Controller> Restart(double t) const = 0;
 };
 
+// The text's own variants, for reproducing its figures as printed (sleigh-analyze track --plan,
+// --outer-loop); the defaults are ours. They apply to the harmonic-balance controllers of the
+// viscous sleigh (speed and path goals); other goals ignore them.
+struct ControllerOptions {
+  bool dissertation_plan = false;  // path goals: the phase convention of (4.7) (PlanKind)
+  bool outer_loop = true;          // speed and path goals: the per-period speed/radius correction
+};
+
 // Builds the controller for a goal on a model. Throws models::ParameterError naming the bad
 // goal field (negative speed, empty or non-finite path, radius <= 0, a goal the model cannot
 // follow, a plan that does not converge). `t0` is the time the goal starts.
 std::unique_ptr<Controller> MakeController(const models::Model& model, const Goal& goal,
-                                           double t0 = 0.0);
+                                           double t0 = 0.0, const ControllerOptions& options = {});
 
 // Validates the goal's own fields, independent of a model (also throws ParameterError).
 void Validate(const Goal& goal);
