@@ -32,9 +32,11 @@ RUN --mount=type=cache,target=/var/cache/ccache \
     cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSLEIGH_WERROR=ON \
           -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache \
     && cmake --build build -j "${JOBS}" --target sleighd sleighctl sleigh-speed-controller sleigh-analyze \
+         sleigh-web sleigh-record sleigh-replay \
     && { ccache --show-stats || true; } \
     && mkdir -p /opt/sleigh/bin \
-    && for p in sleighd sleighctl sleigh-speed-controller sleigh-analyze; do \
+    && for p in sleighd sleighctl sleigh-speed-controller sleigh-analyze sleigh-web sleigh-record \
+                sleigh-replay; do \
          strip --strip-unneeded -o "/opt/sleigh/bin/$p" "build/bin/$p"; \
        done
 
@@ -50,7 +52,8 @@ ENV CYCLONEDDS_URI=file:///etc/sleigh/cyclonedds-loopback.xml
 COPY --from=build /opt/sleigh/bin/ /usr/local/bin/
 # A library missing from runtime-packages.txt fails the build here, not the first run.
 RUN ! ldd /usr/local/bin/sleighd /usr/local/bin/sleighctl /usr/local/bin/sleigh-speed-controller \
-        /usr/local/bin/sleigh-analyze | grep -F 'not found' \
+        /usr/local/bin/sleigh-analyze /usr/local/bin/sleigh-web /usr/local/bin/sleigh-record \
+        /usr/local/bin/sleigh-replay | grep -F 'not found' \
     && sleighd --help > /dev/null
 USER sleigh
 WORKDIR /home/sleigh
