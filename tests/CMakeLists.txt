@@ -83,6 +83,7 @@ sleigh_add_test(analysis_test
     analysis/equilibrium_test.cc
     analysis/continuation_test.cc
     analysis/forced_response_test.cc
+    analysis/limit_cycle_error_test.cc
   LIBS sleigh::models
   LABELS analysis)
 
