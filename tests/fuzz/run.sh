@@ -35,6 +35,8 @@ cmake --build "$build" -j "$jobs" --target "${targets[@]/#/fuzz_}"
 # times that under ASan + UBSan, and wall time was 12 times CPU time at this machine's load:
 # a two_link speed plan once took 145 s (config_json plans a fleet's goals once, in CheckFleet).
 declare -A timeout=([plan]=900 [config_json]=900)
+# Known libddsc 0.10.2 over-reads are not findings of ours (asan_suppressions.txt, finding 5).
+export ASAN_OPTIONS="suppressions=$PWD/tests/fuzz/asan_suppressions.txt${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 failed=0
 for t in "${targets[@]}"; do
   work="$build/fuzz/corpus/$t"
