@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "fake_transport.h"
+#include "manual_planner.h"
 #include "sleigh/control/goal_grammar.h"
 #include "sleigh/server/request_keys.h"
 #include "sleigh/server/world.h"
@@ -79,20 +80,7 @@ TEST(RequestKeys, WaitersAndKeysAreBoundedAndTheOldestAnsweredKeyGoesFirst) {
   EXPECT_EQ(keys.Admit(Keyed("busy", 100)).verdict, RequestKeys::Verdict::kCapacity);  // kept
 }
 
-// A planner the test runs by hand (as world_test.cc's).
-class ManualPlanner : public Planner {
- public:
-  void Submit(uint64_t ticket, PlanRequest request) override {
-    jobs.emplace_back(ticket, std::move(request));
-  }
-  void FinishOne(World& world, double wall_now) {
-    auto [ticket, request] = std::move(jobs.front());
-    jobs.pop_front();
-    world.Handle(PlanDone{std::make_shared<PlanOutcome>(RunPlan(ticket, request))}, std::nullopt,
-                 wall_now);
-  }
-  std::deque<std::pair<uint64_t, PlanRequest>> jobs;
-};
+using testing::ManualPlanner;
 
 // What ServerLoop::Dispatch does with a request: admit its key, then handle it.
 void Dispatch(World& world, const FleetCommand& command, const RequestOrigin& origin) {

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "fake_transport.h"
+#include "manual_planner.h"
 #include "sleigh/models/model.h"
 #include "sleigh/server/world.h"
 #include "sleigh/sim/integrator.h"
@@ -31,22 +32,7 @@ InstanceSpec Spec(const std::string& id, const std::string& model) {
   return s;
 }
 
-// A planner the test runs by hand: keeps the requests and plans the oldest when told, handing
-// the outcome to the world as ServerLoop does.
-class ManualPlanner : public Planner {
- public:
-  void Submit(uint64_t ticket, PlanRequest request) override {
-    jobs.emplace_back(ticket, std::move(request));
-  }
-  void FinishOne(World& world, double wall_now) {
-    ASSERT_FALSE(jobs.empty());
-    auto [ticket, request] = std::move(jobs.front());
-    jobs.pop_front();
-    world.Handle(PlanDone{std::make_shared<PlanOutcome>(RunPlan(ticket, request))}, std::nullopt,
-                 wall_now);
-  }
-  std::deque<std::pair<uint64_t, PlanRequest>> jobs;
-};
+using testing::ManualPlanner;
 
 class WorldTest : public ::testing::Test {
  protected:
